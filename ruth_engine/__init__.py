@@ -1,0 +1,9 @@
+"""RUTH engine: annotated text to speech and a timed facial-animation schedule.
+
+The GUI-free core of RUTH Workbench. It never imports Qt; only ``ruth_engine.render``
+imports OpenGL. Pipeline (each arrow a pure function in its own module):
+
+    markup -> timed utterance -> animation schedule -> face parameters(t) -> frame
+"""
+
+__version__ = "0.1.0"
