@@ -1,0 +1,1 @@
+"""Speech: markup to a timed utterance and a waveform, through Festival."""

@@ -1,0 +1,146 @@
+"""A persistent Festival child process, owned by the project.
+
+One ``festival --pipe`` process loads the RUTH layer (``data/ruth.scm``) once and then
+answers requests; starting Festival costs 0.2-0.4 s, a kal sentence 10 ms. Every reply
+line is ``RUTH<TAB>id<TAB>KIND<TAB>fields...`` and each request ends with an END line, so
+a SIOD error inside a request still ends the request. If Festival is missing, hangs or
+dies, :class:`FestivalError` says so, and the next request starts a fresh process.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import queue
+import shutil
+import subprocess
+import threading
+from collections import deque
+from importlib import resources
+from pathlib import Path
+
+from ruth_engine.errors import FestivalError
+
+RUTH_SCM = Path(str(resources.files("ruth_engine") / "data" / "ruth.scm"))
+START_TIMEOUT_S = 20.0
+INSTALL_HINT = "install it with `make setup` (Debian: apt-get install festival festlex-cmu ...)"
+
+Reply = list[list[str]]  # the fields after "RUTH<TAB>id<TAB>", one list per line
+
+
+class FestivalProcess:
+    """Talks to one Festival child; restarts it after any failure."""
+
+    def __init__(self, executable: str = "festival") -> None:
+        self.executable = executable
+        self._proc: subprocess.Popen[bytes] | None = None
+        self._lines: queue.Queue[str | None] = queue.Queue()
+        self._stderr: deque[str] = deque(maxlen=40)
+        self._ids = itertools.count(1)
+        self._lock = threading.Lock()
+
+    def __enter__(self) -> FestivalProcess:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def running(self) -> bool:
+        return self._proc is not None and self._proc.poll() is None
+
+    def request(self, scheme_calls: str, timeout_s: float = 30.0) -> Reply:
+        """Send Scheme calls that each take the request id as their first argument.
+
+        ``scheme_calls`` holds ``{id}`` where the quoted id goes; the RUTH layer's
+        ``ruth_end`` is appended. Returns the reply lines of this request.
+        """
+        with self._lock:
+            if not self.running:
+                self._start()
+            request_id = str(next(self._ids))
+            quoted = '"' + request_id + '"'
+            self._send(scheme_calls.replace("{id}", quoted) + f"\n(ruth_end {quoted})\n")
+            return self._collect(request_id, timeout_s)
+
+    def close(self) -> None:
+        with self._lock:
+            self._stop()
+
+    def stderr_tail(self) -> str:
+        return "\n".join(self._stderr)
+
+    # -- process management -------------------------------------------------------------
+
+    def _start(self) -> None:
+        path = shutil.which(self.executable)
+        if path is None:
+            raise FestivalError(f"Festival is not installed ({self.executable!r} not found); "
+                                + INSTALL_HINT)
+        self._lines = queue.Queue()
+        self._stderr.clear()
+        env = dict(os.environ, LC_ALL="C")
+        self._proc = subprocess.Popen(
+            [path, "--pipe", str(RUTH_SCM)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE, env=env, start_new_session=True,
+        )
+        threading.Thread(target=self._read_stdout, args=(self._proc,), daemon=True).start()
+        threading.Thread(target=self._read_stderr, args=(self._proc,), daemon=True).start()
+        self._collect("ready", START_TIMEOUT_S)
+
+    def _stop(self) -> None:
+        proc, self._proc = self._proc, None
+        if proc is None:
+            return
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait(timeout=5)
+        for stream in (proc.stdin, proc.stdout, proc.stderr):
+            if stream is not None:
+                stream.close()
+
+    def _send(self, text: str) -> None:
+        assert self._proc is not None and self._proc.stdin is not None
+        try:
+            self._proc.stdin.write(text.encode("ascii"))
+            self._proc.stdin.flush()
+        except (BrokenPipeError, OSError) as exc:
+            self._fail(f"Festival died before it could take a request ({exc})")
+
+    def _collect(self, request_id: str, timeout_s: float) -> Reply:
+        reply: Reply = []
+        while True:
+            try:
+                line = self._lines.get(timeout=timeout_s)
+            except queue.Empty:
+                self._fail(f"Festival did not answer within {timeout_s:.0f} s and was stopped")
+            if line is None:
+                self._fail("Festival died")
+            fields = line.split("\t")
+            if len(fields) < 3 or fields[0] != "RUTH" or fields[1] != request_id:
+                continue
+            if fields[2] == "END":
+                return reply
+            reply.append(fields[2:])
+
+    def _fail(self, what: str) -> None:
+        code = None if self._proc is None else self._proc.poll()
+        self._stop()
+        detail = f" (exit code {code})" if code is not None else ""
+        tail = self.stderr_tail()
+        message = f"{what}{detail}; the next request starts a fresh Festival."
+        if tail:
+            message += f"\nFestival said:\n{tail}"
+        raise FestivalError(message)
+
+    def _read_stdout(self, proc: subprocess.Popen[bytes]) -> None:
+        assert proc.stdout is not None
+        lines = self._lines
+        for raw in proc.stdout:
+            lines.put(raw.decode("utf-8", "replace").rstrip("\r\n"))
+        lines.put(None)
+
+    def _read_stderr(self, proc: subprocess.Popen[bytes]) -> None:
+        assert proc.stderr is not None
+        for raw in proc.stderr:
+            self._stderr.append(raw.decode("utf-8", "replace").rstrip())
