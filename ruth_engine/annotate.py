@@ -1,0 +1,175 @@
+"""Plain text to RUTH markup by the paper's rule of thumb: "it works quite well to just put
+an H* on content words that have not been used before in the discourse, and to put an L-
+or L-L% at natural boundaries, after every few content words" (DeCarlo et al. 2004).
+
+Natural boundaries here are commas, semicolons and colons (L-) and sentence ends (L-L%, or
+H-H% for a yes-no question, one that ends in '?' and starts with an auxiliary). A phrase
+is also cut after every fourth content word, but only if another content word follows
+before the next boundary, so that no phrase is left with nothing worth accenting.
+Numbers are spelled out, because the markup goes to Festival word by word.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from ruth_engine.errors import MarkupError, Problem
+from ruth_engine.markup.model import Attribute, Markup, Word
+from ruth_engine.markup.validate import validate
+from ruth_engine.numbers import number_words
+
+CONTENT_WORDS_PER_PHRASE = 4
+
+FUNCTION_WORDS: frozenset[str] = frozenset("""
+a an the and or but nor so yet if then than because as though although while whether
+of in on at to from by with for about into onto over under up down out off through
+between among after before during without within upon against per via like
+i me my mine myself you your yours yourself yourselves he him his himself she her hers
+herself it its itself we us our ours ourselves they them their theirs themselves one's
+this that these those who whom whose which what where when why how there here
+be am is are was were been being do does did done have has had having
+will would shall should can could may might must not no
+some any all each every either neither such own both few many much more most
+""".split())
+
+# A yes-no question starts with one of these.
+AUXILIARIES: frozenset[str] = frozenset("""
+is are am was were do does did can could will would should shall have has had may might
+must isn't aren't wasn't weren't don't doesn't didn't can't couldn't won't wouldn't
+shouldn't haven't hasn't hadn't
+""".split())
+
+_TOKEN = re.compile(
+    r"(?P<number>\d+(?:,\d{3})*(?:\.\d+)?)"
+    r"|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
+    r"|(?P<pause>[,;:])"
+    r"|(?P<end>[.!?]+)"
+)
+
+_DIGITS = "zero one two three four five six seven eight nine".split()
+
+
+@dataclass
+class _Sentence:
+    """Clauses (runs of words between pauses) and how the sentence ended."""
+
+    clauses: list[list[str]]
+    ending: str = "."
+
+
+def annotate(text: str) -> Markup:
+    """Markup for ``text`` with accents and phrase tones by the paper's heuristics."""
+    sentences = _sentences(text)
+    if not sentences:
+        raise MarkupError([Problem("<string>", 1, 1, text[:20],
+                                   "no words to annotate: the text holds no letters or digits")])
+    seen: set[str] = set()
+    words: list[Word] = []
+    for sentence in sentences:
+        words += _annotate_sentence(sentence, seen)
+    markup = Markup(tuple(words))
+    validate(markup)  # the heuristics promise valid markup; fail loudly if they break it
+    return markup
+
+
+def _sentences(text: str) -> list[_Sentence]:
+    sentences: list[_Sentence] = []
+    current = _Sentence([[]])
+    for match in _TOKEN.finditer(text.replace("\u2019", "'")):
+        kind, token = match.lastgroup, match.group()
+        if kind == "number":
+            current.clauses[-1] += spell_number(token)
+        elif kind == "word":
+            current.clauses[-1].append(token)
+        elif kind == "pause":
+            current.clauses.append([])
+        else:
+            current.ending = token
+            sentences.append(current)
+            current = _Sentence([[]])
+    sentences.append(current)
+    return [s for s in (_drop_empty(s) for s in sentences) if s.clauses]
+
+
+def _drop_empty(sentence: _Sentence) -> _Sentence:
+    return _Sentence([c for c in sentence.clauses if c], sentence.ending)
+
+
+def _annotate_sentence(sentence: _Sentence, seen: set[str]) -> list[Word]:
+    phrases = [p for clause in sentence.clauses for p in _split_clause(clause)]
+    words: list[Word] = []
+    for index, phrase in enumerate(phrases):
+        last = index == len(phrases) - 1
+        words += _annotate_phrase(phrase, _final_tone(sentence) if last else "L-", seen)
+    return words
+
+
+def _final_tone(sentence: _Sentence) -> str:
+    first = sentence.clauses[0][0].lower()
+    return "H-H%" if "?" in sentence.ending and first in AUXILIARIES else "L-L%"
+
+
+def _split_clause(clause: list[str]) -> list[list[str]]:
+    """Cut after every few content words, unless no content word would follow the cut."""
+    phrases: list[list[str]] = [[]]
+    count = 0
+    for index, word in enumerate(clause):
+        phrases[-1].append(word)
+        count += is_content_word(word)
+        rest = clause[index + 1:]
+        if count >= CONTENT_WORDS_PER_PHRASE and any(is_content_word(w) for w in rest):
+            phrases.append([])
+            count = 0
+    return phrases
+
+
+def _annotate_phrase(phrase: list[str], tone: str, seen: set[str]) -> list[Word]:
+    accented = [_is_new(word, seen) for word in phrase]
+    if not any(accented):
+        accented[_fallback_accent(phrase)] = True
+    words = []
+    for index, (text, accent) in enumerate(zip(phrase, accented)):
+        attributes = [Attribute("accent", "H*")] if accent else []
+        if index == len(phrase) - 1:
+            attributes.append(Attribute("tone", tone))
+        words.append(Word(text, tuple(attributes)))
+    return words
+
+
+def _is_new(word: str, seen: set[str]) -> bool:
+    """A content word not used before in the text (remembering it from now on)."""
+    if not is_content_word(word):
+        return False
+    key = word.lower()
+    new = key not in seen
+    seen.add(key)
+    return new
+
+
+def _fallback_accent(phrase: list[str]) -> int:
+    """Where to accent a phrase with no new content word: its last content word, or last word."""
+    content = [i for i, word in enumerate(phrase) if is_content_word(word)]
+    return content[-1] if content else len(phrase) - 1
+
+
+def is_content_word(word: str) -> bool:
+    """Not a function word; a clitic form such as "it's" counts as its host."""
+    key = word.lower()
+    return key not in FUNCTION_WORDS and key.split("'")[0] not in FUNCTION_WORDS
+
+
+def spell_number(digits: str) -> list[str]:
+    """English words for a digit string such as "500", "1,250" or "3.14"."""
+    whole, _, fraction = digits.replace(",", "").partition(".")
+    words = _spell_integer(whole)
+    if fraction:
+        words += ["point"] + [_DIGITS[int(d)] for d in fraction]
+    return words
+
+
+def _spell_integer(digits: str) -> list[str]:
+    # Leading zeros (codes like "007") are read digit by digit.
+    if len(digits) > 1 and digits[0] == "0":
+        return [_DIGITS[int(d)] for d in digits]
+    return number_words(int(digits))
