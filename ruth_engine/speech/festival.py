@@ -18,6 +18,7 @@ import threading
 from collections import deque
 from importlib import resources
 from pathlib import Path
+from typing import NoReturn
 
 from ruth_engine.errors import FestivalError
 
@@ -123,7 +124,7 @@ class FestivalProcess:
                 return reply
             reply.append(fields[2:])
 
-    def _fail(self, what: str) -> None:
+    def _fail(self, what: str) -> NoReturn:
         code = None if self._proc is None else self._proc.poll()
         self._stop()
         detail = f" (exit code {code})" if code is not None else ""

@@ -29,7 +29,7 @@ class Voice:
 VOICES: dict[str, Voice] = {
     v.name: v
     for v in (
-        Voice("kal", "American English male, LPC diphone, 16 kHz (default)", "festvox-kallpc16k",
+        Voice("kal", "American English male, LPC diphone, 16 kHz", "festvox-kallpc16k",
               "english/kal_diphone", True, 146.0, 61.0),
         Voice("ked", "American English male, LPC diphone, 16 kHz", "festvox-kdlpc16k",
               "english/ked_diphone", True, 146.0, 61.0),

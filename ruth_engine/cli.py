@@ -1,0 +1,195 @@
+"""The ``ruth`` command line. Exit codes: 0 done, 1 failed (e.g. Festival), 2 bad input."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import shutil
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import soundfile
+
+from ruth_engine import __version__
+from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
+from ruth_engine.markup.reader import read_markup
+from ruth_engine.markup.validate import check_markup, phrase_spans
+from ruth_engine.markup.writer import format_markup
+from ruth_engine.schedule.derive import derive_schedule
+from ruth_engine.schedule.io import schedule_to_json
+from ruth_engine.schedule.rules import load_rules
+from ruth_engine.speech.spoken import spoken_words
+from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES, UnknownVoice
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice)
+AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not hasattr(args, "run"):
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    try:
+        code: int = args.run(args)
+        return code
+    except BAD_INPUT as exc:
+        print(f"ruth: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except RuthError as exc:
+        print(f"ruth: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="ruth", description="RUTH: annotated text to speech and a timed facial-animation "
+        "schedule (DeCarlo, Stone, Revilla and Venditti 2004).")
+    parser.add_argument("--version", action="version", version=f"ruth {__version__}")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND")
+    _add_synth(commands)
+    _add_check(commands)
+    _add_annotate(commands)
+    _add_voices(commands)
+    _add_optional_commands(commands)
+    return parser
+
+
+def _add_optional_commands(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Commands of packages that may be absent (the face needs OpenGL)."""
+    try:
+        from ruth_engine.face.pose_cli import add_pose_parser
+    except ImportError:
+        return
+    add_pose_parser(commands)
+
+
+# -- synth ------------------------------------------------------------------------------
+
+def _add_synth(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("synth", help="speak RUTH markup: DIR/speech.wav and DIR/schedule.json",
+                            description="Synthesise RUTH markup through Festival and derive its "
+                            "animation schedule. On any error nothing is written.")
+    p.add_argument("markup", help="a RUTH markup file (the s-expression of the paper's Figure 6)")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--voice", default=DEFAULT_VOICE, choices=sorted(VOICES),
+                   help=f"Festival voice (default {DEFAULT_VOICE})")
+    p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.set_defaults(run=_synth)
+
+
+def _synth(args: argparse.Namespace) -> int:
+    from ruth_engine.speech.synthesize import synthesize
+
+    markup = read_markup(args.markup)
+    rules = load_rules(args.rules)
+    speech = synthesize(markup, args.voice)
+    schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, rules, voice=speech.voice)
+    wav = io.BytesIO()
+    soundfile.write(wav, speech.samples, speech.sample_rate_hz, format="WAV", subtype="PCM_16")
+    _write_outputs(Path(args.out), {AUDIO_NAME: wav.getvalue(),
+                                    SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8")})
+    for warning in speech.warnings:
+        print(f"ruth: warning: {warning}", file=sys.stderr)
+    out = Path(args.out)
+    print(f"{len(markup.words)} words, {len(schedule.phrases)} phrases, "
+          f"{len(schedule.actions)} actions, {schedule.duration:.2f} s of speech ({speech.voice})")
+    print(f"speech:   {out / AUDIO_NAME}")
+    print(f"schedule: {out / SCHEDULE_NAME}")
+    return EXIT_OK
+
+
+def _write_outputs(folder: Path, files: dict[str, bytes]) -> None:
+    """Write every file or none: each atomically, and a partial set is removed again."""
+    created = not folder.exists()
+    folder.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    try:
+        for name, data in files.items():
+            atomic_write_bytes(folder / name, data)
+            written.append(folder / name)
+    except BaseException:
+        for path in written:
+            path.unlink(missing_ok=True)
+        if created:
+            shutil.rmtree(folder, ignore_errors=True)
+        raise
+
+
+# -- check ------------------------------------------------------------------------------
+
+def _add_check(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("check", help="list every problem in a markup file",
+                            description="Check RUTH markup against the paper's rules and list "
+                            "every problem with its line and column. Exit 2 if there are any.")
+    p.add_argument("markup", help="a RUTH markup file")
+    p.set_defaults(run=_check)
+
+
+def _check(args: argparse.Namespace) -> int:
+    try:
+        markup = read_markup(args.markup)
+    except MarkupError as exc:
+        return _report(exc)
+    problems = check_markup(markup)
+    if not problems:
+        try:
+            spoken_words(markup)
+        except MarkupError as exc:
+            return _report(exc)
+        print(f"{args.markup}: OK: {len(markup.words)} words, "
+              f"{len(phrase_spans(markup))} phrases")
+        return EXIT_OK
+    return _report(MarkupError(problems))
+
+
+def _report(exc: MarkupError) -> int:
+    for problem in exc.problems:
+        print(problem, file=sys.stderr)
+    n = len(exc.problems)
+    print(f"{n} problem{'s' if n != 1 else ''}", file=sys.stderr)
+    return EXIT_BAD_INPUT
+
+
+# -- annotate ---------------------------------------------------------------------------
+
+def _add_annotate(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("annotate", help="mark up plain text by the paper's heuristics",
+                            description="Print RUTH markup for plain text: H* on content words "
+                            "new to the discourse, L- after every few content words, L-L% at "
+                            "sentence ends (H-H% for yes-no questions).")
+    p.add_argument("text", help="the plain text (quote it)")
+    p.add_argument("-o", "--out", metavar="FILE", help="write the markup here instead of printing")
+    p.set_defaults(run=_annotate)
+
+
+def _annotate(args: argparse.Namespace) -> int:
+    from ruth_engine.annotate import annotate
+
+    text = format_markup(annotate(args.text))
+    if args.out:
+        atomic_write_text(args.out, text)
+        print(f"markup: {args.out}")
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
+
+
+# -- voices -----------------------------------------------------------------------------
+
+def _add_voices(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("voices", help="list the Festival voices",
+                            description="List the voices `ruth synth --voice` accepts.")
+    p.set_defaults(run=_voices)
+
+
+def _voices(args: argparse.Namespace) -> int:
+    for voice in VOICES.values():
+        state = "installed" if voice.installed else f"missing (apt-get install {voice.debian_package})"
+        default = " (default)" if voice.name == DEFAULT_VOICE else ""
+        print(f"{voice.name}{default}: {voice.description} [{state}]")
+    return EXIT_OK

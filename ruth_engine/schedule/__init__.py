@@ -1,0 +1,1 @@
+"""The animation schedule: timed visemes and facial actions derived from a timed utterance."""

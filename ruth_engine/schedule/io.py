@@ -1,0 +1,109 @@
+"""Schedule <-> JSON (docs/schedule-format.md). ``load(save(s)) == s`` for every schedule."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import MISSING, asdict, fields
+from pathlib import Path
+from typing import Any
+
+from ruth_engine.errors import ScheduleError
+from ruth_engine.fileio import atomic_write_text
+from ruth_engine.schedule.model import (FORMAT, VERSION, Action, Phone, Phrase, Schedule,
+                                        Syllable, Tone, Viseme, Word)
+
+_LISTS: dict[str, type[Any]] = {
+    "words": Word, "syllables": Syllable, "phones": Phone, "tones": Tone,
+    "phrases": Phrase, "visemes": Viseme, "actions": Action,
+}
+
+
+def schedule_to_json(schedule: Schedule) -> str:
+    """The schedule as JSON text, one list item per line."""
+    head = {"format": FORMAT, "version": VERSION, "audio": schedule.audio,
+            "duration": schedule.duration, "voice": schedule.voice}
+    parts = [f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in head.items()]
+    for name in _LISTS:
+        items = [_item_json(item) for item in getattr(schedule, name)]
+        body = ",\n".join(f"    {i}" for i in items)
+        parts.append(f"  {json.dumps(name)}: [\n{body}\n  ]" if items else f'  "{name}": []')
+    return "{\n" + ",\n".join(parts) + "\n}\n"
+
+
+def _item_json(item: Any) -> str:
+    data = asdict(item)
+    if isinstance(item, Word):
+        data["attrs"] = {name: value for name, value in item.attrs}
+    return json.dumps(data, ensure_ascii=False)
+
+
+def save_schedule(schedule: Schedule, path: str | Path) -> None:
+    atomic_write_text(path, schedule_to_json(schedule))
+
+
+def load_schedule(path: str | Path) -> Schedule:
+    try:
+        text = Path(path).read_text("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScheduleError(f"{path}: cannot read the schedule ({exc})") from exc
+    return schedule_from_json(text, str(path))
+
+
+def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ScheduleError(f"{source}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from exc
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise ScheduleError(f"{source}: not a RUTH schedule (expected \"format\": \"{FORMAT}\")")
+    if data.get("version") != VERSION:
+        raise ScheduleError(f"{source}: schedule version {data.get('version')!r} is not "
+                            f"supported; expected {VERSION}")
+    try:
+        lists = {name: tuple(_item(cls, raw, name, i, source)
+                             for i, raw in enumerate(data[name]))
+                 for name, cls in _LISTS.items()}
+        return Schedule(audio=_typed(data["audio"], (str,), "audio", source),
+                        duration=float(_typed(data["duration"], (int, float), "duration", source)),
+                        voice=data.get("voice"), **lists)
+    except KeyError as exc:
+        raise ScheduleError(f"{source}: the schedule has no {exc.args[0]!r}") from exc
+
+
+_TYPES: dict[str, tuple[type, ...]] = {
+    "float": (int, float), "int": (int,), "str": (str,),
+    "str | None": (str, type(None)), "int | None": (int, type(None)),
+}
+
+
+def _item(cls: type[Any], raw: Any, name: str, index: int, source: str) -> Any:
+    where = f"{source}: {name}[{index}]"
+    if not isinstance(raw, dict):
+        raise ScheduleError(f"{where}: expected an object")
+    names = [f.name for f in fields(cls)]
+    required = [f.name for f in fields(cls) if f.default is MISSING]
+    missing = [n for n in required if n not in raw]
+    unknown = [k for k in raw if k not in names]
+    if missing or unknown:
+        raise ScheduleError(f"{where}: missing {missing}, unknown {unknown}; expected {names}")
+    values = dict(raw)
+    for f in fields(cls):
+        if f.name in values and str(f.type) in _TYPES:
+            value = _typed(values[f.name], _TYPES[str(f.type)], f"{name}[{index}].{f.name}", source)
+            values[f.name] = float(value) if f.type == "float" else value
+    if cls is Word:
+        values["attrs"] = _attrs(values["attrs"], where)
+    return cls(**values)
+
+
+def _attrs(attrs: Any, where: str) -> tuple[tuple[str, str | None], ...]:
+    if not isinstance(attrs, dict) or not all(v is None or isinstance(v, str)
+                                              for v in attrs.values()):
+        raise ScheduleError(f"{where}: attrs must be an object of strings or nulls")
+    return tuple((str(k), v) for k, v in attrs.items())
+
+
+def _typed(value: Any, kind: tuple[type, ...], name: str, source: str) -> Any:
+    if isinstance(value, bool) or not isinstance(value, kind):
+        raise ScheduleError(f"{source}: {name} = {value!r} has the wrong type")
+    return value
