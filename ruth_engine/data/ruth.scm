@@ -170,12 +170,19 @@
 ;;; --- Requests.  Python writes: (ruth_synth "id" "voice" topline baseline "wav" '(words))
 ;;; then (ruth_end "id"); an error in the first still lets the second print its line.
 
-(define (ruth_synth id voice topline baseline wavfile words)
+(define (ruth_reset_targets)
   (set! ruth_last_target_time -1.0)
-  (set! ruth_dropped_targets nil)
+  (set! ruth_dropped_targets nil))
+
+(define (ruth_synth id voice topline baseline wavfile words)
+  (ruth_reset_targets)
   (ruth_use_voice voice topline baseline)
   (let ((utt (eval (list 'Utterance 'Words words))))
     (utt.synth utt)
+    ;; The HTS voice re-times every segment as it synthesises, after the F0 targets were
+    ;; placed: place them again on the final timing (which Praat then imposes).
+    (if (string-equal voice "slt")
+        (begin (ruth_reset_targets) (Int_Targets utt)))
     (utt.wave.rescale utt 0.9 t)
     (utt.save.wave utt wavfile 'riff)
     (ruth_dump id utt)
