@@ -9,7 +9,8 @@ OUT    ?= out
 
 # Debian 12 packages the project needs at run time and in its tests.
 APT_PACKAGES := festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts festlex-cmu \
-                python3-venv python3-pip libsndfile1 ca-certificates
+                python3-venv python3-pip libsndfile1 ca-certificates \
+                libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
