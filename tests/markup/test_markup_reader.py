@@ -32,7 +32,8 @@ def test_figure6_word_by_word() -> None:
         Word("than", attrs(("register", "HL-H"), ("brow", "1+2"))),
         Word("any", ()),
         Word("similar", attrs(("accent", "L+H*"), ("jog", "D*"))),
-        Word("object", attrs(("accent", "!H*"), ("tone", "L-"), ("brow", None))),
+        # The bundled example adds a part of speech, so Festival says the noun OB-ject.
+        Word("object", attrs(("accent", "!H*"), ("tone", "L-"), ("brow", None), ("pos", "nn"))),
         Word("ever", attrs(("register", "L"), ("accent", "L+H*"), ("jog", "U*"))),
         Word("discovered", attrs(("accent", "L+!H*"), ("tone", "L-L%"))),
     )
