@@ -55,17 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_check(commands)
     _add_annotate(commands)
     _add_voices(commands)
-    _add_optional_commands(commands)
     return parser
-
-
-def _add_optional_commands(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """Commands of packages that may be absent (the face needs OpenGL)."""
-    try:
-        from ruth_engine.face.pose_cli import add_pose_parser
-    except ImportError:
-        return
-    add_pose_parser(commands)
 
 
 # -- synth ------------------------------------------------------------------------------
