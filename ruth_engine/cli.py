@@ -9,17 +9,14 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import soundfile
-
 from ruth_engine import __version__
 from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
 from ruth_engine.markup.writer import format_markup
-from ruth_engine.schedule.derive import derive_schedule
-from ruth_engine.schedule.io import schedule_to_json
 from ruth_engine.schedule.rules import load_rules
+from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.speech.spoken import spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES, UnknownVoice
 
@@ -73,11 +70,22 @@ def _add_synth(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _synth(args: argparse.Namespace) -> int:
+    # Festival loads (0.2-0.4 s) while Python imports numpy and reads the markup.
+    with FestivalProcess() as festival:
+        festival.start(preload=VOICES[args.voice].selection_call())
+        return _synth_with(args, festival)
+
+
+def _synth_with(args: argparse.Namespace, festival: FestivalProcess) -> int:
+    import soundfile
+
+    from ruth_engine.schedule.derive import derive_schedule
+    from ruth_engine.schedule.io import schedule_to_json
     from ruth_engine.speech.synthesize import synthesize
 
     markup = read_markup(args.markup)
     rules = load_rules(args.rules)
-    speech = synthesize(markup, args.voice)
+    speech = synthesize(markup, args.voice, festival)
     schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, rules, voice=speech.voice)
     wav = io.BytesIO()
     soundfile.write(wav, speech.samples, speech.sample_rate_hz, format="WAV", subtype="PCM_16")

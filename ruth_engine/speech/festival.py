@@ -39,6 +39,7 @@ class FestivalProcess:
         self._stderr: deque[str] = deque(maxlen=40)
         self._ids = itertools.count(1)
         self._lock = threading.Lock()
+        self._loading = False  # started, its "ready" line not yet read
 
     def __enter__(self) -> FestivalProcess:
         return self
@@ -58,11 +59,25 @@ class FestivalProcess:
         """
         with self._lock:
             if not self.running:
-                self._start()
+                self._spawn()
+            if self._loading:
+                self._collect("ready", START_TIMEOUT_S)
+                self._loading = False
             request_id = str(next(self._ids))
             quoted = '"' + request_id + '"'
             self._send(scheme_calls.replace("{id}", quoted) + f"\n(ruth_end {quoted})\n")
             return self._collect(request_id, timeout_s)
+
+    def start(self, preload: str = "") -> None:
+        """Start Festival now without waiting: it loads while the caller works.
+
+        ``preload``: Scheme calls with no reply (e.g. selecting a voice) to run right away.
+        """
+        with self._lock:
+            if not self.running:
+                self._spawn()
+                if preload:
+                    self._send(preload + "\n")
 
     def close(self) -> None:
         with self._lock:
@@ -73,7 +88,7 @@ class FestivalProcess:
 
     # -- process management -------------------------------------------------------------
 
-    def _start(self) -> None:
+    def _spawn(self) -> None:
         path = shutil.which(self.executable)
         if path is None:
             raise FestivalError(f"Festival is not installed ({self.executable!r} not found); "
@@ -87,10 +102,11 @@ class FestivalProcess:
         )
         threading.Thread(target=self._read_stdout, args=(self._proc,), daemon=True).start()
         threading.Thread(target=self._read_stderr, args=(self._proc,), daemon=True).start()
-        self._collect("ready", START_TIMEOUT_S)
+        self._loading = True
 
     def _stop(self) -> None:
         proc, self._proc = self._proc, None
+        self._loading = False
         if proc is None:
             return
         if proc.poll() is None:

@@ -20,7 +20,7 @@ from ruth_engine.markup.model import Markup
 from ruth_engine.markup.validate import validate
 from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.speech.readback import RawReply, parse_reply, timed_utterance
-from ruth_engine.speech.scheme import FestivalWord, scheme_number, scheme_string, scheme_word_list
+from ruth_engine.speech.scheme import FestivalWord, scheme_string, scheme_word_list
 from ruth_engine.speech.spoken import SpokenWord, spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, Voice, get_voice
 from ruth_engine.errors import FestivalError, MarkupError, Problem
@@ -98,8 +98,7 @@ def festival_words(markup: Markup, spoken: Sequence[SpokenWord]) -> tuple[list[F
 
 
 def _synth_call(voice: Voice, wav: Path, words: list[FestivalWord]) -> str:
-    return (f"(ruth_synth {{id}} {scheme_string(voice.name)} {scheme_number(voice.topline_hz)} "
-            f"{scheme_number(voice.baseline_hz)} {scheme_string(str(wav))} "
+    return (f"(ruth_synth {{id}} {voice.scheme_arguments()} {scheme_string(str(wav))} "
             f"{scheme_word_list(words)})")
 
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ruth_engine.errors import RuthError
+from ruth_engine.speech.scheme import scheme_number, scheme_string
 
 FESTIVAL_VOICES = Path("/usr/share/festival/voices")
 
@@ -24,6 +25,15 @@ class Voice:
     @property
     def installed(self) -> bool:
         return (FESTIVAL_VOICES / self.directory).is_dir()
+
+    def scheme_arguments(self) -> str:
+        """The voice's arguments to the RUTH layer: name, topline and baseline."""
+        return (f"{scheme_string(self.name)} {scheme_number(self.topline_hz)} "
+                f"{scheme_number(self.baseline_hz)}")
+
+    def selection_call(self) -> str:
+        """Scheme that loads the voice ahead of a request (it prints nothing)."""
+        return f"(ruth_use_voice {self.scheme_arguments()})"
 
 
 VOICES: dict[str, Voice] = {
