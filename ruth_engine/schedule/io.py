@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import MISSING, asdict, fields
 from pathlib import Path
 from typing import Any
@@ -56,16 +57,17 @@ def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
         raise ScheduleError(f"{source}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from exc
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ScheduleError(f"{source}: not a RUTH schedule (expected \"format\": \"{FORMAT}\")")
-    if data.get("version") != VERSION:
+    if data.get("version") != VERSION or isinstance(data.get("version"), bool):
         raise ScheduleError(f"{source}: schedule version {data.get('version')!r} is not "
                             f"supported; expected {VERSION}")
     try:
         lists = {name: tuple(_item(cls, raw, name, i, source)
-                             for i, raw in enumerate(data[name]))
+                             for i, raw in enumerate(_typed(data[name], (list,), name, source)))
                  for name, cls in _LISTS.items()}
         return Schedule(audio=_typed(data["audio"], (str,), "audio", source),
-                        duration=float(_typed(data["duration"], (int, float), "duration", source)),
-                        voice=data.get("voice"), **lists)
+                        duration=_finite(data["duration"], "duration", source),
+                        voice=_typed(data.get("voice"), (str, type(None)), "voice", source),
+                        **lists)
     except KeyError as exc:
         raise ScheduleError(f"{source}: the schedule has no {exc.args[0]!r}") from exc
 
@@ -89,8 +91,9 @@ def _item(cls: type[Any], raw: Any, name: str, index: int, source: str) -> Any:
     values = dict(raw)
     for f in fields(cls):
         if f.name in values and str(f.type) in _TYPES:
-            value = _typed(values[f.name], _TYPES[str(f.type)], f"{name}[{index}].{f.name}", source)
-            values[f.name] = float(value) if f.type == "float" else value
+            field = f"{name}[{index}].{f.name}"
+            values[f.name] = (_finite(values[f.name], field, source) if f.type == "float"
+                              else _typed(values[f.name], _TYPES[str(f.type)], field, source))
     if cls is Word:
         values["attrs"] = _attrs(values["attrs"], where)
     return cls(**values)
@@ -101,6 +104,17 @@ def _attrs(attrs: Any, where: str) -> tuple[tuple[str, str | None], ...]:
                                               for v in attrs.values()):
         raise ScheduleError(f"{where}: attrs must be an object of strings or nulls")
     return tuple((str(k), v) for k, v in attrs.items())
+
+
+def _finite(value: Any, name: str, source: str) -> float:
+    """A finite float: JSON allows integers too large for one, and Python's reader NaN."""
+    try:
+        number = float(_typed(value, (int, float), name, source))
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise ScheduleError(f"{source}: {name} is not a finite number")
+    return number
 
 
 def _typed(value: Any, kind: tuple[type, ...], name: str, source: str) -> Any:
