@@ -64,12 +64,30 @@ def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
         lists = {name: tuple(_item(cls, raw, name, i, source)
                              for i, raw in enumerate(_typed(data[name], (list,), name, source)))
                  for name, cls in _LISTS.items()}
-        return Schedule(audio=_typed(data["audio"], (str,), "audio", source),
-                        duration=_finite(data["duration"], "duration", source),
-                        voice=_typed(data.get("voice"), (str, type(None)), "voice", source),
-                        **lists)
+        schedule = Schedule(audio=_typed(data["audio"], (str,), "audio", source),
+                            duration=_finite(data["duration"], "duration", source),
+                            voice=_typed(data.get("voice"), (str, type(None)), "voice", source),
+                            **lists)
     except KeyError as exc:
         raise ScheduleError(f"{source}: the schedule has no {exc.args[0]!r}") from exc
+    _check_word_indices(schedule, source)
+    return schedule
+
+
+_WORD_FIELDS = {"syllables": ("word",), "phones": ("word",), "tones": ("word",),
+                "phrases": ("first_word", "last_word"), "actions": ("first_word", "last_word")}
+
+
+def _check_word_indices(schedule: Schedule, source: str) -> None:
+    """Every ``word`` field must index ``words`` (null only where the format allows it)."""
+    n = len(schedule.words)
+    for name, keys in _WORD_FIELDS.items():
+        for i, item in enumerate(getattr(schedule, name)):
+            for key in keys:
+                value = getattr(item, key)
+                if value is not None and not 0 <= value < n:
+                    raise ScheduleError(f"{source}: {name}[{i}].{key} = {value} is not the "
+                                        f"index of a word (the schedule has {n} words)")
 
 
 _TYPES: dict[str, tuple[type, ...]] = {

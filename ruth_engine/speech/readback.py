@@ -71,13 +71,14 @@ def timed_utterance(raw: RawReply, texts: Sequence[str], owner: Sequence[int]) -
         _syllable(i, raw.syllables[i], owner, accents.get(i), phones_by_syl.get(i, []))
         for i in range(len(raw.syllables))
     )
+    duration = raw.num_samples / raw.sample_rate_hz if raw.sample_rate_hz else 0.0
+    # Festival's label times are single precision: the last can pass the wave's end by 1e-7.
     phones = tuple(
-        TimedPhone(name, start, end, syl - 1 if syl else None,
+        TimedPhone(name, min(start, duration), min(end, duration), syl - 1 if syl else None,
                    syllables[syl - 1].word if syl else None)
         for name, syl, start, end in raw.segments
     )
     events = tuple(_event(label, syl - 1, syllables) for label, syl in raw.events if syl)
-    duration = raw.num_samples / raw.sample_rate_hz if raw.sample_rate_hz else 0.0
     return TimedUtterance(words, syllables, phones, tuple(sorted(events, key=lambda e: e.time)),
                           tuple(raw.targets), duration, tuple(raw.dropped))
 

@@ -113,37 +113,44 @@ def test_figure6_round_trips(tmp_path: Path) -> None:
 _text = st.text()
 _finite = st.one_of(st.floats(allow_nan=False, allow_infinity=False),
                     st.sampled_from([0.0, -0.0, 1e-300, 5e-324, 1e300, 1.7976931348623157e308]))
-_index = st.integers(min_value=0, max_value=2 ** 40)
 _maybe_text = st.none() | _text
 _attrs = st.dictionaries(_text, _maybe_text, max_size=5).map(lambda d: tuple(d.items()))
 
-schedules = st.builds(
-    Schedule,
-    audio=_text,
-    duration=_finite,
-    words=st.lists(st.builds(Word, _text, _finite, _finite, _attrs), max_size=4).map(tuple),
-    syllables=st.lists(st.builds(Syllable, _index, _finite, _finite, st.integers(0, 1),
-                                 _maybe_text, _finite), max_size=4).map(tuple),
-    phones=st.lists(st.builds(Phone, _text, _finite, _finite, st.none() | _index),
-                    max_size=4).map(tuple),
-    tones=st.lists(st.builds(Tone, _text, _finite, _index), max_size=3).map(tuple),
-    phrases=st.lists(st.builds(Phrase, _finite, _finite, _index, _index, _text),
-                     max_size=3).map(tuple),
-    visemes=st.lists(st.builds(Viseme, _text, _text, _finite, _finite), max_size=4).map(tuple),
-    actions=st.lists(st.builds(Action, _text, _text, _text, _finite, _finite, _finite, _finite,
-                               _finite, _index, _index, _text), max_size=3).map(tuple),
-    voice=_maybe_text,
-)
+
+@st.composite
+def schedules(draw: st.DrawFn) -> Schedule:
+    """Any schedule whose word fields index its words (loading checks that)."""
+    words = draw(st.lists(st.builds(Word, _text, _finite, _finite, _attrs), min_size=1,
+                          max_size=4).map(tuple))
+    index = st.integers(min_value=0, max_value=len(words) - 1)
+    return Schedule(
+        audio=draw(_text),
+        duration=draw(_finite),
+        words=words,
+        syllables=draw(st.lists(st.builds(Syllable, index, _finite, _finite, st.integers(0, 1),
+                                          _maybe_text, _finite), max_size=4).map(tuple)),
+        phones=draw(st.lists(st.builds(Phone, _text, _finite, _finite, st.none() | index),
+                             max_size=4).map(tuple)),
+        tones=draw(st.lists(st.builds(Tone, _text, _finite, index), max_size=3).map(tuple)),
+        phrases=draw(st.lists(st.builds(Phrase, _finite, _finite, index, index, _text),
+                              max_size=3).map(tuple)),
+        visemes=draw(st.lists(st.builds(Viseme, _text, _text, _finite, _finite),
+                              max_size=4).map(tuple)),
+        actions=draw(st.lists(st.builds(Action, _text, _text, _text, _finite, _finite, _finite,
+                                        _finite, _finite, index, index, _text),
+                              max_size=3).map(tuple)),
+        voice=draw(_maybe_text),
+    )
 
 
 @settings(max_examples=300, deadline=None)
-@given(schedules)
+@given(schedules())
 def test_any_schedule_round_trips_through_json(schedule: Schedule) -> None:
     assert schedule_from_json(schedule_to_json(schedule)) == schedule
 
 
 @settings(max_examples=50, deadline=None)
-@given(schedules)
+@given(schedules())
 def test_any_schedule_round_trips_through_a_file(tmp_path_factory: pytest.TempPathFactory,
                                                  schedule: Schedule) -> None:
     path = tmp_path_factory.mktemp("rt") / "s.json"
@@ -431,3 +438,16 @@ def test_interrupt_mid_write_leaves_nothing(tmp_path: Path,
     with pytest.raises(KeyboardInterrupt):
         save_schedule(small_schedule(), tmp_path / "schedule.json")
     assert leftovers(tmp_path) == []
+
+
+def test_word_index_out_of_range_is_refused() -> None:
+    from ruth_engine.errors import ScheduleError as _ScheduleError
+    from ruth_engine.schedule.io import schedule_from_json as _from_json
+
+    text = ('{"format": "ruth-schedule", "version": 1, "audio": "a.wav", "duration": 1.0, '
+            '"words": [{"text": "far", "start": 0.0, "end": 0.5, "attrs": {}}], '
+            '"syllables": [], "phones": [{"phone": "f", "start": 0.0, "end": 0.1, "word": 3}], '
+            '"tones": [], "phrases": [], "visemes": [], "actions": []}')
+    with pytest.raises(_ScheduleError, match=r"x.json: phones\[0\].word = 3 is not the index "
+                                             r"of a word \(the schedule has 1 words\)"):
+        _from_json(text, "x.json")
