@@ -1,0 +1,86 @@
+"""Face parameters -> deformed vertex positions and normals (numpy, vectorised).
+
+Each deformation's offset is a piecewise-linear function of its parameter through key
+offsets (the paper's Model section): between keys at values t0 < t1 the offset is the
+linear blend of theirs, and at 0 it is zero. All deformations together reduce to one
+weight vector over every key and one product with the stacked key offsets; normals blend
+the keys' precomputed normal offsets the same way. Then the eyes turn, and the head turns
+and moves about the neck pivot, the effect fading down the neck by ``head_weight``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ruth_engine.face.model import HeadModel
+from ruth_engine.face.params import DEFORMATIONS, FaceParams
+from ruth_engine.face.rigid import axis_angle, euler, rotate_weighted
+
+F32 = NDArray[np.float32]
+F64 = NDArray[np.float64]
+
+
+def key_weights(model: HeadModel, values: F64) -> F64:
+    """Weight of each key for deformation values (len(DEFORMATIONS),): shape (n_keys,).
+
+    For deformation d with keys at t_1 < ... < t_K = 1 (and an implicit zero key at 0),
+    key k's weight is the hat function rising on [t_{k-1}, t_k] and falling on [t_k, t_{k+1}].
+    """
+    index = np.array([DEFORMATIONS.index(model.deformations[i]) for i in model.key_deformation], np.int64)
+    p = np.clip(values[index], 0.0, 1.0)
+    t = model.key_value.astype(np.float64)
+    same_prev = np.r_[False, model.key_deformation[1:] == model.key_deformation[:-1]]
+    same_next = np.r_[model.key_deformation[:-1] == model.key_deformation[1:], False]
+    t_prev = np.where(same_prev, np.r_[0.0, t[:-1]], 0.0)
+    t_next = np.where(same_next, np.r_[t[1:], 2.0], 2.0)
+    rise = (p - t_prev) / (t - t_prev)
+    fall = np.where(same_next, (t_next - p) / (t_next - t), 1.0)
+    w: F64 = np.clip(np.minimum(rise, fall), 0.0, 1.0)
+    return w
+
+
+def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
+    """Positions and (unnormalised) normals after the keyed deformations only."""
+    w = key_weights(model, np.array(params.deformation_values()))
+    active = np.nonzero(w > 0.0)[0]
+    pos = model.positions.copy()
+    nrm = model.normals.copy()
+    if len(active):
+        wa = w[active].astype(np.float32)
+        pos += np.tensordot(wa, model.key_offsets[active], axes=1)
+        nrm += np.tensordot(wa, model.key_normal_offsets[active], axes=1)
+    return pos, nrm
+
+
+def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
+    if params.eye_yaw == 0.0 and params.eye_pitch == 0.0:
+        return
+    rot = euler(-params.eye_pitch, params.eye_yaw, 0.0).astype(np.float32)
+    for e in range(2):
+        sel = model.eye_index == e
+        c = model.eye_centres[e]
+        pos[sel] = (pos[sel] - c) @ rot.T + c
+        nrm[sel] = nrm[sel] @ rot.T
+
+
+def move_head(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> tuple[F32, F32]:
+    rot = euler(params.head_pitch, params.head_yaw, params.head_roll)
+    axis, angle = axis_angle(rot)
+    wgt = model.head_weight
+    if angle > 0.0:
+        pos = rotate_weighted(pos - model.neck_pivot, axis, angle, wgt) + model.neck_pivot
+        nrm = rotate_weighted(nrm, axis, angle, wgt)
+    if params.head_forward or params.head_side:
+        shift = np.array([params.head_side, 0.0, params.head_forward], np.float32) * 0.1  # cm
+        pos = pos + wgt[:, None] * shift
+    return pos.astype(np.float32), nrm
+
+
+def deform(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
+    """Deformed positions (n_vertices, 3) and unit normals (n_vertices, 3) for one frame."""
+    pos, nrm = blend(model, params)
+    turn_eyes(model, pos, nrm, params)
+    pos, nrm = move_head(model, pos, nrm, params)
+    nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-12)
+    return pos, nrm

@@ -1,0 +1,59 @@
+"""Camera matrices for the named views (numpy only; column-major for OpenGL on upload)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ruth_engine.errors import RuthError
+
+M4 = NDArray[np.float32]
+
+# Azimuth of the camera around the head, degrees; positive moves it to the model's left.
+VIEWS: dict[str, float] = {"front": 0.0, "three-quarter": 35.0, "profile": 90.0}
+TARGET = (0.0, -0.36, 0.1)  # the point the camera looks at: mid-face, a little low
+DISTANCE = 10.0
+FOV_Y_DEG = 17.0
+
+
+class ViewError(RuthError):
+    """An unknown view name."""
+
+
+def look_at(eye: NDArray[np.float64], target: NDArray[np.float64]) -> M4:
+    f = target - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, np.array([0.0, 1.0, 0.0]))
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m.astype(np.float32)
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> M4:
+    f = 1.0 / math.tan(math.radians(fov_y_deg) / 2.0)
+    m = np.zeros((4, 4))
+    m[0, 0], m[1, 1] = f / aspect, f
+    m[2, 2], m[2, 3] = (far + near) / (near - far), 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m.astype(np.float32)
+
+
+def view_matrix(view: str) -> M4:
+    if view not in VIEWS:
+        raise ViewError(f"unknown view {view!r}; expected one of {', '.join(VIEWS)}")
+    a = math.radians(VIEWS[view])
+    t = np.array(TARGET)
+    eye = t + DISTANCE * np.array([math.sin(a), 0.08, math.cos(a)])
+    return look_at(eye, t)
+
+
+def projection(aspect: float) -> M4:
+    # Keep the head the same size whatever the aspect: widen, never crop, a tall frame.
+    fov = FOV_Y_DEG if aspect >= 0.75 else math.degrees(
+        2 * math.atan(math.tan(math.radians(FOV_Y_DEG) / 2) * 0.75 / aspect))
+    return perspective(fov, aspect, 1.0, 30.0)

@@ -1,0 +1,66 @@
+"""Draw the (deformed) RUTH head into whatever moderngl framebuffer it is handed.
+
+The only module family of the engine that imports moderngl. One ``HeadRenderer`` per
+context: it uploads the static attributes once and streams positions and normals per frame.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+from numpy.typing import NDArray
+
+from ruth_engine.face.deform import deform
+from ruth_engine.face.model import HeadModel, load_head
+from ruth_engine.face.params import FaceParams
+from ruth_engine.render import shaders
+from ruth_engine.render.camera import projection, view_matrix
+
+
+class HeadRenderer:
+    def __init__(self, ctx: moderngl.Context, model: HeadModel | None = None) -> None:
+        self.ctx = ctx
+        self.model = model if model is not None else load_head()
+        m = self.model
+        self._prog = ctx.program(vertex_shader=shaders.VERTEX, fragment_shader=shaders.FRAGMENT)
+        self._pos = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
+        self._nrm = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
+        static = np.concatenate([m.part[:, None].astype(np.float32), m.fields], axis=1)
+        self._static = ctx.buffer(np.ascontiguousarray(static, np.float32).tobytes())
+        self._ibo = ctx.buffer(np.ascontiguousarray(m.triangles, np.uint32).tobytes())
+        self._vao = ctx.vertex_array(self._prog, [
+            (self._pos, "3f", "in_pos"),
+            (self._nrm, "3f", "in_normal"),
+            (self._static, "1f 4f 4f", "in_part", "in_f0", "in_f1"),
+        ], index_buffer=self._ibo, index_element_size=4)
+        bprog = ctx.program(vertex_shader=shaders.BACKDROP_VERTEX,
+                            fragment_shader=shaders.BACKDROP_FRAGMENT)
+        quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
+        self._backdrop = ctx.vertex_array(bprog, [(ctx.buffer(quad.tobytes()), "2f", "in_xy")])
+
+    def _uniform(self, name: str) -> moderngl.Uniform:
+        u = self._prog[name]
+        assert isinstance(u, moderngl.Uniform)
+        return u
+
+    def draw_geometry(self, fbo: moderngl.Framebuffer, positions: NDArray[np.float32],
+                      normals: NDArray[np.float32], view: str = "front") -> None:
+        """Draw given vertex positions and normals, each (n_vertices, 3)."""
+        self._pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
+        self._nrm.write(np.ascontiguousarray(normals, np.float32).tobytes())
+        w, h = fbo.size
+        self._uniform("u_view").write(view_matrix(view).T.tobytes())
+        self._uniform("u_proj").write(projection(w / h).T.tobytes())
+        fbo.use()
+        self.ctx.viewport = (0, 0, w, h)
+        fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self._backdrop.render(moderngl.TRIANGLE_STRIP)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self._vao.render(moderngl.TRIANGLES)
+
+    def draw(self, fbo: moderngl.Framebuffer, params: FaceParams | None = None,
+             view: str = "front") -> None:
+        """Deform the head by ``params`` (neutral when None) and draw it into ``fbo``."""
+        pos, nrm = deform(self.model, params if params is not None else FaceParams())
+        self.draw_geometry(fbo, pos, nrm, view)

@@ -1,0 +1,135 @@
+"""GLSL for the head: per-material colours from signed fields, soft wrapped lighting.
+
+Lights sit in view space (a portrait set-up that follows the camera): a warm key from
+above left, a cool fill from the right, a rim from behind. Normals are used as given:
+the mesh is wound outward, so nothing is flipped here.
+"""
+
+VERTEX = """
+#version 330
+uniform mat4 u_view;
+uniform mat4 u_proj;
+in vec3 in_pos;
+in vec3 in_normal;
+in float in_part;
+in vec4 in_f0;
+in vec4 in_f1;
+out vec3 v_pos;
+out vec3 v_normal;
+flat out int v_part;
+out vec4 v_f0;
+out vec4 v_f1;
+void main() {
+    vec4 p = u_view * vec4(in_pos, 1.0);
+    v_pos = p.xyz;
+    v_normal = mat3(u_view) * in_normal;
+    v_part = int(in_part + 0.5);
+    v_f0 = in_f0;
+    v_f1 = in_f1;
+    gl_Position = u_proj * p;
+}
+"""
+
+FRAGMENT = """
+#version 330
+in vec3 v_pos;
+in vec3 v_normal;
+flat in int v_part;
+in vec4 v_f0;  // lip, inner, hair, cloth
+in vec4 v_f1;  // blush, iris, lash, spare
+out vec4 f_color;
+
+const vec3 SKIN = vec3(0.88, 0.65, 0.50);
+const vec3 LIP = vec3(0.80, 0.47, 0.45);
+const vec3 BLUSH = vec3(0.93, 0.58, 0.52);
+const vec3 HAIR = vec3(0.25, 0.16, 0.11);
+const vec3 CLOTH = vec3(0.22, 0.47, 0.56);
+const vec3 MOUTH = vec3(0.42, 0.10, 0.12);
+const vec3 SCLERA = vec3(0.97, 0.96, 0.94);
+const vec3 IRIS_OUT = vec3(0.24, 0.15, 0.09);
+const vec3 IRIS_IN = vec3(0.52, 0.36, 0.18);
+const vec3 PUPIL = vec3(0.03, 0.02, 0.02);
+const vec3 LASH = vec3(0.12, 0.08, 0.07);
+const vec3 TEETH = vec3(0.96, 0.94, 0.87);
+const vec3 TONGUE = vec3(0.80, 0.40, 0.42);
+
+float edge(float f) {
+    float w = max(fwidth(f), 1e-5);
+    return smoothstep(-w, w, f);
+}
+
+void material(out vec3 albedo, out float spec, out float shine) {
+    spec = 0.08; shine = 12.0;
+    if (v_part == 0) {
+        albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
+        float lip = edge(v_f0.x);
+        albedo = mix(albedo, LIP, lip);
+        spec = mix(spec, 0.25, lip); shine = mix(shine, 30.0, lip);
+        float inner = edge(v_f0.y);
+        float depth = max(v_f0.y, 0.0);
+        albedo = mix(albedo, MOUTH * exp(-depth * 7.0), inner);
+        spec *= 1.0 - inner;
+        float hair = edge(v_f0.z);
+        albedo = mix(albedo, HAIR, hair);
+        spec = mix(spec, 0.18, hair); shine = mix(shine, 18.0, hair);
+        albedo = mix(albedo, CLOTH, edge(v_f0.w));
+    } else if (v_part == 1) {
+        float iris = edge(v_f1.y);
+        float pupil = edge(v_f1.y - 22.0);
+        float t = clamp(v_f1.y / 22.0, 0.0, 1.0);
+        vec3 ic = mix(IRIS_OUT, IRIS_IN, smoothstep(0.1, 0.9, t));
+        albedo = mix(mix(SCLERA, ic, iris), PUPIL, pupil);
+        spec = 0.7; shine = 90.0;
+    } else if (v_part == 2) {
+        albedo = mix(SKIN, LASH, edge(v_f1.z));
+    } else if (v_part == 3) {
+        albedo = TEETH; spec = 0.3; shine = 40.0;
+    } else if (v_part == 4) {
+        albedo = TONGUE; spec = 0.2; shine = 25.0;
+    } else {
+        albedo = HAIR * 0.9;
+    }
+}
+
+float wrap(vec3 n, vec3 l, float w) {
+    return max((dot(n, l) + w) / (1.0 + w), 0.0);
+}
+
+void main() {
+    vec3 n = normalize(v_normal);
+    vec3 v = normalize(-v_pos);
+    vec3 albedo; float spec; float shine;
+    material(albedo, spec, shine);
+    vec3 key = normalize(vec3(-0.55, 0.6, 0.75));
+    vec3 fill = normalize(vec3(0.8, -0.1, 0.6));
+    vec3 rim = normalize(vec3(0.3, 0.5, -0.8));
+    vec3 light = vec3(1.0, 0.96, 0.9) * wrap(n, key, 0.5) * 0.85
+               + vec3(0.75, 0.82, 1.0) * wrap(n, fill, 0.6) * 0.35
+               + vec3(0.30, 0.30, 0.32);
+    vec3 c = albedo * light;
+    vec3 h = normalize(key + v);
+    c += spec * pow(max(dot(n, h), 0.0), shine) * vec3(1.0, 0.97, 0.92);
+    float r = pow(1.0 - max(dot(n, v), 0.0), 3.0) * wrap(n, rim, 0.3);
+    c += 0.35 * r * vec3(0.9, 0.95, 1.0);
+    f_color = vec4(pow(c, vec3(1.0 / 1.1)), 1.0);
+}
+"""
+
+BACKDROP_VERTEX = """
+#version 330
+in vec2 in_xy;
+out vec2 v_xy;
+void main() { v_xy = in_xy; gl_Position = vec4(in_xy, 0.999, 1.0); }
+"""
+
+BACKDROP_FRAGMENT = """
+#version 330
+in vec2 v_xy;
+out vec4 f_color;
+void main() {
+    float t = 0.5 + 0.5 * v_xy.y;
+    vec3 c = mix(vec3(0.60, 0.66, 0.72), vec3(0.86, 0.89, 0.92), t);
+    c *= 1.0 - 0.18 * dot(v_xy * vec2(0.7, 0.5), v_xy * vec2(0.7, 0.5));
+    f_color = vec4(c, 1.0);
+}
+"""
