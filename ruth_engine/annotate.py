@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from ruth_engine.errors import MarkupError, Problem
 from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.markup.validate import validate
-from ruth_engine.numbers import number_words
+from ruth_engine.numbers import spell_number
 
 CONTENT_WORDS_PER_PHRASE = 4
 
@@ -47,7 +47,6 @@ _TOKEN = re.compile(
     r"|(?P<end>[.!?]+)"
 )
 
-_DIGITS = "zero one two three four five six seven eight nine".split()
 
 
 @dataclass
@@ -157,19 +156,3 @@ def is_content_word(word: str) -> bool:
     """Not a function word; a clitic form such as "it's" counts as its host."""
     key = word.lower()
     return key not in FUNCTION_WORDS and key.split("'")[0] not in FUNCTION_WORDS
-
-
-def spell_number(digits: str) -> list[str]:
-    """English words for a digit string such as "500", "1,250" or "3.14"."""
-    whole, _, fraction = digits.replace(",", "").partition(".")
-    words = _spell_integer(whole)
-    if fraction:
-        words += ["point"] + [_DIGITS[int(d)] for d in fraction]
-    return words
-
-
-def _spell_integer(digits: str) -> list[str]:
-    # Leading zeros (codes like "007") are read digit by digit.
-    if len(digits) > 1 and digits[0] == "0":
-        return [_DIGITS[int(d)] for d in digits]
-    return number_words(int(digits))

@@ -134,15 +134,14 @@ def _check(args: argparse.Namespace) -> int:
     except MarkupError as exc:
         return _report(exc)
     problems = check_markup(markup)
-    if not problems:
-        try:
-            spoken_words(markup)
-        except MarkupError as exc:
-            return _report(exc)
-        print(f"{args.markup}: OK: {len(markup.words)} words, "
-              f"{len(phrase_spans(markup))} phrases")
-        return EXIT_OK
-    return _report(MarkupError(problems))
+    try:
+        spoken_words(markup)  # what Festival could not be asked to say
+    except MarkupError as exc:
+        problems += exc.problems
+    if problems:
+        return _report(MarkupError(sorted(problems, key=lambda p: (p.line, p.column))))
+    print(f"{args.markup}: OK: {len(markup.words)} words, {len(phrase_spans(markup))} phrases")
+    return EXIT_OK
 
 
 def _report(exc: MarkupError) -> int:

@@ -41,3 +41,19 @@ def _below_thousand(n: int) -> list[str]:
     elif n:
         words.append(_ONES[n])
     return words
+
+
+def spell_number(digits: str) -> list[str]:
+    """English words for a digit string such as "500", "1,250", "3.14" or "007"."""
+    whole, _, fraction = digits.replace(",", "").partition(".")
+    words = _spell_integer(whole) if whole else ["zero"]
+    if fraction:
+        words += ["point"] + [_ONES[int(d)] for d in fraction]
+    return words
+
+
+def _spell_integer(digits: str) -> list[str]:
+    # Leading zeros (codes like "007") are read digit by digit.
+    if len(digits) > 1 and digits[0] == "0":
+        return [_ONES[int(d)] for d in digits]
+    return number_words(int(digits))

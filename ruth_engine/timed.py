@@ -30,7 +30,7 @@ class TimedSyllable:
 
     @property
     def vowel_mid(self) -> float:
-        return 0.5 * (self.vowel_start + self.vowel_end)
+        return round(0.5 * (self.vowel_start + self.vowel_end), 9)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@
 ;;; utterance when accents are pre-specified, and the C++ drops accents on words whose
 ;;; first stressed syllable is not their first syllable.  Replace it: the accent goes on
 ;;; the word's first syllable with stress 1 (else its first syllable), the tone on its
-;;; last syllable; on one syllable the tone is appended before the accent (C++ order).
+;;; last syllable (%H on its first); on one syllable the tone goes before the accent, as
+;;; the C++ orders them.
 
 (define (ruth_add_intevent utt syl label)
   (let ((ie (utt.relation.append utt 'IntEvent (list label))))
@@ -32,14 +33,18 @@
      syls)
     (if found found (car syls))))
 
+(define (ruth_tone_syllable w syls)
+  ;; An initial boundary tone (%H) opens its phrase; every other tone closes one.
+  (if (string-equal "%H" (item.feat w 'tone)) (car syls) (car (last syls))))
+
 (define (ruth_word_intevents utt w)
   (let ((syls (item.relation.daughters w 'SylStructure)))
     (if syls
         (let ((asyl (ruth_accent_syllable syls))
-              (lsyl (car (last syls))))
+              (tsyl (ruth_tone_syllable w syls)))
           (mapcar
            (lambda (s)
-             (if (and (equal? s lsyl) (item.feat.present w 'tone))
+             (if (and (equal? s tsyl) (item.feat.present w 'tone))
                  (ruth_add_intevent utt s (item.feat w 'tone)))
              (if (and (equal? s asyl) (item.feat.present w 'accent))
                  (ruth_add_intevent utt s (item.feat w 'accent))))
@@ -106,6 +111,8 @@
   t)
 
 ;;; --- Read-back: one tab-separated line per item, each tagged with the request id.
+
+(defvar ruth_id "none")
 ;;; Items are numbered from 1 through the feature ruth_i (0 reads as "none").
 
 (define (ruth_number_items utt relation)
@@ -115,66 +122,70 @@
      (utt.relation.items utt relation))
     n))
 
-(define (ruth_dump_words id utt)
+(define (ruth_dump_words utt)
   (mapcar
    (lambda (w)
-     (format t "RUTH\t%s\tWORD\t%s\t%s\t%s\t%s\n" id (item.name w)
+     (format t "RUTH\t%s\tWORD\t%s\t%s\t%s\t%s\n" ruth_id (item.name w)
              (item.feat w 'word_start) (item.feat w 'word_end) (item.feat w 'pbreak)))
    (utt.relation.items utt 'Word)))
 
-(define (ruth_dump_syllables id utt)
+(define (ruth_dump_syllables utt)
   (mapcar
    (lambda (s)
-     (format t "RUTH\t%s\tSYL\t%s\t%s\t%s\t%s\n" id
+     (format t "RUTH\t%s\tSYL\t%s\t%s\t%s\t%s\n" ruth_id
              (item.feat s 'R:SylStructure.parent.ruth_i) (item.feat s 'stress)
              (item.feat s 'syllable_start) (item.feat s 'syllable_end)))
    (utt.relation.items utt 'Syllable)))
 
-(define (ruth_dump_segments id utt)
+(define (ruth_dump_segments utt)
   (mapcar
    (lambda (p)
-     (format t "RUTH\t%s\tSEG\t%s\t%s\t%s\t%s\n" id (item.name p)
+     (format t "RUTH\t%s\tSEG\t%s\t%s\t%s\t%s\n" ruth_id (item.name p)
              (item.feat p 'R:SylStructure.parent.ruth_i)
              (item.feat p 'segment_start) (item.feat p 'end)))
    (utt.relation.items utt 'Segment)))
 
-(define (ruth_dump_events id utt)
+(define (ruth_dump_events utt)
   (mapcar
    (lambda (e)
-     (format t "RUTH\t%s\tEVENT\t%s\t%s\n" id (item.name e)
+     (format t "RUTH\t%s\tEVENT\t%s\t%s\n" ruth_id (item.name e)
              (item.feat e 'R:Intonation.parent.ruth_i)))
    (utt.relation.items utt 'IntEvent)))
 
-(define (ruth_dump_targets id utt)
+(define (ruth_dump_targets utt)
   (mapcar
    (lambda (tg)
      (if (item.feat.present tg 'f0)
-         (format t "RUTH\t%s\tTARGET\t%s\t%s\n" id (item.feat tg 'pos) (item.feat tg 'f0))))
+         (format t "RUTH\t%s\tTARGET\t%s\t%s\n" ruth_id (item.feat tg 'pos) (item.feat tg 'f0))))
    (utt.relation.items utt 'Target))
   (mapcar
-   (lambda (tg) (format t "RUTH\t%s\tDROP\t%s\t%s\n" id (car tg) (car (cdr tg))))
+   (lambda (tg) (format t "RUTH\t%s\tDROP\t%s\t%s\n" ruth_id (car tg) (car (cdr tg))))
    ruth_dropped_targets))
 
-(define (ruth_dump id utt)
+(define (ruth_dump utt)
   (ruth_number_items utt 'Word)
   (ruth_number_items utt 'Syllable)
-  (ruth_dump_words id utt)
-  (ruth_dump_syllables id utt)
-  (ruth_dump_segments id utt)
-  (ruth_dump_events id utt)
-  (ruth_dump_targets id utt)
+  (ruth_dump_words utt)
+  (ruth_dump_syllables utt)
+  (ruth_dump_segments utt)
+  (ruth_dump_events utt)
+  (ruth_dump_targets utt)
   (let ((info (wave.info (utt.wave utt))))
-    (format t "RUTH\t%s\tWAVE\t%s\t%s\n" id
+    (format t "RUTH\t%s\tWAVE\t%s\t%s\n" ruth_id
             (car (cdr (assoc 'sample_rate info))) (car (cdr (assoc 'num_samples info))))))
 
-;;; --- Requests.  Python writes: (ruth_synth "id" "voice" topline baseline "wav" '(words))
-;;; then (ruth_end "id"); an error in the first still lets the second print its line.
+;;; --- Requests.  Python writes (ruth_begin "id"), then e.g.
+;;; (ruth_synth "voice" topline baseline "wav" '(words)), then (ruth_end): an error in
+;;; the middle call still lets ruth_end print the request's END line.
+
+(define (ruth_begin id)
+  (set! ruth_id id))
 
 (define (ruth_reset_targets)
   (set! ruth_last_target_time -1.0)
   (set! ruth_dropped_targets nil))
 
-(define (ruth_synth id voice topline baseline wavfile words)
+(define (ruth_synth voice topline baseline wavfile words)
   (ruth_reset_targets)
   (ruth_use_voice voice topline baseline)
   (let ((utt (eval (list 'Utterance 'Words words))))
@@ -185,11 +196,11 @@
         (begin (ruth_reset_targets) (Int_Targets utt)))
     (utt.wave.rescale utt 0.9 t)
     (utt.save.wave utt wavfile 'riff)
-    (ruth_dump id utt)
-    (format t "RUTH\t%s\tOK\n" id)))
+    (ruth_dump utt)
+    (format t "RUTH\t%s\tOK\n" ruth_id)))
 
-(define (ruth_end id)
-  (format t "\nRUTH\t%s\tEND\n" id)
+(define (ruth_end)
+  (format t "\nRUTH\t%s\tEND\n" ruth_id)
   (fflush nil))
 
 (format t "RUTH\tready\tEND\n")

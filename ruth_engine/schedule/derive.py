@@ -144,5 +144,12 @@ def _clamped(channel: str, label: str, kind: str, start: float, peak_start: floa
     """An action kept inside the audio, its four times in order."""
     peak_start = min(max(peak_start, 0.0), duration)
     peak_end = min(max(peak_end, peak_start), duration)
-    return Action(channel, label, kind, min(max(start, 0.0), peak_start), peak_start, peak_end,
-                  max(min(end, duration), peak_end), intensity, first_word, last_word, shape)
+    start = min(max(_t(start), 0.0), peak_start)
+    end = max(min(_t(end), duration), peak_end)
+    return Action(channel, label, kind, start, peak_start, peak_end, end, intensity,
+                  first_word, last_word, shape)
+
+
+def _t(seconds: float) -> float:
+    """Derived times to the microsecond: sums such as ``start - lead`` carry float noise."""
+    return round(seconds, 6)

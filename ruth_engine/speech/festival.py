@@ -51,11 +51,11 @@ class FestivalProcess:
     def running(self) -> bool:
         return self._proc is not None and self._proc.poll() is None
 
-    def request(self, scheme_calls: str, timeout_s: float = 30.0) -> Reply:
-        """Send Scheme calls that each take the request id as their first argument.
+    def request(self, call: str, timeout_s: float = 30.0) -> Reply:
+        """Run one Scheme call of the RUTH layer and return its reply lines.
 
-        ``scheme_calls`` holds ``{id}`` where the quoted id goes; the RUTH layer's
-        ``ruth_end`` is appended. Returns the reply lines of this request.
+        The request is framed by ``(ruth_begin "N")`` and ``(ruth_end)``, so ``call`` is
+        sent as it is: the id never has to be spliced into text that holds user data.
         """
         with self._lock:
             if not self.running:
@@ -64,8 +64,7 @@ class FestivalProcess:
                 self._collect("ready", START_TIMEOUT_S)
                 self._loading = False
             request_id = str(next(self._ids))
-            quoted = '"' + request_id + '"'
-            self._send(scheme_calls.replace("{id}", quoted) + f"\n(ruth_end {quoted})\n")
+            self._send(f'(ruth_begin "{request_id}")\n{call}\n(ruth_end)\n')
             return self._collect(request_id, timeout_s)
 
     def start(self, preload: str = "") -> None:

@@ -12,10 +12,16 @@ from dataclasses import dataclass
 
 from ruth_engine.errors import FestivalError
 from ruth_engine.timed import F0Target, TimedPhone, TimedSyllable, TimedUtterance, TimedWord, ToneEvent
-from ruth_engine.vocab import ACCENTS
+from ruth_engine.vocab import ACCENTS, INITIAL_TONES
 
 VOWELS = frozenset("aa ae ah ao aw ax axr ay eh el em en er ey ih iy ow oy uh uw".split())
 BREAK_INDEX = {"NB": 1, "B": 3, "BB": 4}
+# Festival prints single-precision times (0.22000001): keep microseconds, drop the noise.
+TIME_DECIMALS = 6
+
+
+def _time(text: str) -> float:
+    return round(float(text), TIME_DECIMALS)
 
 
 @dataclass(frozen=True)
@@ -37,17 +43,17 @@ def parse_reply(reply: Sequence[Sequence[str]]) -> RawReply:
         kind, values = fields[0], fields[1:]
         try:
             if kind == "WORD":
-                raw.words.append((values[0], float(values[1]), float(values[2]), values[3]))
+                raw.words.append((values[0], _time(values[1]), _time(values[2]), values[3]))
             elif kind == "SYL":
-                raw.syllables.append((int(values[0]), int(values[1]), float(values[2]),
-                                      float(values[3])))
+                raw.syllables.append((int(values[0]), int(values[1]), _time(values[2]),
+                                      _time(values[3])))
             elif kind == "SEG":
-                raw.segments.append((values[0], int(values[1]), float(values[2]),
-                                     float(values[3])))
+                raw.segments.append((values[0], int(values[1]), _time(values[2]),
+                                     _time(values[3])))
             elif kind == "EVENT":
                 raw.events.append((values[0], int(values[1])))
             elif kind in ("TARGET", "DROP"):
-                target = F0Target(float(values[0]), float(values[1]))
+                target = F0Target(_time(values[0]), round(float(values[1]), 3))
                 (raw.targets if kind == "TARGET" else raw.dropped).append(target)
             elif kind == "WAVE":
                 sample_rate, num_samples = int(values[0]), int(values[1])
@@ -110,5 +116,8 @@ def _syllable(index: int, values: tuple[int, int, float, float], owner: Sequence
 
 def _event(label: str, syl: int, syllables: tuple[TimedSyllable, ...]) -> ToneEvent:
     syllable = syllables[syl]
-    time = syllable.vowel_mid if label in ACCENTS else syllable.end
-    return ToneEvent(label, syl, time)
+    if label in ACCENTS:
+        time = syllable.vowel_mid
+    else:
+        time = syllable.start if label in INITIAL_TONES else syllable.end
+    return ToneEvent(label, syl, round(time, TIME_DECIMALS))

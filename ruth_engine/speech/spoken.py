@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 from ruth_engine.errors import MarkupError, Problem
 from ruth_engine.markup.model import Markup, Word
-from ruth_engine.numbers import number_words
+from ruth_engine.numbers import spell_number
 
-_ALLOWED = re.compile(r"[a-z0-9'.\-]+")
-_PART = re.compile(r"[a-z']+|[0-9]+")
+_ALLOWED = re.compile(r"[a-z0-9'.,\-]+")
+_PART = re.compile(r"[a-z']+|[0-9]+(?:,[0-9]{3})*(?:\.[0-9]+)?")
 POS_VALUE = re.compile(r"[a-z$]{1,6}")  # Festival's part-of-speech tags: nn, vb, jj, ...
 
 
@@ -49,13 +49,13 @@ def _parts(word: Word, source: str) -> tuple[tuple[str, ...], Problem | None]:
     parts: list[str] = []
     if _ALLOWED.fullmatch(plain):
         for piece in _PART.findall(plain):
-            parts.extend(number_words(int(piece)) if piece.isdigit() else [piece.strip("'")])
+            parts.extend(spell_number(piece) if piece[0].isdigit() else [piece.strip("'")])
     parts = [p for p in parts if p]
     if parts:
         return tuple(parts), None
     return (), Problem(
         source, word.line, word.column, word.text,
-        "word cannot be spoken: a word is letters, digits, apostrophes, hyphens and periods",
+        "word cannot be spoken: a word is letters, digits, apostrophes, hyphens, commas and periods",
     )
 
 

@@ -98,7 +98,7 @@ def festival_words(markup: Markup, spoken: Sequence[SpokenWord]) -> tuple[list[F
 
 
 def _synth_call(voice: Voice, wav: Path, words: list[FestivalWord]) -> str:
-    return (f"(ruth_synth {{id}} {voice.scheme_arguments()} {scheme_string(str(wav))} "
+    return (f"(ruth_synth {voice.scheme_arguments()} {scheme_string(str(wav))} "
             f"{scheme_word_list(words)})")
 
 

@@ -79,7 +79,7 @@ def test_a_word_festival_cannot_say_is_an_error(festival: FestivalProcess) -> No
 def test_missing_festival_is_a_clear_error() -> None:
     with FestivalProcess(executable="festival-is-not-here") as process:
         with pytest.raises(FestivalError, match="Festival is not installed.*make setup"):
-            process.request("(ruth_synth {id})")
+            process.request("(ruth_synth)")
 
 
 def test_a_hung_festival_is_stopped_and_replaced() -> None:

@@ -69,7 +69,7 @@ def test_control_the_breakout_runs_when_not_escaped(tmp_path: Path,
                                                   festival: FestivalProcess) -> None:
     """Proves the payloads above are real: spliced in raw, the command runs."""
     marker = tmp_path / "pwned"
-    call = (f"(ruth_synth {{id}} \"kal\" 146.0 61.0 \"{tmp_path / 'x.wav'}\" "
+    call = (f"(ruth_synth \"kal\" 146.0 61.0 \"{tmp_path / 'x.wav'}\" "
             f"'((\"{_breakout(marker)}\" ((accent \"H*\"))) (\"far\" ((tone \"L-L%\")))))")
     festival.request(call)
     assert marker.exists()
@@ -86,7 +86,7 @@ def test_fuzzed_words_never_run_a_command(tmp_path: Path, festival: FestivalProc
 
 def _send_raw_word(festival: FestivalProcess, word: str, folder: Path) -> None:
     voice = get_voice("kal")
-    call = (f"(ruth_synth {{id}} {scheme_string(voice.name)} 146.0 61.0 "
+    call = (f"(ruth_synth {scheme_string(voice.name)} 146.0 61.0 "
             f"{scheme_string(str(folder / 'x.wav'))} "
             f"{scheme_word_list([(word, [('accent', 'H*')]), ('far', [('tone', 'L-L%')])])})")
     festival.request(call)
