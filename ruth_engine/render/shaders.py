@@ -44,7 +44,7 @@ const vec3 LIP = vec3(0.80, 0.47, 0.45);
 const vec3 BLUSH = vec3(0.93, 0.58, 0.52);
 const vec3 HAIR = vec3(0.25, 0.16, 0.11);
 const vec3 CLOTH = vec3(0.22, 0.47, 0.56);
-const vec3 MOUTH = vec3(0.42, 0.10, 0.12);
+const vec3 MOUTH = vec3(0.36, 0.08, 0.10);
 const vec3 SCLERA = vec3(0.97, 0.96, 0.94);
 const vec3 IRIS_OUT = vec3(0.24, 0.15, 0.09);
 const vec3 IRIS_IN = vec3(0.52, 0.36, 0.18);
@@ -67,7 +67,7 @@ void material(out vec3 albedo, out float spec, out float shine) {
         spec = mix(spec, 0.25, lip); shine = mix(shine, 30.0, lip);
         float inner = edge(v_f0.y);
         float depth = max(v_f0.y, 0.0);
-        albedo = mix(albedo, MOUTH * exp(-depth * 7.0), inner);
+        albedo = mix(albedo, MOUTH * exp(-depth * 12.0), inner);
         spec *= 1.0 - inner;
         float hair = edge(v_f0.z);
         albedo = mix(albedo, HAIR, hair);

@@ -1,0 +1,115 @@
+"""A schedule as H.264 video with its speech as AAC audio, in sync (PyAV, no system ffmpeg).
+
+The video has one frame per 1/fps of audio (frame i shows time i/fps) and the audio is
+padded with silence to the video's length, so both streams last equally long. The file
+is written beside its destination and renamed into place: an error or an interrupt
+leaves nothing half-written behind.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import av
+import numpy as np
+import numpy.typing as npt
+import soundfile
+
+from ruth_engine.animate.track import FaceTrack, animate
+from ruth_engine.errors import RuthError
+from ruth_engine.render.offscreen import Offscreen
+from ruth_engine.schedule.model import Schedule
+
+Progress = Callable[[int, int], None]  # (frames done, frames in all)
+AUDIO_CHUNK = 1024  # samples per AAC frame
+
+
+class VideoError(RuthError):
+    """The video could not be made: unreadable audio, or the encoder failed."""
+
+
+@dataclass(frozen=True)
+class VideoInfo:
+    path: Path
+    frames: int
+    fps: int
+    video_seconds: float
+    audio_seconds: float
+
+
+def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Path,
+                 size: tuple[int, int] = (640, 480), fps: int = 30, view: str = "front",
+                 supersample: int = 1, progress: Progress | None = None) -> VideoInfo:
+    """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4)."""
+    if size[0] % 2 or size[1] % 2:
+        raise VideoError(f"H.264 needs an even width and height, not {size[0]}x{size[1]}")
+    samples, rate = _read_audio(Path(audio_path))
+    track = animate(schedule, fps)
+    n_frames = track.values.shape[0]
+    video_seconds = n_frames / fps
+    samples = _fit(samples, round(video_seconds * rate))
+    out = Path(out_path)
+    part = out.with_name(f".{out.name}.part")
+    try:
+        _encode(part, track, samples, rate, size, fps, view, supersample, progress)
+        os.replace(part, out)
+    except BaseException:
+        part.unlink(missing_ok=True)
+        raise
+    return VideoInfo(out, n_frames, fps, video_seconds, len(samples) / rate)
+
+
+def _read_audio(path: Path) -> tuple[npt.NDArray[np.float32], int]:
+    try:
+        samples, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
+    except (OSError, RuntimeError) as exc:
+        raise VideoError(f"{path}: cannot read the schedule's audio ({exc})") from exc
+    return np.ascontiguousarray(samples.mean(axis=1), dtype=np.float32), int(rate)
+
+
+def _fit(samples: npt.NDArray[np.float32], n: int) -> npt.NDArray[np.float32]:
+    """Pad with silence (or trim) to exactly n samples."""
+    if len(samples) >= n:
+        return samples[:n]
+    return np.concatenate([samples, np.zeros(n - len(samples), np.float32)])
+
+
+def _encode(path: Path, track: FaceTrack, samples: npt.NDArray[np.float32], rate: int,
+            size: tuple[int, int], fps: int, view: str, supersample: int,
+            progress: Progress | None) -> None:
+    n_frames = track.values.shape[0]
+    offscreen = Offscreen(size, supersample)
+    try:
+        with av.open(str(path), mode="w", format="mp4") as container:
+            video = container.add_stream("libx264", rate=fps)
+            video.width, video.height = size
+            video.pix_fmt = "yuv420p"
+            video.options = {"preset": "veryfast", "crf": "20"}
+            audio = container.add_stream("aac", rate=rate)
+            audio.layout = "mono"
+            for i in range(n_frames):
+                image = offscreen.image(track.frame(i), view)
+                frame = av.VideoFrame.from_ndarray(image, format="rgb24")
+                container.mux(video.encode(frame))
+                if progress is not None:
+                    progress(i + 1, n_frames)
+            container.mux(video.encode(None))
+            _encode_audio(container, audio, samples, rate)
+    finally:
+        offscreen.release()
+
+
+def _encode_audio(container: av.container.OutputContainer, stream: av.audio.AudioStream,
+                  samples: npt.NDArray[np.float32], rate: int) -> None:
+    for start in range(0, len(samples), AUDIO_CHUNK):
+        chunk = samples[start:start + AUDIO_CHUNK].reshape(1, -1)
+        frame = av.AudioFrame.from_ndarray(chunk, format="flt", layout="mono")
+        frame.sample_rate = rate
+        frame.pts = start
+        frame.time_base = Fraction(1, rate)
+        container.mux(stream.encode(frame))
+    container.mux(stream.encode(None))
