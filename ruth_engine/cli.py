@@ -8,9 +8,11 @@ import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TextIO
 
 from ruth_engine import __version__
 from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.face.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
@@ -28,11 +30,12 @@ AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    if not hasattr(args, "run"):
+    run = getattr(args, "run", None) or getattr(args, "func", None)
+    if run is None:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        code: int = args.run(args)
+        code: int = run(args)
         return code
     except BAD_INPUT as exc:
         print(f"ruth: error: {exc}", file=sys.stderr)
@@ -52,6 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_check(commands)
     _add_annotate(commands)
     _add_voices(commands)
+    _add_still(commands)
+    _add_render(commands)
+    add_pose_parser(commands)
     return parser
 
 
@@ -190,3 +196,84 @@ def _voices(args: argparse.Namespace) -> int:
         default = " (default)" if voice.name == DEFAULT_VOICE else ""
         print(f"{voice.name}{default}: {voice.description} [{state}]")
     return EXIT_OK
+
+
+# -- still and render -------------------------------------------------------------------
+
+def _add_still(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("still", help="render the face of a schedule at one instant",
+                            description="Render the RUTH head as it is at SECONDS into the "
+                            "schedule's audio, to a PNG file.")
+    p.add_argument("schedule", help="a schedule.json (from ruth synth or ruth align)")
+    p.add_argument("--at", type=float, required=True, metavar="SECONDS", help="time in the audio")
+    p.add_argument("-o", "--out", required=True, metavar="FILE.png", help="PNG file to write")
+    p.add_argument("--size", type=parse_size, default=(640, 480), help="WxH (default 640x480)")
+    p.add_argument("--view", choices=VIEW_NAMES, default="front", help="camera (default front)")
+    p.set_defaults(run=_still)
+
+
+def _still(args: argparse.Namespace) -> int:
+    from ruth_engine.animate.track import params_at
+    from ruth_engine.render.offscreen import render_png
+    from ruth_engine.schedule.io import load_schedule
+
+    schedule = load_schedule(args.schedule)
+    if not 0.0 <= args.at <= schedule.duration:
+        raise ScheduleError(f"--at {args.at} lies outside the schedule's audio "
+                            f"(0 to {schedule.duration:.3f} s)")
+    render_png(params_at(schedule, args.at), args.out, size=args.size, view=args.view)
+    print(f"still: {args.out}")
+    return EXIT_OK
+
+
+def _add_render(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("render", help="render a schedule as video with its speech",
+                            description="Render a schedule as H.264 video with its speech as "
+                            "AAC audio, in sync. On error no half-written file is left behind.")
+    p.add_argument("schedule", help="a schedule.json (its audio is found beside it)")
+    p.add_argument("-o", "--out", required=True, metavar="FILE.mp4", help="video file to write")
+    p.add_argument("--size", type=parse_size, default=(640, 480), help="WxH (default 640x480)")
+    p.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
+    p.add_argument("--view", choices=VIEW_NAMES, default="front", help="camera (default front)")
+    p.set_defaults(run=_render)
+
+
+def _render(args: argparse.Namespace) -> int:
+    import time
+
+    from ruth_engine.render.video import render_video
+    from ruth_engine.schedule.io import load_schedule
+
+    if not 1 <= args.fps <= 120:
+        raise ScheduleError(f"--fps {args.fps}: expected 1 to 120 frames per second")
+    schedule = load_schedule(args.schedule)
+    audio = Path(args.schedule).parent / schedule.audio
+    started = time.monotonic()
+    info = render_video(schedule, audio, args.out, size=args.size, fps=args.fps,
+                        view=args.view, progress=ProgressBar(sys.stderr))
+    took = time.monotonic() - started
+    print(f"video: {info.path} ({info.frames} frames at {info.fps} fps, "
+          f"{info.video_seconds:.2f} s; rendered in {took:.1f} s)")
+    return EXIT_OK
+
+
+class ProgressBar:
+    """A one-line progress bar on a terminal; plain lines every 10% elsewhere (logs, CI)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.last_tenth = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.tty:
+            filled = 30 * done // total
+            end = "\n" if done == total else ""
+            self._write(f"\rrendering [{'#' * filled}{'.' * (30 - filled)}] {done}/{total}{end}")
+        elif (tenth := 10 * done // total) != self.last_tenth:
+            self.last_tenth = tenth
+            self._write(f"rendering: {done}/{total} frames\n")
+
+    def _write(self, text: str) -> None:
+        self.stream.write(text)
+        self.stream.flush()
