@@ -44,6 +44,7 @@ test: setup
 
 bench: setup
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/render.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis

@@ -1,0 +1,103 @@
+"""How fast `ruth render` makes video (issue 3): render time over audio duration.
+
+Target: a 640x480, 30 fps video of a schedule takes at most half its audio's duration on
+a 2-core machine without a GPU. Measured in one run: the whole `ruth render` command
+(start-up, animation, rendering, H.264/AAC encoding), and as the baseline the bare
+renderer (draw + read back the neutral head, no animation, no encoding) on the same
+machine, so the cost of everything around the renderer shows as a ratio.
+
+    .venv/bin/python benchmarks/render.py [--repeat N] [--size WxH] [--fps N] [--json FILE]
+
+Exit 0 whether the target is met or not; 1 only when something fails to run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parent.parent
+RUTH = Path(sys.executable).parent / "ruth"
+MARKUPS = {"figure6": ROOT / "examples" / "figure6.ruth",
+           "paragraph40": ROOT / "benchmarks" / "data" / "paragraph40.ruth"}
+TARGET = 0.5
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--size", default="640x480")
+    parser.add_argument("--fps", type=int, default=30)
+    parser.add_argument("--json", metavar="FILE")
+    args = parser.parse_args()
+    width, height = (int(v) for v in args.size.split("x"))
+    results: dict[str, Any] = {"size": args.size, "fps": args.fps, "items": {}}
+    with tempfile.TemporaryDirectory(prefix="ruth-bench-render-") as tmp:
+        results["baseline_fps"] = _bare_renderer_fps((width, height))
+        for name, markup in MARKUPS.items():
+            results["items"][name] = _measure(name, markup, Path(tmp), args)
+    _report(results)
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=2) + "\n", "utf-8")
+    return 0
+
+
+def _run(*command: str) -> float:
+    started = time.perf_counter()
+    done = subprocess.run(command, capture_output=True, text=True)
+    took = time.perf_counter() - started
+    if done.returncode != 0:
+        raise SystemExit(f"benchmark failed: {' '.join(command)}\n{done.stderr}")
+    return took
+
+
+def _measure(name: str, markup: Path, tmp: Path, args: argparse.Namespace) -> dict[str, Any]:
+    out = tmp / name
+    _run(str(RUTH), "synth", str(markup), "-o", str(out))
+    schedule = json.loads((out / "schedule.json").read_text("utf-8"))
+    frames = -(-int(schedule["duration"] * args.fps * 1e6) // 1_000_000)
+    video = out / "video.mp4"
+    command = (str(RUTH), "render", str(out / "schedule.json"), "-o", str(video),
+               "--size", args.size, "--fps", str(args.fps))
+    _run(*command)  # once untimed: file cache, shader cache
+    times = [_run(*command) for _ in range(args.repeat)]
+    median = statistics.median(times)
+    return {"audio_s": schedule["duration"], "frames": frames, "median_s": median,
+            "min_s": min(times), "ratio": median / schedule["duration"],
+            "fps": frames / median}
+
+
+def _bare_renderer_fps(size: tuple[int, int], frames: int = 120) -> float:
+    from ruth_engine.render.offscreen import Offscreen
+
+    offscreen = Offscreen(size)
+    offscreen.image()
+    started = time.perf_counter()
+    for _ in range(frames):
+        offscreen.image()
+    took = time.perf_counter() - started
+    offscreen.release()
+    return frames / took
+
+
+def _report(results: dict[str, Any]) -> None:
+    base = results["baseline_fps"]
+    print(f"ruth render at {results['size']}, {results['fps']} fps "
+          f"(target: render time <= {TARGET} x audio duration)")
+    print(f"baseline, bare renderer (draw + read back, neutral head): {base:.0f} frames/s")
+    for name, r in results["items"].items():
+        verdict = "PASS" if r["ratio"] <= TARGET else "FAIL"
+        print(f"{name:12s} audio {r['audio_s']:5.2f} s, {r['frames']:4d} frames: "
+              f"median {r['median_s']:.2f} s (min {r['min_s']:.2f}) = {r['ratio']:.3f} x audio, "
+              f"{r['fps']:.0f} frames/s = {r['fps'] / base:.2f} x bare renderer  {verdict}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
