@@ -12,7 +12,7 @@ from typing import TextIO
 
 from ruth_engine import __version__
 from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
-from ruth_engine.face.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
+from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans

@@ -152,7 +152,7 @@ def test_render_png_writes_a_png(tmp_path: Path) -> None:
 
 
 def test_pose_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from ruth_engine.face.pose_cli import main
+    from ruth_engine.render.pose_cli import main
 
     out = tmp_path / "pose.png"
     assert main(["pose", "jaw=1,brow_inner=0.5", "-o", str(out), "--size", "80x60",

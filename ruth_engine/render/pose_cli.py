@@ -62,7 +62,7 @@ def run_pose(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry (``python -m ruth_engine.face.pose_cli pose ...``), for tests and tools."""
+    """Stand-alone entry (``python -m ruth_engine.render.pose_cli pose ...``), for tests and tools."""
     parser = argparse.ArgumentParser(prog="ruth")
     add_pose_parser(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
