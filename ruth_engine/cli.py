@@ -40,7 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BAD_INPUT as exc:
         print(f"ruth: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except RuthError as exc:
+    except (RuthError, OSError) as exc:
         print(f"ruth: error: {exc}", file=sys.stderr)
         return EXIT_FAILED
 

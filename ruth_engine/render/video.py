@@ -47,15 +47,20 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
     """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4)."""
     if size[0] % 2 or size[1] % 2:
         raise VideoError(f"H.264 needs an even width and height, not {size[0]}x{size[1]}")
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise VideoError(f"{out}: the folder {out.parent} does not exist")
     samples, rate = _read_audio(Path(audio_path))
     track = animate(schedule, fps)
     n_frames = track.values.shape[0]
     video_seconds = n_frames / fps
     samples = _fit(samples, round(video_seconds * rate))
-    out = Path(out_path)
     part = out.with_name(f".{out.name}.part")
     try:
-        _encode(part, track, samples, rate, size, fps, view, supersample, progress)
+        try:
+            _encode(part, track, samples, rate, size, fps, view, supersample, progress)
+        except av.error.FFmpegError as exc:
+            raise VideoError(f"{out}: the video encoder failed ({exc})") from exc
         os.replace(part, out)
     except BaseException:
         part.unlink(missing_ok=True)

@@ -1,0 +1,141 @@
+"""Stills and video of a real schedule (Figure 6 through Festival), as `ruth` makes them."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import av
+import numpy as np
+import pytest
+
+from ruth_engine.animate.track import params_at
+from ruth_engine.schedule.io import load_schedule
+from ruth_engine.schedule.model import Schedule
+
+try:
+    from ruth_engine.render.offscreen import GLUnavailable, Offscreen, standalone_context
+    from ruth_engine.render.video import render_video
+
+    standalone_context()
+    GL_REASON = ""
+except (ImportError, GLUnavailable) as exc:  # pragma: no cover - depends on the machine
+    GL_REASON = f"no OpenGL context: {exc}"
+
+pytestmark = [pytest.mark.festival,
+              pytest.mark.skipif(bool(GL_REASON), reason=GL_REASON or "GL available")]
+
+FIGURE6 = Path(__file__).resolve().parents[2] / "examples" / "figure6.ruth"
+SIZE = (160, 120)
+
+
+def ruth(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "ruth_engine", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def synthesized(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("fig6")
+    result = ruth("synth", str(FIGURE6), "-o", str(out))
+    assert result.returncode == 0, result.stderr
+    return out / "schedule.json"
+
+
+@pytest.fixture(scope="module")
+def schedule(synthesized: Path) -> Schedule:
+    return load_schedule(synthesized)
+
+
+def _action(schedule: Schedule, label: str) -> tuple[float, float, float, float]:
+    a = next(a for a in schedule.actions if a.label == label)
+    return a.start, a.peak_start, a.peak_end, a.end
+
+
+def _changed(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=-1) > 24
+
+
+def test_video_has_one_frame_per_frame_interval_and_equal_streams(synthesized: Path,
+                                                                  schedule: Schedule,
+                                                                  tmp_path: Path) -> None:
+    video = tmp_path / "fig6.mp4"
+    result = ruth("render", str(synthesized), "-o", str(video), "--size", "160x120",
+                  "--fps", "15")
+    assert result.returncode == 0, result.stderr
+    assert "rendering: " in result.stderr  # the progress report
+    expected_frames = math.ceil(schedule.duration * 15 - 1e-9)
+    with av.open(str(video)) as container:
+        v = container.streams.video[0]
+        a = container.streams.audio[0]
+        assert v.codec_context.name == "h264" and a.codec_context.name == "aac"
+        assert (v.width, v.height) == SIZE
+        frames = sum(1 for _ in container.decode(video=0))
+        v_seconds = float(v.duration * v.time_base)
+        a_seconds = float(a.duration * a.time_base)
+    assert frames == expected_frames
+    assert v_seconds == pytest.approx(expected_frames / 15, abs=1e-3)
+    assert abs(v_seconds - a_seconds) <= 1 / 15
+    assert v_seconds >= schedule.duration - 1e-6
+
+
+def test_an_interrupted_render_leaves_nothing(schedule: Schedule, synthesized: Path,
+                                              tmp_path: Path) -> None:
+    video = tmp_path / "v.mp4"
+
+    def interrupt(done: int, total: int) -> None:
+        if done == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        render_video(schedule, synthesized.parent / schedule.audio, video, size=SIZE, fps=10,
+                     progress=interrupt)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_render_into_a_missing_folder_is_a_clear_error(synthesized: Path, tmp_path: Path) -> None:
+    result = ruth("render", str(synthesized), "-o", str(tmp_path / "nope" / "v.mp4"),
+                  "--size", "160x120")
+    assert result.returncode != 0
+    assert "Traceback" not in result.stderr and "nope" in result.stderr
+
+
+def test_still_changes_the_brow_region_at_a_brow_peak(schedule: Schedule) -> None:
+    off = Offscreen(SIZE)
+    _, peak_start, peak_end, _ = _action(schedule, "1+2")
+    params = params_at(schedule, 0.5 * (peak_start + peak_end))
+    assert params.brow_inner > 0.5 and params.brow_outer > 0.5
+    unraised = params.with_values(brow_inner=0.0, brow_outer=0.0)
+    diff = _changed(off.image(unraised), off.image(params))
+    rows = np.nonzero(diff.any(axis=1))[0]
+    assert diff.sum() > 20  # the brows moved ...
+    assert rows.max() < SIZE[1] * 0.45  # ... and nothing below the eyes did
+
+
+def test_still_moves_the_whole_head_under_a_jog(schedule: Schedule) -> None:
+    off = Offscreen(SIZE)
+    _, peak_start, peak_end, _ = _action(schedule, "TR")
+    before = params_at(schedule, 0.0)
+    during = params_at(schedule, 0.5 * (peak_start + peak_end))
+    assert abs(during.head_roll) > 3 and during.head_pitch > 1
+    calm = before.with_values(**{n: 0.0 for n in ("jaw", "stretch", "round_upper")})
+    tilted = calm.with_values(head_roll=during.head_roll, head_pitch=during.head_pitch)
+    diff = _changed(off.image(calm), off.image(tilted))
+    top, bottom = diff[: SIZE[1] // 4], diff[SIZE[1] * 7 // 8:]
+    assert top.mean() > 0.03  # the top of the head moved
+    assert bottom.mean() < top.mean() / 3  # the shoulders barely
+
+
+def test_still_command_writes_a_png_and_refuses_a_time_outside(synthesized: Path,
+                                                               tmp_path: Path) -> None:
+    png = tmp_path / "s.png"
+    ok = ruth("still", str(synthesized), "--at", "1.9", "-o", str(png), "--size", "160x120")
+    assert ok.returncode == 0, ok.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    duration = json.loads(synthesized.read_text())["duration"]
+    bad = ruth("still", str(synthesized), "--at", str(duration + 5), "-o", str(tmp_path / "x.png"))
+    assert bad.returncode == 2 and "outside the schedule's audio" in bad.stderr
+    assert not (tmp_path / "x.png").exists()
