@@ -36,6 +36,8 @@ $(STAMP): pyproject.toml
 
 run: setup
 	$(BIN)/ruth synth examples/figure6.ruth -o $(OUT)
+	$(BIN)/ruth render $(OUT)/schedule.json -o $(OUT)/figure6.mp4
+	$(BIN)/ruth still $(OUT)/schedule.json --at 1.9 -o $(OUT)/figure6-brows-raised.png
 
 test: setup
 	$(BIN)/python -m pytest -q
