@@ -11,6 +11,8 @@ from pathlib import Path
 from typing import TextIO
 
 from ruth_engine import __version__
+from ruth_engine.align.errors import AlignmentError
+from ruth_engine.audio import AudioError
 from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
@@ -23,7 +25,7 @@ from ruth_engine.speech.spoken import spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES, UnknownVoice
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice)
+BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -52,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"ruth {__version__}")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
     _add_synth(commands)
+    _add_align(commands)
     _add_check(commands)
     _add_annotate(commands)
     _add_voices(commands)
@@ -122,6 +125,35 @@ def _write_outputs(folder: Path, files: dict[str, bytes]) -> None:
         if created:
             shutil.rmtree(folder, ignore_errors=True)
         raise
+
+
+# -- align ------------------------------------------------------------------------------
+
+def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("align", help="align a recording with its transcript: "
+                            "DIR/schedule.json, DIR/tracks.json and the audio",
+                            description="Find the words, syllables and phones of a recording "
+                            "(pocketsphinx; stress from Festival's lexicon) and derive its "
+                            "animation schedule. A transcript that does not fit is refused "
+                            "(exit 2). See docs/alignment.md.")
+    p.add_argument("audio", help="the recording (WAV, FLAC, OGG, MP3, M4A, or a video)")
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--text", help="plain transcript: phrases from punctuation, no accents")
+    source.add_argument("--markup", metavar="FILE", help="RUTH markup of what is said")
+    source.add_argument("--textgrid", metavar="FILE", help="a TextGrid with a words tier")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.set_defaults(run=_align)
+
+
+def _align(args: argparse.Namespace) -> int:
+    from ruth_engine.align.command import align_outputs
+
+    files, lines = align_outputs(args)
+    _write_outputs(Path(args.out), files)
+    for line in lines:
+        print(line)
+    return EXIT_OK
 
 
 # -- check ------------------------------------------------------------------------------

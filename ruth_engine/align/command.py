@@ -1,0 +1,95 @@
+"""``ruth align``: a recording and its transcript -> DIR/schedule.json (as ``ruth synth``
+writes it, its audio the recording), DIR/tracks.json (pitch, intensity) and the audio."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import io
+from pathlib import Path
+from typing import Any
+
+from ruth_engine.align.aligner import align_markup
+from ruth_engine.align.text import text_markup, with_pause_tones
+from ruth_engine.align.prosody import with_prosody
+from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio
+from ruth_engine.errors import RuthError
+from ruth_engine.markup.model import Markup
+from ruth_engine.markup.reader import read_markup
+from ruth_engine.markup.validate import validate
+from ruth_engine.pitch import TRACKS_NAME, intensity_track, pitch_track, tracks_to_json
+from ruth_engine.schedule.derive import derive_schedule
+from ruth_engine.schedule.io import schedule_to_json
+from ruth_engine.schedule.rules import load_rules
+
+SCHEDULE_NAME = "schedule.json"
+RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
+
+
+class TextGridNotSupported(RuthError):
+    """--textgrid needs the TextGrid reader of ruth_engine.tiers."""
+
+
+def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
+    """The files to write into ``args.out`` and the lines to print."""
+    audio = Path(args.audio)
+    samples, rate = read_audio(audio)
+    markup, plain = transcript(args)
+    utterance = align_markup(samples, rate, markup, source=str(audio))
+    if plain:
+        markup = with_pause_tones(markup, utterance)
+        utterance = with_prosody(markup, utterance)
+    name, audio_bytes = audio_copy(audio, samples, rate)
+    schedule = derive_schedule(markup, utterance, name, load_rules(args.rules))
+    tracks = {"pitch": pitch_track(samples, rate), "intensity": intensity_track(samples, rate)}
+    out = Path(args.out)
+    lines = [f"{len(markup.words)} words, {len(utterance.syllables)} syllables, "
+             f"{len(schedule.phrases)} phrases, {len(schedule.actions)} actions, "
+             f"{schedule.duration:.2f} s of recorded speech",
+             f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
+             f"tracks:   {out / TRACKS_NAME}"]
+    files = {name: audio_bytes, SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8"),
+             TRACKS_NAME: tracks_to_json(tracks).encode("utf-8")}
+    return files, lines
+
+
+def transcript(args: argparse.Namespace) -> tuple[Markup, bool]:
+    """The markup to align, and whether it came from plain text."""
+    if args.text is not None:
+        return text_markup(args.text), True
+    if args.markup is not None:
+        markup = read_markup(args.markup)
+        validate(markup)
+        return markup, False
+    words = textgrid_words(args.textgrid)
+    return text_markup(" ".join(words), str(args.textgrid)), True
+
+
+def textgrid_words(path: str) -> list[str]:
+    """The labels of a TextGrid's ``words`` interval tier (through ruth_engine.tiers)."""
+    try:
+        module: Any = importlib.import_module("ruth_engine.tiers.textgrid")
+        parse = module.parse_textgrid
+    except (ImportError, AttributeError) as exc:
+        raise TextGridNotSupported("--textgrid is not yet supported: the TextGrid reader "
+                                   "(ruth_engine.tiers) is not installed") from exc
+    try:
+        text = Path(path).read_text("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TextGridNotSupported(f"{path}: cannot read the TextGrid ({exc})") from exc
+    tier = parse(text, path).interval_tier("words")
+    if tier is None:
+        raise TextGridNotSupported(f"{path}: the TextGrid has no interval tier \"words\"")
+    return [word for item in tier.items for word in item.label.split()]
+
+
+def audio_copy(audio: Path, samples: Any, rate: int) -> tuple[str, bytes]:
+    """The recording as it is, where the renderer's reader (soundfile) takes it; else (a
+    video, MP3, M4A) its sound track as 16-bit WAV."""
+    if audio.suffix.lower() in SOUNDFILE_SUFFIXES and audio.name not in RESERVED:
+        return audio.name, audio.read_bytes()
+    import soundfile
+
+    wav = io.BytesIO()
+    soundfile.write(wav, samples, rate, format="WAV", subtype="PCM_16")
+    return f"{audio.stem}.wav", wav.getvalue()

@@ -1,0 +1,165 @@
+"""Forced alignment with pocketsphinx (>= 5.1, whose wheel bundles an en-us model).
+
+Two passes, as pocketsphinx wants them: words through a grammar made of the transcript
+(optional silences and fillers between words), then phones and HMM states. Every
+acoustic score it reports is relative to the best-scoring senone of each frame, so a
+score per frame near 0 means "the transcript explains the sound about as well as
+anything could"; a wrong transcript scores far lower (see :mod:`.fit`).
+"""
+
+from __future__ import annotations
+
+import re
+import threading
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ruth_engine.align.errors import AlignmentError
+
+SAMPLE_RATE_HZ = 16000
+FRAME_S = 0.01
+# Dither-level silence around the recording: pocketsphinx then finds a short pause at
+# either end (a recording that starts 50 ms before the speech) instead of stretching the
+# first phone back to time 0.
+PAD_S = 0.2
+PAD_LEVEL = 1e-3
+_VARIANT = re.compile(r"\(\d+\)$")
+
+
+@dataclass(frozen=True)
+class SphinxPhone:
+    phone: str  # lower-case ARPAbet without stress digits; "pau" for silence and noise
+    start: float
+    end: float
+    word: int | None  # index into the words aligned; None for pauses
+
+
+@dataclass(frozen=True)
+class SphinxWord:
+    index: int  # into the words aligned
+    start: float
+    end: float
+    score: int  # acoustic score summed over the word's frames (pocketsphinx units)
+    frames: int
+
+    @property
+    def score_per_frame(self) -> float:
+        return self.score / max(self.frames, 1)
+
+
+@dataclass(frozen=True)
+class SphinxAlignment:
+    words: tuple[SphinxWord, ...]
+    phones: tuple[SphinxPhone, ...]
+    score_per_frame: float  # over every frame, pauses included
+    fillers: bool  # False: the fallback grammar without optional pauses was needed
+
+
+class _NoPath(Exception):
+    """pocketsphinx found no alignment (the grammar cannot cover the audio)."""
+
+
+_lock = threading.Lock()
+_decoders: dict[bool, Any] = {}
+
+
+def _decoder(fillers: bool) -> Any:
+    """One decoder per grammar kind per process: loading the model costs 0.3-0.4 s."""
+    if fillers not in _decoders:
+        from pocketsphinx import Decoder
+
+        _decoders[fillers] = Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL",
+                                     fsgusefiller=fillers)
+    return _decoders[fillers]
+
+
+def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
+                 pronounce: Callable[[list[str]], dict[str, str]]) -> SphinxAlignment:
+    """Align ``words`` (lower case) to 16 kHz ``samples`` (n,).
+
+    ``pronounce`` gives ARPAbet pronunciations for words pocketsphinx's dictionary lacks.
+    """
+    pcm = _pcm(samples)
+    duration = len(samples) / SAMPLE_RATE_HZ
+    with _lock:
+        for fillers in (True, False):  # the state aligner fails now and then with fillers
+            decoder = _decoder(fillers)
+            _add_words(decoder, words, pronounce)
+            try:
+                return _parse(_two_passes(decoder, pcm, " ".join(words)), words, duration,
+                              fillers, decoder.n_frames())
+            except _NoPath:
+                _decoders.pop(fillers, None)  # a failed search can leave state behind
+    raise AlignmentError(
+        f"the transcript does not fit the recording: pocketsphinx found no way to say its "
+        f"{len(words)} words in {duration:.2f} s of audio")
+
+
+def _pcm(samples: npt.NDArray[np.float32]) -> bytes:
+    pad = np.random.default_rng(0).normal(0.0, PAD_LEVEL, int(PAD_S * SAMPLE_RATE_HZ))
+    padded = np.concatenate([pad, samples, pad])
+    pcm: bytes = (np.clip(padded, -1.0, 1.0) * 32767).astype("<i2").tobytes()
+    return pcm
+
+
+def _add_words(decoder: Any, words: Sequence[str], pronounce: Callable[[list[str]], dict[str, str]]) -> None:
+    missing = sorted({w for w in words if decoder.lookup_word(w) is None})
+    if missing:
+        for word, phones in pronounce(missing).items():
+            decoder.add_word(word, phones, True)
+
+
+def _two_passes(decoder: Any, pcm: bytes, text: str) -> Any:
+    try:
+        decoder.set_align_text(text)
+        _run(decoder, pcm)
+        if decoder.hyp() is None:
+            raise _NoPath
+        decoder.set_alignment()
+        _run(decoder, pcm)
+        return decoder.get_alignment()
+    except RuntimeError as exc:
+        raise _NoPath from exc
+
+
+def _run(decoder: Any, pcm: bytes) -> None:
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
+
+
+def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
+           n_frames: int) -> SphinxAlignment:
+    out_words: list[SphinxWord] = []
+    phones: list[SphinxPhone] = []
+    total = 0
+    for entry in alignment:
+        total += entry.score
+        name = _VARIANT.sub("", entry.name).lower()
+        spoken = not (name.startswith(("<", "+", "[")) or name == "sil")
+        index = len(out_words) if spoken else None
+        if spoken:
+            if len(out_words) >= len(words) or name != words[len(out_words)]:
+                raise AlignmentError(f"pocketsphinx aligned {name!r} where the transcript "
+                                     f"has {list(words)[len(out_words):][:1]}")
+            out_words.append(SphinxWord(len(out_words), _time(entry.start, duration),
+                                        _time(entry.start + entry.duration, duration),
+                                        int(entry.score), int(entry.duration)))
+        for phone in entry:
+            label = phone.name.lower()
+            pause = index is None or label == "sil" or label.startswith("+")
+            phones.append(SphinxPhone("pau" if pause else label, _time(phone.start, duration),
+                                      _time(phone.start + phone.duration, duration),
+                                      None if pause else index))
+    if len(out_words) != len(words):
+        raise _NoPath
+    return SphinxAlignment(tuple(out_words), tuple(p for p in phones if p.end > p.start),
+                           total / max(n_frames, 1), fillers)
+
+
+def _time(frame: int, duration: float) -> float:
+    return round(min(max(frame * FRAME_S - PAD_S, 0.0), duration), 6)

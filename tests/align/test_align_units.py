@@ -1,0 +1,100 @@
+"""The pieces of alignment that need neither pocketsphinx nor Festival."""
+
+from __future__ import annotations
+
+import pytest
+
+from ruth_engine.align.errors import AlignmentError
+from ruth_engine.align.fit import check_fit
+from ruth_engine.align.lexicon import LexSyllable, parse_entry, sphinx_phones
+from ruth_engine.align.prosody import with_prosody
+from ruth_engine.align.sphinx import SphinxAlignment, SphinxPhone, SphinxWord
+from ruth_engine.align.build import bare_utterance
+from ruth_engine.align.syllables import syllable_of_phones
+from ruth_engine.align.text import text_markup, with_pause_tones
+from ruth_engine.markup.reader import parse_markup
+
+DISCOVERED = parse_entry('("discovered" nil (((d ih) 0) ((s k ah) 1) ((v er d) 0)))')
+
+
+def test_lexicon_entry_gives_syllables_with_stress() -> None:
+    assert DISCOVERED == (LexSyllable(("d", "ih"), 0), LexSyllable(("s", "k", "ah"), 1),
+                          LexSyllable(("v", "er", "d"), 0))
+    omelet = parse_entry('("omelet" nil (((aa m) 1) ((l ax t) 0)))')
+    assert sphinx_phones(omelet) == "AA M L AH T"
+
+
+def test_phones_map_onto_syllables_when_counts_match_or_not() -> None:
+    assert syllable_of_phones("d ih s k ah v er d".split(), DISCOVERED) == [0, 0, 1, 1, 1, 2, 2, 2]
+    # An alternate pronunciation without the final d, and with an extra schwa.
+    assert syllable_of_phones("d ih s k ah v er".split(), DISCOVERED) == [0, 0, 1, 1, 1, 2, 2]
+    assert syllable_of_phones("d ah ih s k ah v er d".split(), DISCOVERED) == [0, 0, 0, 1, 1, 1, 2, 2, 2]
+
+
+def _phones(spec: list[tuple[str, float, float, int | None]]) -> tuple[SphinxPhone, ...]:
+    return tuple(SphinxPhone(p, s, e, w) for p, s, e, w in spec)
+
+
+# "they discovered it", by hand: a pause, then the words.
+ALIGNMENT = SphinxAlignment(
+    words=(SphinxWord(0, 0.1, 0.3, -700, 20), SphinxWord(1, 0.3, 0.9, -500, 60),
+           SphinxWord(2, 1.3, 1.5, -200, 20)),
+    phones=_phones([("pau", 0.0, 0.1, None), ("dh", 0.1, 0.2, 0), ("ey", 0.2, 0.3, 0),
+                    ("d", 0.3, 0.35, 1), ("ih", 0.35, 0.4, 1), ("s", 0.4, 0.5, 1),
+                    ("k", 0.5, 0.55, 1), ("ah", 0.55, 0.7, 1), ("v", 0.7, 0.75, 1),
+                    ("er", 0.75, 0.9, 1), ("pau", 0.9, 1.3, None), ("ih", 1.3, 1.4, 2),
+                    ("t", 1.4, 1.5, 2)]),
+    score_per_frame=-8.0, fillers=True)
+LEXICON = {"they": parse_entry('("they" nil (((dh ey) 1)))'), "discovered": DISCOVERED,
+           "it": parse_entry('("it" nil (((ih t) 1)))')}
+
+
+def _bare():  # type: ignore[no-untyped-def]
+    return bare_utterance(["They", "discovered", "it."], [0, 1, 2], ["they", "discovered", "it"],
+                          ALIGNMENT, LEXICON, 1.6)
+
+
+def test_bare_utterance_has_syllables_stress_and_pauses() -> None:
+    utt = _bare()
+    assert [(s.word, s.stress) for s in utt.syllables] == [(0, 1), (1, 0), (1, 1), (1, 0), (2, 1)]
+    assert utt.syllables[2].vowel_start == 0.55 and utt.syllables[2].vowel_end == 0.7
+    assert utt.phones[0].phone == "pau" and utt.phones[0].word is None
+    assert utt.phones[-1].phone == "pau" and utt.phones[-1].end == 1.6
+    assert [p.phone for p in utt.phones if p.word is not None][:3] == ["dh", "ey", "d"]
+    assert all(a.end == b.start for a, b in zip(utt.phones, utt.phones[1:]))
+
+
+def test_accent_goes_to_the_stressed_syllable_after_the_first() -> None:
+    markup = parse_markup('((they) (discovered ((accent "H*"))) (it ((tone "L-L%"))))')
+    utt = with_prosody(markup, _bare())
+    assert utt.accented_syllable(1) == 2  # "dis-COV-ered": the word's second syllable
+    assert [(e.label, e.syllable, e.time) for e in utt.events] == [
+        ("H*", 2, 0.625), ("L-L%", 4, 1.5)]
+    assert [w.break_index for w in utt.words] == [1, 1, 4]
+
+
+def test_initial_boundary_tone_and_phrase_accent_breaks() -> None:
+    markup = parse_markup('((they ((tone "%H"))) (discovered ((accent "H*") (tone "L-"))) (it))')
+    utt = with_prosody(markup, _bare())
+    assert ("%H", 0, 0.1) in [(e.label, e.syllable, e.time) for e in utt.events]
+    assert [w.break_index for w in utt.words] == [1, 3, 4]
+
+
+def test_plain_text_phrases_by_punctuation_and_pauses() -> None:
+    markup = text_markup("Well, they discovered it? Yes")
+    assert [(w.text, w.value("tone")) for w in markup.words] == [
+        ("Well", "L-"), ("they", None), ("discovered", None), ("it", "H-H%"), ("Yes", "L-L%")]
+    assert all(w.value("accent") is None for w in markup.words)
+    paused = with_pause_tones(text_markup("they discovered it"), _bare())
+    assert [w.value("tone") for w in paused.words] == [None, "L-", "L-L%"]
+
+
+def test_fit_check_reports_the_numbers() -> None:
+    check_fit(ALIGNMENT, ["they", "discovered", "it"], "x.wav")
+    bad = SphinxAlignment(ALIGNMENT.words[:1] + (SphinxWord(1, 0.3, 0.9, -6000, 60),)
+                          + ALIGNMENT.words[2:], ALIGNMENT.phones, -25.0, True)
+    with pytest.raises(AlignmentError, match=r"x\.wav: the transcript does not fit the "
+                       r"recording: the utterance scores -25\.0 per frame \(a transcript that "
+                       r"fits scores above -18\); word 2 'discovered' at 0\.30-0\.90 s scores "
+                       r"-100\.0 per frame \(limit -60\)"):
+        check_fit(bad, ["they", "discovered", "it"], "x.wav")
