@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from ruth_engine.align.syllables import edit_pairs
 from ruth_engine.timed import TimedPhone
 
 Segment = tuple[float, float, str]  # start, end, label
@@ -56,20 +57,4 @@ def boundary_errors(reference: Sequence[Segment], phones: Sequence[TimedPhone]) 
 
 
 def _pairs(a: list[str], b: list[str]) -> dict[int, int]:
-    n, m = len(a), len(b)
-    cost = [[i + j if i == 0 or j == 0 else 0 for j in range(m + 1)] for i in range(n + 1)]
-    for i in range(1, n + 1):
-        for j in range(1, m + 1):
-            cost[i][j] = min(cost[i - 1][j - 1] + (a[i - 1] != b[j - 1]),
-                             cost[i - 1][j] + 1, cost[i][j - 1] + 1)
-    pairs: dict[int, int] = {}
-    i, j = n, m
-    while i > 0 and j > 0:
-        if cost[i][j] == cost[i - 1][j - 1] + (a[i - 1] != b[j - 1]):
-            pairs[i - 1] = j - 1
-            i, j = i - 1, j - 1
-        elif cost[i][j] == cost[i - 1][j] + 1:
-            i -= 1
-        else:
-            j -= 1
-    return pairs
+    return edit_pairs(a, b)

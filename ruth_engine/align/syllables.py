@@ -7,7 +7,8 @@ distance; a phone with no counterpart joins the syllable of the phone before it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import operator
+from collections.abc import Callable, Sequence
 
 from ruth_engine.align.lexicon import Pronunciation, same_phone
 
@@ -27,20 +28,23 @@ def syllable_of_phones(aligned: Sequence[str], pronunciation: Pronunciation) -> 
 
 def _match(a: Sequence[str], b: Sequence[str]) -> dict[int, int]:
     """Aligned index -> lexical index for substituted or equal pairs of a minimal edit."""
+    return edit_pairs(a, b, lambda x, y: same_phone(y, x))
+
+
+def edit_pairs(a: Sequence[str], b: Sequence[str],
+               same: Callable[[str, str], bool] = operator.eq) -> dict[int, int]:
+    """Index in ``a`` -> index in ``b`` for the equal or substituted pairs of a minimal
+    edit (Levenshtein) between the two sequences."""
     n, m = len(a), len(b)
-    cost = [[0] * (m + 1) for _ in range(n + 1)]
-    for i in range(n + 1):
-        cost[i][0] = i
-    for j in range(m + 1):
-        cost[0][j] = j
+    cost = [[i + j if i == 0 or j == 0 else 0 for j in range(m + 1)] for i in range(n + 1)]
     for i in range(1, n + 1):
         for j in range(1, m + 1):
-            sub = cost[i - 1][j - 1] + (0 if same_phone(b[j - 1], a[i - 1]) else 1)
-            cost[i][j] = min(sub, cost[i - 1][j] + 1, cost[i][j - 1] + 1)
+            cost[i][j] = min(cost[i - 1][j - 1] + (not same(a[i - 1], b[j - 1])),
+                             cost[i - 1][j] + 1, cost[i][j - 1] + 1)
     pairs: dict[int, int] = {}
     i, j = n, m
     while i > 0 and j > 0:
-        if cost[i][j] == cost[i - 1][j - 1] + (0 if same_phone(b[j - 1], a[i - 1]) else 1):
+        if cost[i][j] == cost[i - 1][j - 1] + (not same(a[i - 1], b[j - 1])):
             pairs[i - 1] = j - 1
             i, j = i - 1, j - 1
         elif cost[i][j] == cost[i - 1][j] + 1:
