@@ -23,9 +23,11 @@ from ruth_engine.schedule.rules import load_rules
 from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.speech.spoken import spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES, UnknownVoice
+from ruth_engine.tiers.errors import TierError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError)
+BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
+             TierError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -61,6 +63,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_still(commands)
     _add_render(commands)
     add_pose_parser(commands)
+    _add_convert(commands)
+    _add_template(commands)
     return parser
 
 
@@ -309,3 +313,54 @@ class ProgressBar:
     def _write(self, text: str) -> None:
         self.stream.write(text)
         self.stream.flush()
+
+
+# -- convert and template ---------------------------------------------------------------
+
+def _add_convert(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("convert", help="convert between markup, TextGrid, EAF and schedule",
+                            description="Convert IN to OUT, each a .ruth markup, a Praat "
+                            ".TextGrid, an ELAN .eaf or a schedule .json, by their names. "
+                            "Markup has no times: to tiers or a schedule it goes through "
+                            "synthesis (the speech is written beside OUT as a .wav). What a "
+                            "direction loses is printed as a warning (docs/tiers.md).")
+    p.add_argument("input", metavar="IN", help="the file to convert")
+    p.add_argument("output", metavar="OUT", help="the file to write")
+    p.add_argument("--voice", default=DEFAULT_VOICE, choices=sorted(VOICES),
+                   help=f"Festival voice when synthesis gives the times (default {DEFAULT_VOICE})")
+    p.set_defaults(run=_convert)
+
+
+def _convert(args: argparse.Namespace) -> int:
+    from ruth_engine.tiers.commands import convert
+
+    for warning in convert(Path(args.input), Path(args.output), args.voice):
+        print(f"ruth: warning: {warning}", file=sys.stderr)
+    print(f"{args.input} -> {args.output}")
+    return EXIT_OK
+
+
+def _add_template(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("template", help="start annotating a recording from a corpus template",
+                            description="Write empty tiers of template NAME (corpora_templates/"
+                            "NAME.toml, or a .toml path) spanning AUDIO, as a Praat .TextGrid "
+                            "or an ELAN .eaf; or an ELAN template .etf (AUDIO optional). With "
+                            "--text the words tier is filled (docs/templates.md).")
+    p.add_argument("name", metavar="NAME", help="template name (e.g. ruth-coding, tobi-only)")
+    p.add_argument("audio", metavar="AUDIO", nargs="?", help="the recording (WAV, FLAC, OGG)")
+    p.add_argument("-o", "--out", required=True, metavar="FILE",
+                   help="FILE.TextGrid, FILE.eaf or FILE.etf")
+    p.add_argument("--text", help="the transcript, to fill the words tier")
+    p.add_argument("--spread", choices=("even", "one"), default="even",
+                   help="words in equal shares of the speech (even, default) or as one "
+                   "interval over it (one)")
+    p.set_defaults(run=_template)
+
+
+def _template(args: argparse.Namespace) -> int:
+    from ruth_engine.tiers.commands import make_template
+
+    audio = Path(args.audio) if args.audio else None
+    tierset = make_template(args.name, audio, Path(args.out), args.text, args.spread)
+    print(f"{args.out}: {len(tierset.tiers)} tiers ({', '.join(tierset.names)})")
+    return EXIT_OK
