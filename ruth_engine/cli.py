@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -13,9 +12,9 @@ from typing import TextIO
 from ruth_engine import __version__
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.audio import AudioError
-from ruth_engine.errors import MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
-from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
+from ruth_engine.fileio import atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
 from ruth_engine.markup.writer import format_markup
@@ -27,7 +26,7 @@ from ruth_engine.tiers.errors import TierError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError)
+             TierError, CorpusError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -57,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
     _add_synth(commands)
     _add_align(commands)
+    _add_batch(commands)
     _add_check(commands)
     _add_annotate(commands)
     _add_voices(commands)
@@ -102,7 +102,7 @@ def _synth_with(args: argparse.Namespace, festival: FestivalProcess) -> int:
     schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, rules, voice=speech.voice)
     wav = io.BytesIO()
     soundfile.write(wav, speech.samples, speech.sample_rate_hz, format="WAV", subtype="PCM_16")
-    _write_outputs(Path(args.out), {AUDIO_NAME: wav.getvalue(),
+    write_files(Path(args.out), {AUDIO_NAME: wav.getvalue(),
                                     SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8")})
     for warning in speech.warnings:
         print(f"ruth: warning: {warning}", file=sys.stderr)
@@ -112,23 +112,6 @@ def _synth_with(args: argparse.Namespace, festival: FestivalProcess) -> int:
     print(f"speech:   {out / AUDIO_NAME}")
     print(f"schedule: {out / SCHEDULE_NAME}")
     return EXIT_OK
-
-
-def _write_outputs(folder: Path, files: dict[str, bytes]) -> None:
-    """Write every file or none: each atomically, and a partial set is removed again."""
-    created = not folder.exists()
-    folder.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
-    try:
-        for name, data in files.items():
-            atomic_write_bytes(folder / name, data)
-            written.append(folder / name)
-    except BaseException:
-        for path in written:
-            path.unlink(missing_ok=True)
-        if created:
-            shutil.rmtree(folder, ignore_errors=True)
-        raise
 
 
 # -- align ------------------------------------------------------------------------------
@@ -154,7 +137,7 @@ def _align(args: argparse.Namespace) -> int:
     from ruth_engine.align.command import align_outputs
 
     files, lines = align_outputs(args)
-    _write_outputs(Path(args.out), files)
+    write_files(Path(args.out), files)
     for line in lines:
         print(line)
     return EXIT_OK
@@ -364,3 +347,37 @@ def _template(args: argparse.Namespace) -> int:
     tierset = make_template(args.name, audio, Path(args.out), args.text, args.spread)
     print(f"{args.out}: {len(tierset.tiers)} tiers ({', '.join(tierset.names)})")
     return EXIT_OK
+
+
+# -- batch ------------------------------------------------------------------------------
+
+def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("batch", help="align a whole corpus of annotated recordings",
+                            description="Every recording in CORPUS_DIR with an annotation of "
+                            "the same name beside it (.ruth, .eaf, .TextGrid or .txt) becomes "
+                            "OUT_DIR/<name>/ as `ruth align` writes it, in parallel. Failures "
+                            "are reported (OUT_DIR/batch-report.json) and do not stop the rest; "
+                            "finished items are skipped on the next run. Exit 1 if any failed.")
+    p.add_argument("corpus", metavar="CORPUS_DIR", help="folder of recordings and annotations")
+    p.add_argument("-o", "--out", required=True, metavar="OUT_DIR", help="output folder")
+    p.add_argument("--jobs", type=int, default=0, metavar="N",
+                   help="processes in parallel (default: one per core)")
+    p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
+    p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.set_defaults(run=_batch)
+
+
+def _batch(args: argparse.Namespace) -> int:
+    from ruth_engine.batch import REPORT, run_batch
+
+    if args.jobs < 0:
+        raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
+    outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
+                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+    for outcome in outcomes:
+        if outcome.status == "failed":
+            print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
+    counts = {s: sum(o.status == s for o in outcomes) for s in ("done", "skipped", "failed")}
+    print(f"{counts['done']} done, {counts['skipped']} skipped (finished before), "
+          f"{counts['failed']} failed; report: {Path(args.out) / REPORT}")
+    return EXIT_FAILED if counts["failed"] else EXIT_OK

@@ -54,3 +54,7 @@ class ScheduleError(RuthError):
 
 class RulesError(RuthError):
     """A timing-rules file that cannot be read or holds values out of range."""
+
+
+class CorpusError(RuthError):
+    """A corpus folder that is missing or holds nothing to do (``ruth batch``)."""

@@ -20,7 +20,8 @@ from ruth_engine.markup.validate import validate
 from ruth_engine.pitch import TRACKS_NAME, intensity_track, pitch_track, tracks_to_json
 from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.io import schedule_to_json
-from ruth_engine.schedule.rules import load_rules
+from ruth_engine.schedule.model import Schedule
+from ruth_engine.schedule.rules import Rules, load_rules
 
 SCHEDULE_NAME = "schedule.json"
 RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
@@ -32,25 +33,33 @@ class TextGridNotSupported(RuthError):
 
 def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
     """The files to write into ``args.out`` and the lines to print."""
-    audio = Path(args.audio)
-    samples, rate = read_audio(audio)
     markup, plain = transcript(args)
+    files, schedule = aligned_files(Path(args.audio), markup, plain, load_rules(args.rules))
+    name = schedule.audio
+    out = Path(args.out)
+    lines = [f"{len(markup.words)} words, {len(schedule.syllables)} syllables, "
+             f"{len(schedule.phrases)} phrases, {len(schedule.actions)} actions, "
+             f"{schedule.duration:.2f} s of recorded speech",
+             f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
+             f"tracks:   {out / TRACKS_NAME}"]
+    return files, lines
+
+
+def aligned_files(audio: Path, markup: Markup, plain: bool,
+                  rules: Rules) -> tuple[dict[str, bytes], Schedule]:
+    """Align ``markup`` (``plain``: made from a bare transcript, phrased by pauses) with
+    the recording; the output files by name (audio copy, schedule, tracks) and the schedule."""
+    samples, rate = read_audio(audio)
     utterance = align_markup(samples, rate, markup, source=str(audio))
     if plain:
         markup = with_pause_tones(markup, utterance)
         utterance = with_prosody(markup, utterance)
     name, audio_bytes = audio_copy(audio, samples, rate)
-    schedule = derive_schedule(markup, utterance, name, load_rules(args.rules))
+    schedule = derive_schedule(markup, utterance, name, rules)
     tracks = {"pitch": pitch_track(samples, rate), "intensity": intensity_track(samples, rate)}
-    out = Path(args.out)
-    lines = [f"{len(markup.words)} words, {len(utterance.syllables)} syllables, "
-             f"{len(schedule.phrases)} phrases, {len(schedule.actions)} actions, "
-             f"{schedule.duration:.2f} s of recorded speech",
-             f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
-             f"tracks:   {out / TRACKS_NAME}"]
     files = {name: audio_bytes, SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8"),
              TRACKS_NAME: tracks_to_json(tracks).encode("utf-8")}
-    return files, lines
+    return files, schedule
 
 
 def transcript(args: argparse.Namespace) -> tuple[Markup, bool]:

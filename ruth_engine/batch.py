@@ -1,0 +1,188 @@
+"""``ruth batch``: a corpus of recordings with annotations -> aligned schedules (and video).
+
+Every recording in CORPUS_DIR (any depth) with an annotation of the same name beside it
+(``.ruth`` markup, ``.eaf``, ``.TextGrid`` or a plain ``.txt`` transcript) becomes
+OUT_DIR/<name>/ with the files ``ruth align`` writes, and ``video.mp4`` with ``--video``.
+Items run in parallel, one process each (Festival and the aligner are per process). A
+failed item is reported and the rest go on. Each finished item leaves a marker holding
+a fingerprint of its inputs, so a second run skips it until an input changes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from ruth_engine.errors import CorpusError, RuthError
+from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.markup.model import Markup
+
+AUDIO_SUFFIXES = (".wav", ".flac", ".ogg", ".aif", ".aiff", ".mp3", ".m4a", ".mp4", ".mov",
+                  ".mkv", ".webm")
+# The annotation taken when a recording has several, best first.
+ANNOTATION_SUFFIXES = (".ruth", ".eaf", ".textgrid", ".txt")
+MARKER = ".ruth-batch.json"
+REPORT = "batch-report.json"
+VIDEO_NAME = "video.mp4"
+FORMAT_VERSION = 1
+
+Progress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class Item:
+    name: str  # the recording's path below the corpus, without suffix ("speaker1/take3")
+    audio: Path
+    annotation: Path
+
+
+@dataclass(frozen=True)
+class Outcome:
+    name: str
+    status: str  # "done", "skipped" (finished before, inputs unchanged) or "failed"
+    message: str = ""
+
+
+def discover(corpus: Path) -> tuple[list[Item], list[Outcome]]:
+    """The items of a corpus, and an outcome for each recording without an annotation."""
+    if not corpus.is_dir():
+        raise CorpusError(f"{corpus}: no such corpus folder")
+    items, orphans = [], []
+    for audio in sorted(p for p in corpus.rglob("*") if p.suffix.lower() in AUDIO_SUFFIXES):
+        name = audio.relative_to(corpus).with_suffix("").as_posix()
+        annotation = _annotation_of(audio)
+        if annotation is None:
+            orphans.append(Outcome(name, "failed", f"{audio}: no annotation beside it "
+                                   f"(expected one of {', '.join(ANNOTATION_SUFFIXES)})"))
+        else:
+            items.append(Item(name, audio, annotation))
+    return items, orphans
+
+
+def _annotation_of(audio: Path) -> Path | None:
+    siblings = {p.suffix.lower(): p for p in audio.parent.glob(audio.stem + ".*")
+                if p.stem == audio.stem}
+    return next((siblings[s] for s in ANNOTATION_SUFFIXES if s in siblings), None)
+
+
+def fingerprint(item: Item, video: bool, rules: Path | None) -> str:
+    """What an item's output depends on: its inputs' bytes and the options."""
+    digest = hashlib.sha256(f"v{FORMAT_VERSION} video={video}".encode())
+    for path in (item.audio, item.annotation, rules):
+        if path is not None:
+            digest.update(path.name.encode())
+            with path.open("rb") as handle:
+                for block in iter(lambda: handle.read(1 << 20), b""):
+                    digest.update(block)
+    return digest.hexdigest()
+
+
+def is_finished(out: Path, item: Item, key: str) -> bool:
+    try:
+        marker = json.loads((out / item.name / MARKER).read_text("utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(marker, dict) and marker.get("fingerprint") == key
+
+
+def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
+              rules: Path | None = None, progress: Progress | None = None) -> list[Outcome]:
+    """Process every unfinished item; write OUT/batch-report.json; return every outcome."""
+    items, outcomes = discover(corpus)
+    if not items and not outcomes:
+        raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
+    out.mkdir(parents=True, exist_ok=True)
+    todo = []
+    for item in items:
+        key = fingerprint(item, video, rules)
+        if is_finished(out, item, key):
+            outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged"))
+        else:
+            todo.append((item, key))
+    for outcome in _run_all(todo, out, jobs, video, rules, progress):
+        outcomes.append(outcome)
+    outcomes.sort(key=lambda o: o.name)
+    atomic_write_text(out / REPORT, json.dumps([asdict(o) for o in outcomes], indent=1) + "\n")
+    return outcomes
+
+
+def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
+             rules: Path | None, progress: Progress | None) -> Iterator[Outcome]:
+    if not todo:
+        return
+    workers = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
+    # "spawn": each worker starts clean (no Festival pipes or GL state inherited).
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures: dict[Future[Outcome], Item] = {
+            pool.submit(process_item, item, key, out, video, rules): item for item, key in todo}
+        for done, future in enumerate(as_completed(futures), start=1):
+            item = futures[future]
+            try:
+                yield future.result()
+            except Exception as exc:  # a worker that died: report it, go on
+                yield Outcome(item.name, "failed", f"{type(exc).__name__}: {exc}")
+            if progress is not None:
+                progress(done, len(todo))
+
+
+def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None) -> Outcome:
+    """Align one item and write its folder; any RuthError or OSError becomes a failure."""
+    try:
+        _process(item, key, out / item.name, video, rules)
+    except (RuthError, OSError) as exc:
+        return Outcome(item.name, "failed", str(exc))
+    return Outcome(item.name, "done")
+
+
+def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None) -> None:
+    from ruth_engine.align.command import aligned_files
+    from ruth_engine.schedule.rules import load_rules
+
+    (folder / MARKER).unlink(missing_ok=True)
+    markup, plain = read_annotation(item.annotation)
+    files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules))
+    write_files(folder, files)
+    if video:
+        from ruth_engine.render.video import render_video
+
+        render_video(schedule, folder / schedule.audio, folder / VIDEO_NAME)
+    atomic_write_text(folder / MARKER, json.dumps({"fingerprint": key, "audio": str(item.audio),
+                                                   "annotation": str(item.annotation)}) + "\n")
+
+
+def read_annotation(path: Path) -> tuple[Markup, bool]:
+    """The markup of an annotation file, and whether it is a bare transcript (no prosody)."""
+    from ruth_engine.align.text import text_markup
+    from ruth_engine.markup.reader import read_markup
+    from ruth_engine.markup.validate import validate
+
+    suffix = path.suffix.lower()
+    if suffix == ".txt":
+        try:
+            return text_markup(path.read_text("utf-8"), str(path)), True
+        except UnicodeDecodeError as exc:
+            raise CorpusError(f"{path}: the transcript is not UTF-8 text ({exc})") from exc
+    if suffix == ".ruth":
+        markup = read_markup(path)
+    else:
+        markup = _tiers_markup(path)
+        if not any(w.has("accent") or w.has("tone") for w in markup.words):
+            return text_markup(" ".join(w.text for w in markup.words), str(path)), True
+    validate(markup)
+    return markup, False
+
+
+def _tiers_markup(path: Path) -> Markup:
+    from ruth_engine.tiers.convert import tiers_to_markup
+    from ruth_engine.tiers.eaf import load_eaf
+    from ruth_engine.tiers.textgrid import load_textgrid
+
+    tierset = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
+    return tiers_to_markup(tierset)
