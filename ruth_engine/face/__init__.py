@@ -1,7 +1,8 @@
 """The RUTH head: a baked stylised mesh, its deformations, gaze and head pose (numpy only).
 
-The mesh and deformation modules load on first use, so that importing the parameter
-names (for a command line's help) costs nothing.
+The mesh loads on first use, so that importing the parameter names (for a command
+line's help) costs nothing. The deformation function is ``ruth_engine.face.deform.deform``
+(the package attribute ``deform`` is its module).
 """
 
 from __future__ import annotations
@@ -11,14 +12,13 @@ from typing import TYPE_CHECKING, Any
 from ruth_engine.face.params import DEFORMATIONS, PARAMETER_NAMES, FaceParams, ParamError, parse_params
 
 if TYPE_CHECKING:
-    from ruth_engine.face.deform import deform
     from ruth_engine.face.model import HeadModel, Part, load_head
 
 __all__ = ["DEFORMATIONS", "PARAMETER_NAMES", "FaceParams", "HeadModel", "ParamError", "Part",
-           "deform", "load_head", "parse_params"]
+           "load_head", "parse_params"]
 
-_LAZY = {"deform": "ruth_engine.face.deform", "HeadModel": "ruth_engine.face.model",
-         "Part": "ruth_engine.face.model", "load_head": "ruth_engine.face.model"}
+_LAZY = {"HeadModel": "ruth_engine.face.model", "Part": "ruth_engine.face.model",
+         "load_head": "ruth_engine.face.model"}
 
 
 def __getattr__(name: str) -> Any:

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ruth_engine.face import DEFORMATIONS, FaceParams, ParamError, Part, deform, load_head, parse_params
+from ruth_engine.face import DEFORMATIONS, FaceParams, ParamError, Part, load_head, parse_params
+from ruth_engine.face.deform import deform
 from ruth_engine.face.deform import blend, key_weights
 from ruth_engine.face.params import PARAMETER_NAMES
 
