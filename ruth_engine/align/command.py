@@ -4,7 +4,6 @@ writes it, its audio the recording), DIR/tracks.json (pitch, intensity) and the 
 from __future__ import annotations
 
 import argparse
-import importlib
 import io
 from pathlib import Path
 from typing import Any
@@ -13,7 +12,6 @@ from ruth_engine.align.aligner import align_markup
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio
-from ruth_engine.errors import RuthError
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import validate
@@ -25,10 +23,6 @@ from ruth_engine.schedule.rules import Rules, load_rules
 
 SCHEDULE_NAME = "schedule.json"
 RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
-
-
-class TextGridNotSupported(RuthError):
-    """--textgrid needs the TextGrid reader of ruth_engine.tiers."""
 
 
 def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
@@ -70,26 +64,9 @@ def transcript(args: argparse.Namespace) -> tuple[Markup, bool]:
         markup = read_markup(args.markup)
         validate(markup)
         return markup, False
-    words = textgrid_words(args.textgrid)
-    return text_markup(" ".join(words), str(args.textgrid)), True
+    from ruth_engine.batch import read_annotation
 
-
-def textgrid_words(path: str) -> list[str]:
-    """The labels of a TextGrid's ``words`` interval tier (through ruth_engine.tiers)."""
-    try:
-        module: Any = importlib.import_module("ruth_engine.tiers.textgrid")
-        parse = module.parse_textgrid
-    except (ImportError, AttributeError) as exc:
-        raise TextGridNotSupported("--textgrid is not yet supported: the TextGrid reader "
-                                   "(ruth_engine.tiers) is not installed") from exc
-    try:
-        text = Path(path).read_text("utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TextGridNotSupported(f"{path}: cannot read the TextGrid ({exc})") from exc
-    tier = parse(text, path).interval_tier("words")
-    if tier is None:
-        raise TextGridNotSupported(f"{path}: the TextGrid has no interval tier \"words\"")
-    return [word for item in tier.items for word in item.label.split()]
+    return read_annotation(Path(args.textgrid))
 
 
 def audio_copy(audio: Path, samples: Any, rate: int) -> tuple[str, bytes]:

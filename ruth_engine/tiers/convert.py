@@ -158,12 +158,27 @@ def _shown(value: str | None) -> str:
     return "(bare)" if value is None else repr(value)
 
 
+# Names corpora give their word tier besides ours (Praat and ELAN users vary).
+WORD_TIER_NAMES = (WORDS, "word", "orthography", "ortho", "transcription")
+
+
+def words_tier(tierset: TierSet) -> IntervalTier:
+    """The tier of words: ``words``, else one of WORD_TIER_NAMES (any case), else the only
+    interval tier there is."""
+    by_name = {t.name.lower(): t for t in tierset.tiers if isinstance(t, IntervalTier)}
+    tier = next((by_name[n] for n in WORD_TIER_NAMES if n in by_name), None)
+    if tier is None and len(by_name) == 1:
+        tier = next(iter(by_name.values()))
+    if tier is None or not tier.items:
+        raise TierError(f"the tiers have no {WORDS!r} interval tier with words in it "
+                        f"(tiers: {', '.join(tierset.names) or 'none'}; also accepted: "
+                        f"{', '.join(WORD_TIER_NAMES[1:])})")
+    return tier
+
+
 def tiers_to_markup(tierset: TierSet) -> Markup:
     """RUTH markup from the labels of a tier set (times only place labels on words)."""
-    words = tierset.interval_tier(WORDS)
-    if words is None or not words.items:
-        raise TierError(f"the tiers have no {WORDS!r} interval tier with words in it "
-                        f"(tiers: {', '.join(tierset.names) or 'none'})")
+    words = words_tier(tierset)
     builder = _Builder(words.items)
     _read_tones(tierset, builder)
     _read_registers(tierset, builder)

@@ -69,9 +69,33 @@ def test_align_the_soundtrack_of_a_copy_named_like_an_output(tmp_path: Path) -> 
 
 
 def test_align_with_a_textgrid_words_tier(tmp_path: Path) -> None:
-    pytest.importorskip("ruth_engine.tiers.textgrid")
     out = tmp_path / "out"
     assert main(["align", str(DATA / "damon_set_test.wav"), "--textgrid",
                  str(DATA / "damon_set_test.TextGrid"), "-o", str(out)]) == 0
     assert [w.text for w in load_schedule(out / "schedule.json").words] == [
         "damon", "fried", "the", "omelet"]
+
+
+def test_align_with_a_praat_word_tier_of_another_name(tmp_path: Path) -> None:
+    """praatio's bobby_words.TextGrid calls its tiers "word" and "phrase"."""
+    out = tmp_path / "out"
+    assert main(["align", str(DATA / "bobby.wav"), "--textgrid",
+                 str(DATA / "bobby_words.TextGrid"), "-o", str(out)]) == 0
+    assert [w.text.lower() for w in load_schedule(out / "schedule.json").words] == [
+        "bobby", "ripped", "the", "ledger"]
+
+
+def test_align_with_a_coded_textgrid_keeps_its_annotations(tmp_path: Path) -> None:
+    """A TextGrid with ToBI and brow tiers (here written by ruth convert) rides on the words."""
+    coded = tmp_path / "coded"
+    markup = tmp_path / "bobby.ruth"
+    markup.write_text('((Bobby ((accent "H*") (brow "1+2")))\n (ripped ((accent "H*") (tone "L-")))'
+                      '\n (the ())\n (ledger ((accent "L+H*") (tone "L-L%") (brow) (blink))))\n')
+    assert main(["align", str(DATA / "bobby.wav"), "--markup", str(markup), "-o", str(coded)]) == 0
+    grid = tmp_path / "bobby.TextGrid"
+    assert main(["convert", str(coded / "schedule.json"), str(grid)]) == 0
+    out = tmp_path / "out"
+    assert main(["align", str(DATA / "bobby.wav"), "--textgrid", str(grid), "-o", str(out)]) == 0
+    schedule = load_schedule(out / "schedule.json")
+    assert sorted(a.label for a in schedule.actions) == ["1+2", "blink"]
+    assert [p.register for p in schedule.phrases] == ["H", "H"]

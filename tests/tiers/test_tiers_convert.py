@@ -181,8 +181,15 @@ def test_tiers_markup_cannot_hold_are_refused_with_reasons(tier: IntervalTier | 
 
 
 def test_no_words_tier() -> None:
-    with pytest.raises(TierError, match="the tiers have no 'words' interval tier with words in it \\(tiers: tones\\)"):
+    with pytest.raises(TierError, match="the tiers have no 'words' interval tier with words in it "
+                       "\\(tiers: tones; also accepted: word, orthography, ortho, transcription\\)"):
         tiers_to_markup(TierSet(0.0, 1.0, (PointTier("tones"),)))
+
+
+def test_a_word_tier_by_another_name_is_found() -> None:
+    tierset = TierSet(0.0, 1.0, (IntervalTier("Word", (Interval(0.1, 0.5, "far"),)),
+                                 IntervalTier("phrase", (Interval(0.1, 0.5, "p1"),))))
+    assert [w.text for w in tiers_to_markup(tierset).words] == ["far"]
 
 
 def test_markup_must_match_the_schedule(figure6: Schedule) -> None:
