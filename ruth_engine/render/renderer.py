@@ -27,7 +27,7 @@ class HeadRenderer:
         self._nrm = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
         static = np.concatenate([m.part[:, None].astype(np.float32), m.fields], axis=1)
         self._static = ctx.buffer(np.ascontiguousarray(static, np.float32).tobytes())
-        self._ibo = ctx.buffer(np.ascontiguousarray(m.triangles, np.uint32).tobytes())
+        self._ibo = ctx.buffer(np.ascontiguousarray(_front_to_back(m), np.uint32).tobytes())
         self._vao = ctx.vertex_array(self._prog, [
             (self._pos, "3f", "in_pos"),
             (self._nrm, "3f", "in_normal"),
@@ -35,8 +35,9 @@ class HeadRenderer:
         ], index_buffer=self._ibo, index_element_size=4)
         bprog = ctx.program(vertex_shader=shaders.BACKDROP_VERTEX,
                             fragment_shader=shaders.BACKDROP_FRAGMENT)
-        quad = np.array([-1, -1, 1, -1, -1, 1, 1, 1], np.float32)
-        self._backdrop = ctx.vertex_array(bprog, [(ctx.buffer(quad.tobytes()), "2f", "in_xy")])
+        self._backdrop = ctx.vertex_array(bprog, [(ctx.buffer(_grid_xy().tobytes()), "2f", "in_xy")],
+                                          index_buffer=ctx.buffer(_grid_triangles().tobytes()),
+                                          index_element_size=4)
 
     def _uniform(self, name: str) -> moderngl.Uniform:
         u = self._prog[name]
@@ -54,13 +55,39 @@ class HeadRenderer:
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        self._backdrop.render(moderngl.TRIANGLE_STRIP)
-        self.ctx.enable(moderngl.DEPTH_TEST)
+        # The head first, back faces culled (every part is wound outward), then the backdrop
+        # at the far plane: the depth test drops its hidden pixels before they are shaded.
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self._vao.render(moderngl.TRIANGLES)
+        self.ctx.disable(moderngl.CULL_FACE)
+        self._backdrop.render(moderngl.TRIANGLES)
 
     def draw(self, fbo: moderngl.Framebuffer, params: FaceParams | None = None,
              view: str = "front") -> None:
         """Deform the head by ``params`` (neutral when None) and draw it into ``fbo``."""
         pos, nrm = deform(self.model, params if params is not None else FaceParams())
         self.draw_geometry(fbo, pos, nrm, view)
+
+
+def _grid_xy() -> NDArray[np.float32]:
+    """Clip-space vertices of the backdrop grid, row-major, (rows * cols, 2)."""
+    cols, rows = shaders.BACKDROP_GRID
+    x, y = np.meshgrid(np.linspace(-1, 1, cols), np.linspace(-1, 1, rows))
+    return np.ascontiguousarray(np.stack([x.ravel(), y.ravel()], 1), np.float32)
+
+
+def _grid_triangles() -> NDArray[np.uint32]:
+    cols, rows = shaders.BACKDROP_GRID
+    r, c = np.meshgrid(np.arange(rows - 1), np.arange(cols - 1), indexing="ij")
+    a = (r * cols + c).ravel()
+    quads = np.stack([a, a + 1, a + cols, a + 1, a + cols + 1, a + cols], 1)
+    return np.ascontiguousarray(quads.reshape(-1), np.uint32)
+
+
+def _front_to_back(m: HeadModel) -> NDArray[np.uint32]:
+    """Triangles nearest the face first (by rest-pose depth along +z), so that in the usual
+    views the depth test rejects hidden fragments (mouth lining, lids under the skin, the far
+    side of the head) before they are shaded."""
+    z = m.positions[m.triangles].mean(axis=1)[:, 2]
+    out: NDArray[np.uint32] = m.triangles[np.argsort(-z, kind="stable")]
+    return out

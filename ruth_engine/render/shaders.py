@@ -100,36 +100,46 @@ void main() {
     vec3 v = normalize(-v_pos);
     vec3 albedo; float spec; float shine;
     material(albedo, spec, shine);
-    vec3 key = normalize(vec3(-0.55, 0.6, 0.75));
-    vec3 fill = normalize(vec3(0.8, -0.1, 0.6));
-    vec3 rim = normalize(vec3(0.3, 0.5, -0.8));
-    vec3 light = vec3(1.0, 0.96, 0.9) * wrap(n, key, 0.5) * 0.85
-               + vec3(0.75, 0.82, 1.0) * wrap(n, fill, 0.6) * 0.35
+    // unit light directions (key above left, fill right, rim behind), folded at compile time
+    const vec3 KEY = vec3(-0.49693, 0.54210, 0.67763);
+    const vec3 FILL = vec3(0.79603, -0.09950, 0.59702);
+    const vec3 RIM = vec3(0.30305, 0.50508, -0.80812);
+    float nk = dot(n, KEY);
+    vec3 light = vec3(0.85, 0.816, 0.765) * max((nk + 0.5) * (1.0 / 1.5), 0.0)
+               + vec3(0.2625, 0.287, 0.35) * max((dot(n, FILL) + 0.6) * (1.0 / 1.6), 0.0)
                + vec3(0.30, 0.30, 0.32);
     vec3 c = albedo * light;
-    vec3 h = normalize(key + v);
-    c += spec * pow(max(dot(n, h), 0.0), shine) * vec3(1.0, 0.97, 0.92);
-    float r = pow(1.0 - max(dot(n, v), 0.0), 3.0) * wrap(n, rim, 0.3);
-    c += 0.35 * r * vec3(0.9, 0.95, 1.0);
-    f_color = vec4(pow(c, vec3(1.0 / 1.1)), 1.0);
+    float nh = max(dot(n, normalize(KEY + v)), 0.0);
+    c += spec * pow(nh, shine) * vec3(1.0, 0.97, 0.92);
+    float f = 1.0 - max(dot(n, v), 0.0);
+    c += (0.35 * f * f * f * max((dot(n, RIM) + 0.3) * (1.0 / 1.3), 0.0)) * vec3(0.9, 0.95, 1.0);
+    // c^(1/1.1), the display curve, as a fit in sqrt(c), c, c^2 (within 1/255 on 0..1.3)
+    c = max(c, 0.0);
+    f_color = vec4(0.094047 * sqrt(c) + c * (0.954343 - 0.047569 * c), 1.0);
 }
 """
+
+# The backdrop: a vertical gradient with a soft vignette, evaluated per vertex on a coarse
+# grid (BACKDROP_GRID) and interpolated, so each pixel costs one varying and no arithmetic;
+# drawn after the head at the far plane, so the depth test drops every hidden pixel early.
+BACKDROP_GRID = (16, 12)
 
 BACKDROP_VERTEX = """
 #version 330
 in vec2 in_xy;
-out vec2 v_xy;
-void main() { v_xy = in_xy; gl_Position = vec4(in_xy, 0.999, 1.0); }
+out vec3 v_color;
+void main() {
+    float t = 0.5 + 0.5 * in_xy.y;
+    vec3 c = mix(vec3(0.60, 0.66, 0.72), vec3(0.86, 0.89, 0.92), t);
+    vec2 q = in_xy * vec2(0.7, 0.5);
+    v_color = c * (1.0 - 0.18 * dot(q, q));
+    gl_Position = vec4(in_xy, 0.9999, 1.0);
+}
 """
 
 BACKDROP_FRAGMENT = """
 #version 330
-in vec2 v_xy;
+in vec3 v_color;
 out vec4 f_color;
-void main() {
-    float t = 0.5 + 0.5 * v_xy.y;
-    vec3 c = mix(vec3(0.60, 0.66, 0.72), vec3(0.86, 0.89, 0.92), t);
-    c *= 1.0 - 0.18 * dot(v_xy * vec2(0.7, 0.5), v_xy * vec2(0.7, 0.5));
-    f_color = vec4(c, 1.0);
-}
+void main() { f_color = vec4(v_color, 1.0); }
 """

@@ -1,0 +1,115 @@
+"""Assemble the head: mesh the skin, make the parts, compute fields and deformation keys."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ruth_engine.face.build import layout as L
+from ruth_engine.face.build import parts as P
+from ruth_engine.face.build import skin as S
+from ruth_engine.face.build.fields import importance, skin_fields
+from ruth_engine.face.build.mesh import I, decimate, marching, refine, vertex_normals
+from ruth_engine.face.build.sdf import F, gradient, smax
+from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
+
+import os
+
+SKIN_FACES = 2900
+GRID_STEP = 0.02 if os.environ.get("RUTH_BAKE_FAST") else 0.0125
+LO, HI = (-1.75, -2.72, -1.1), (1.75, 1.3, 1.12)
+
+
+def closed_skin(p: F) -> F:
+    return smax(S.skin(p), -(p[:, 1] + 2.7), 0.02)
+
+
+@dataclass
+class Assembly:
+    v: F
+    t: I
+    n: F
+    part: np.ndarray
+    fields: F
+    eye_index: np.ndarray
+    extra: F  # per-piece coordinate (lid alpha, tongue frontness, brow position)
+    side: F  # -1 or +1 for parts with a side, else sign(x)
+    lid: np.ndarray  # 0 none, 1 upper, 2 lower
+
+
+def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
+    v, t = marching(closed_skin, LO, HI, step)
+    v, t = decimate(v, t, faces, importance(v))
+    v = refine(closed_skin, v)
+    g = gradient(closed_skin, v)
+    n = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
+    z = np.zeros(len(v))
+    return P.Piece(v, t, n, z, z, z)
+
+
+def assemble(skin: P.Piece) -> Assembly:
+    pieces: list[tuple[P.Piece, Part, int, int, float]] = [(skin, Part.SKIN, -1, 0, 0.0)]
+    for e, c in enumerate(L.EYE_CENTRES):
+        side = -1.0 if c[0] < 0 else 1.0
+        pieces.append((P.eyeball(c), Part.EYE, e, 0, side))
+        pieces.append((P.lid(c, int(side), upper=True), Part.LID, -1, 1, side))
+        pieces.append((P.lid(c, int(side), upper=False), Part.LID, -1, 2, side))
+    pieces.append((P.teeth(upper=True), Part.TEETH, -1, 0, 0.0))
+    pieces.append((P.teeth(upper=False), Part.TEETH, -1, 3, 0.0))  # lid code 3: lower teeth
+    pieces.append((P.tongue(), Part.TONGUE, -1, 0, 0.0))
+    for side in (-1, 1):
+        pieces.append((P.brow(closed_skin, side), Part.BROW, -1, 0, float(side)))
+    vs, ts, ns, parts, fields, eyes, extra, sides, lids = [], [], [], [], [], [], [], [], []
+    base = 0
+    for pc, part, eye, lid, side in pieces:
+        k = len(pc.v)
+        vs.append(pc.v)
+        ts.append(pc.t + base)
+        ns.append(pc.n)
+        parts.append(np.full(k, int(part), np.int8))
+        f = np.zeros((k, len(FIELD_NAMES)))
+        if part == Part.SKIN:
+            f[:, :5] = skin_fields(pc.v)
+        f[:, 5] = pc.iris
+        f[:, 6] = pc.lash
+        f[:, 4] = np.where(part == Part.SKIN, f[:, 4], 0.0)
+        fields.append(f)
+        eyes.append(np.full(k, eye, np.int8))
+        extra.append(pc.extra)
+        sides.append(np.full(k, side) if side else np.sign(pc.v[:, 0]))
+        lids.append(np.full(k, lid, np.int8))
+        base += k
+    return Assembly(np.concatenate(vs), np.concatenate(ts), np.concatenate(ns), np.concatenate(parts),
+                    np.concatenate(fields), np.concatenate(eyes), np.concatenate(extra),
+                    np.concatenate(sides), np.concatenate(lids))
+
+
+def head_weight(v: F) -> F:
+    from ruth_engine.face.build.sdf import smoothstep
+
+    return smoothstep(L.NECK_FADE[0], L.NECK_FADE[1], v[:, 1])
+
+
+def build(step: float = GRID_STEP, faces: int = SKIN_FACES, verbose: bool = True) -> HeadModel:
+    from ruth_engine.face.build.keys import all_keys
+
+    t0 = time.perf_counter()
+    sk = skin_piece(step, faces)
+    a = assemble(sk)
+    if verbose:
+        print(f"geometry: {len(a.v)} vertices, {len(a.t)} triangles ({time.perf_counter() - t0:.1f} s)")
+    names, kdef, kval, koff = all_keys(a)
+    base_mesh_n = vertex_normals(a.v, a.t)
+    knrm = np.stack([vertex_normals(a.v + o, a.t) - base_mesh_n for o in koff]) if len(koff) else koff
+    if verbose:
+        print(f"keys: {len(kval)} ({time.perf_counter() - t0:.1f} s)")
+    f32 = np.float32
+    return HeadModel(
+        positions=a.v.astype(f32), normals=a.n.astype(f32), triangles=a.t.astype(np.uint32),
+        part=a.part, fields=a.fields.astype(f32), deformations=names,
+        key_deformation=np.asarray(kdef, np.int16), key_value=np.asarray(kval, f32),
+        key_offsets=np.asarray(koff, f32), key_normal_offsets=np.asarray(knrm, f32),
+        eye_index=a.eye_index, eye_centres=np.asarray(L.EYE_CENTRES, f32),
+        head_weight=head_weight(a.v).astype(f32), neck_pivot=np.asarray(L.NECK_PIVOT, f32))

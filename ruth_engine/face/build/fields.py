@@ -1,0 +1,43 @@
+"""Per-vertex colour fields on the skin and the importance that steers decimation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ruth_engine.face.build import layout as L
+from ruth_engine.face.build import skin as S
+from ruth_engine.face.build.sdf import F, smoothstep
+
+
+def _gauss(v: F, c: tuple[float, float, float], s: float) -> F:
+    d2 = np.sum((v - np.asarray(c)) ** 2, axis=1)
+    out: F = np.exp(-d2 / (s * s))
+    return out
+
+
+def skin_fields(v: F) -> F:
+    """Columns lip, inner, hair, cloth, blush (the model's FIELD_NAMES order), (n, 5)."""
+    lip = 0.004 - S.lips(v)
+    inner = np.minimum(-S.solid(v) - 0.035, 0.03 - S.mouth_opening(v))
+    hair = np.where(S.mouth_opening(v) > 0.05, v[:, 1] - S.hair_height(v), -1.0)
+    collar = -1.24 - 0.15 * np.exp(-((v[:, 0] / 0.3) ** 2)) * smoothstep(-0.3, 0.2, v[:, 2])
+    cloth = collar - v[:, 1]
+    m = v.copy()
+    m[:, 0] = np.abs(m[:, 0])
+    blush = _gauss(m, (0.37, -0.3, 0.6), 0.16)
+    return np.stack([lip, inner, hair, cloth, blush], axis=1)
+
+
+def importance(v: F) -> F:
+    m = v.copy()
+    m[:, 0] = np.abs(m[:, 0])
+    w = 1.0 + 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.2)
+    w += 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.08)
+    for c in L.EYE_CENTRES[1:]:
+        w += 3.0 * _gauss(m, c, 0.26)
+    w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
+    w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
+    w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.3)  # hairline
+    w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
+    w *= np.where(v[:, 1] < -1.5, 0.3, 1.0)
+    return w

@@ -1,0 +1,234 @@
+"""Key offsets of every deformation, from analytic region masks on the assembled head.
+
+A deformation is a list of (parameter value, offsets (n_vertices, 3)) keys; the engine
+interpolates piecewise-linearly between them, from zero offset at 0. Rotations (the jaw,
+the lids) get several keys so that in-between values follow the arc, not the chord.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ruth_engine.face.build import layout as L
+from ruth_engine.face.build import parts as P
+from ruth_engine.face.build.sdf import F, smoothstep
+from ruth_engine.face.model import Part
+from ruth_engine.face.params import DEFORMATIONS
+
+if TYPE_CHECKING:
+    from ruth_engine.face.build.bake import Assembly
+
+Keys = list[tuple[float, F]]
+
+
+def _gauss2(x: F, y: F, cx: float, cy: float, sx: float, sy: float) -> F:
+    out: F = np.exp(-(((x - cx) / sx) ** 2) - ((y - cy) / sy) ** 2)
+    return out
+
+
+class Masks:
+    """Region weights on the assembled head, shared by the deformations."""
+
+    def __init__(self, a: Assembly) -> None:
+        self.a = a
+        v = a.v
+        self.x, self.y, self.z = v[:, 0], v[:, 1], v[:, 2]
+        self.ax = np.abs(self.x)
+        self.sgn = np.sign(self.x)
+        self.skin = a.part == Part.SKIN
+        self.face = self.skin & (a.fields[:, 2] < 0)  # skin, not hair
+        dy = self.y - L.MOUTH_Y - L.mouth_curve(self.x) * np.exp(-((self.ax / 0.24) ** 4))
+        self.dy = dy
+        # Upper/lower split: knife-sharp between the lips, broadening across the cheeks.
+        wide = 0.008 + 0.3 * smoothstep(0.12, 0.5, self.ax)
+        sharp = 0.008 + 0.08 * smoothstep(0.12, 0.3, self.ax)
+        self.low_wide = smoothstep(-1.0, 1.0, -dy / wide)
+        self.low = smoothstep(-1.0, 1.0, -dy / sharp)
+        self.up = 1.0 - self.low
+        lip_depth = smoothstep(0.55, 0.75, self.z)
+        self.mouth = (np.exp(-((self.ax / 0.25) ** 4)) * np.exp(-((dy / 0.13) ** 2)) * lip_depth) * self.face
+        self.lower_lip = self.mouth * np.exp(-(((dy + 0.04) / 0.07) ** 2)) * self.low
+        self.upper_lip = self.mouth * np.exp(-(((dy - 0.03) / 0.07) ** 2)) * self.up
+        self.corner = np.clip((self.x / L.MOUTH_HALF_WIDTH) ** 2, 0.0, 1.5)
+        self.u = np.clip(self.x / L.MOUTH_HALF_WIDTH, -1.5, 1.5)
+        brows = a.part == Part.BROW
+        self.brow_region = (self.face * smoothstep(0.35, 0.65, self.z) + brows) * smoothstep(0.06, 0.2, self.y)
+
+    def part(self, part: Part, lid: int | None = None) -> NDArray[np.bool_]:
+        sel: NDArray[np.bool_] = self.a.part == part
+        if lid is not None:
+            sel = sel & (self.a.lid == lid)
+        return sel
+
+
+def _vec(dx: F | float, dy: F | float, dz: F | float, n: int) -> F:
+    return np.stack([np.broadcast_to(dx, (n,)), np.broadcast_to(dy, (n,)), np.broadcast_to(dz, (n,))], 1)
+
+
+def jaw_weight(m: Masks) -> F:
+    w = m.low_wide * smoothstep(-0.3, 0.25, m.z) * smoothstep(-1.15, -0.8, m.y) * m.skin
+    w = np.where(m.part(Part.TEETH, lid=3), 1.0, w)
+    w = np.where(m.part(Part.TONGUE), 0.92, w)
+    return w
+
+
+def rotate_x(v: F, pivot: tuple[float, float, float], angle: F) -> F:
+    q = v - np.asarray(pivot)
+    c, s = np.cos(angle), np.sin(angle)
+    out = q.copy()
+    out[:, 1] = q[:, 1] * c - q[:, 2] * s
+    out[:, 2] = q[:, 1] * s + q[:, 2] * c
+    res: F = out + np.asarray(pivot)
+    return res
+
+
+def jaw(m: Masks) -> Keys:
+    w = jaw_weight(m)
+    return [(t, rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(L.JAW_OPEN_DEG * t)) - m.a.v)
+            for t in (0.25, 0.5, 0.75, 1.0)]
+
+
+def stretch(m: Masks) -> Keys:
+    n = len(m.x)
+    thin = -0.25 * m.dy * np.exp(-((m.dy / 0.06) ** 2))
+    return [(1.0, _vec(0.05 * m.u * m.mouth, thin * m.mouth, -0.02 * m.corner * m.mouth, n))]
+
+
+def lower_corners(m: Masks) -> Keys:
+    n = len(m.x)
+    dy = (-0.032 * m.corner + 0.01 * (1 - np.minimum(m.corner, 1)) * m.low) * m.mouth
+    return [(1.0, _vec(0.0, dy, -0.005 * m.corner * m.mouth, n))]
+
+
+def round_upper(m: Masks) -> Keys:
+    n = len(m.x)
+    flat = 1 - np.minimum(m.corner, 1)
+    dx = (-0.4 * m.up - 0.2 * m.low) * m.x * m.mouth
+    dz = 0.05 * m.upper_lip * (1 - 0.5 * np.minimum(m.corner, 1))
+    return [(1.0, _vec(dx, 0.022 * m.upper_lip * flat, dz, n))]
+
+
+def raise_upper(m: Masks) -> Keys:
+    n = len(m.x)
+    w = m.upper_lip * (1 - 0.5 * np.minimum(m.corner, 1))
+    return [(1.0, _vec(0.0, 0.04 * w, 0.008 * w, n))]
+
+
+def pout_lower(m: Masks) -> Keys:
+    n = len(m.x)
+    return [(1.0, _vec(0.0, -0.012 * m.lower_lip, 0.06 * m.lower_lip, n))]
+
+
+def lower_lower(m: Masks) -> Keys:
+    n = len(m.x)
+    w = m.lower_lip * (1 - 0.6 * np.minimum(m.corner, 1))
+    return [(1.0, _vec(0.0, -0.06 * w, 0.012 * w, n))]
+
+
+def tuck_lower(m: Masks) -> Keys:
+    n = len(m.x)
+    w = m.lower_lip * (1 - 0.5 * np.minimum(m.corner, 1))
+    return [(1.0, _vec(0.0, 0.014 * w, -0.07 * w, n))]
+
+
+def tongue_up(m: Masks) -> Keys:
+    e = m.a.extra * m.part(Part.TONGUE)
+    n = len(m.x)
+    return [(0.5, _vec(0.0, 0.07 * e ** 1.5, -0.015 * e, n)), (1.0, _vec(0.0, 0.12 * e ** 1.5, -0.04 * e, n))]
+
+
+TONGUE_OUT_JAW_DEG = 6.0  # the jaw drops a little so the tongue passes between the teeth
+
+
+def tongue_out(m: Masks) -> Keys:
+    """The tongue slides forward between the teeth, flattening; the jaw parts a little with it
+    (two keys, so the jaw follows its arc and the tongue clears the teeth all the way)."""
+    t = m.part(Part.TONGUE)
+    e = m.a.extra * t
+    n = len(m.x)
+    w = jaw_weight(m)
+    keys = []
+    for k in (0.5, 1.0):
+        opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 1.6 * k)))
+        slide = _vec(-0.1 * m.x * e, (0.05 * e - 0.2 * (m.y - (L.MOUTH_Y - 0.1)) * t) * k,
+                     (0.16 * t + 0.06 * e) * k, n)
+        keys.append((k, opened - m.a.v + slide))
+    return keys
+
+
+def _brow(m: Masks, cx: float, cy: float, sx: float, sy: float) -> F:
+    out: F = _gauss2(m.ax, m.y, cx, cy, sx, sy) * m.brow_region
+    return out
+
+
+def brow_inner(m: Masks) -> Keys:
+    g = _brow(m, 0.13, 0.26, 0.15, 0.15)
+    return [(1.0, _vec(0.0, 0.1 * g, 0.01 * g, len(g)))]
+
+
+def brow_outer(m: Masks) -> Keys:
+    g = _brow(m, 0.45, 0.24, 0.17, 0.15)
+    return [(1.0, _vec(0.0, 0.095 * g, 0.0, len(g)))]
+
+
+def frown(m: Masks) -> Keys:
+    g = _brow(m, 0.12, 0.25, 0.16, 0.13)
+    return [(1.0, _vec(-0.05 * m.sgn * g, -0.065 * g, 0.02 * g, len(g)))]
+
+
+def _lid_keys(m: Masks, upper: bool, closes: list[float], values: list[float]) -> Keys:
+    keys = []
+    for t, c in zip(values, closes):
+        off = np.zeros_like(m.a.v)
+        for e, centre in enumerate(L.EYE_CENTRES):
+            side = -1 if centre[0] < 0 else 1
+            sel = m.part(Part.LID, lid=1 if upper else 2) & (m.a.side == side)
+            off[sel] = P.lid_points(centre, side, upper, close=c) - m.a.v[sel]
+        keys.append((t, off))
+    return keys
+
+
+def blink(m: Masks) -> Keys:
+    vals = [0.2, 0.4, 0.6, 0.8, 1.0]
+    up = _lid_keys(m, True, vals, vals)
+    low = _lid_keys(m, False, [0.1 * v for v in vals], vals)
+    return [(t, a + b) for (t, a), (_, b) in zip(up, low)]
+
+
+def smile(m: Masks) -> Keys:
+    n = len(m.x)
+    wide = np.exp(-((m.ax / 0.42) ** 4)) * np.exp(-((m.dy / 0.24) ** 2)) * smoothstep(0.3, 0.7, m.z) * m.face
+    cs = smoothstep(0.0, 1.0, m.ax / 0.17)
+    part_lips = 0.012 * m.upper_lip - 0.014 * m.lower_lip
+    mouth = _vec(0.035 * m.sgn * cs * wide, 0.07 * cs ** 2 * wide + part_lips, -0.03 * cs * wide, n)
+    cheek = _gauss2(m.ax, m.y, 0.33, -0.28, 0.17, 0.14) * m.face * smoothstep(0.3, 0.6, m.z)
+    cheeks = _vec(0.0, 0.025 * cheek, 0.012 * cheek, n)
+    (_, lid_half), (_, lid_full) = _lid_keys(m, False, [0.3, 0.6], [0.5, 1.0])
+    return [(0.5, 0.6 * mouth + 0.3 * cheeks + lid_half), (1.0, mouth + cheeks + lid_full)]
+
+
+MAKERS: dict[str, Callable[[Masks], Keys]] = {
+    "jaw": jaw, "stretch": stretch, "lower_corners": lower_corners, "round_upper": round_upper,
+    "raise_upper": raise_upper, "pout_lower": pout_lower, "lower_lower": lower_lower,
+    "tuck_lower": tuck_lower, "tongue_up": tongue_up, "tongue_out": tongue_out,
+    "brow_inner": brow_inner, "brow_outer": brow_outer, "frown": frown, "smile": smile, "blink": blink,
+}
+
+
+def all_keys(a: Assembly) -> tuple[tuple[str, ...], list[int], list[float], F]:
+    """Every key of every deformation: (names, deformation index, value, offsets)."""
+    m = Masks(a)
+    kdef: list[int] = []
+    kval: list[float] = []
+    offs: list[F] = []
+    for i, name in enumerate(DEFORMATIONS):
+        for t, off in MAKERS[name](m):
+            kdef.append(i)
+            kval.append(t)
+            offs.append(off)
+    stacked: F = np.stack(offs)
+    return DEFORMATIONS, kdef, kval, stacked

@@ -1,0 +1,191 @@
+"""The skin as one signed distance field: head, face, hair volume, neck and shoulders.
+
+Smooth unions of ellipsoids and capsules; the mouth is a flat slit between the lips
+joined to a cavity behind them, so the one closed skin surface runs in through the lips
+and lines the mouth. Hair is extra volume on the cranium, told apart by colour.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ruth_engine.face.build import layout as L
+from ruth_engine.face.build.sdf import F, capsule, ellipsoid, smax, smin, smoothstep
+
+
+def _mirror(p: F) -> F:
+    q = p.copy()
+    q[:, 0] = np.abs(q[:, 0])
+    return q
+
+
+def cranium(p: F) -> F:
+    return ellipsoid(p, (0.0, 0.22, -0.08), (0.76, 0.9, 0.9))
+
+
+def face_mass(p: F) -> F:
+    m = _mirror(p)
+    d = cranium(p)
+    d = smin(d, ellipsoid(p, (0.0, -0.14, 0.16), (0.66, 0.56, 0.6)), 0.2)
+    # A short, round lower face: the jaw stays inside the cheeks' line and ends in a soft chin.
+    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.3), (0.46, 0.3, 0.44)), 0.2)  # jaw
+    d = smin(d, ellipsoid(m, (0.33, -0.24, 0.5), (0.29, 0.25, 0.27)), 0.16)  # full cheeks
+    d = smin(d, ellipsoid(p, (0.0, -0.67, 0.67), (0.2, 0.125, 0.17)), 0.14)  # chin
+    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.565), (0.27, 0.18, 0.24)), 0.12)  # muzzle
+    d = smin(d, capsule(m, (0.1, 0.22, 0.69), (0.45, 0.24, 0.57), 0.09), 0.14)  # brow ridge
+    return d
+
+
+def nose(p: F) -> F:
+    m = _mirror(p)
+    d = capsule(p, (0.0, 0.03, 0.77), (0.0, -0.18, 0.88), 0.045)
+    d = smin(d, ellipsoid(p, (0.0, -0.21, 0.895), (0.066, 0.058, 0.06)), 0.05)  # a small button tip
+    d = smin(d, ellipsoid(m, (0.065, -0.245, 0.835), (0.05, 0.04, 0.05)), 0.045)
+    return d
+
+
+def ears(p: F) -> F:
+    m = _mirror(p)
+    q = m - np.array([0.75, -0.06, -0.06])
+    # tilt the ear back a little and flare it from the head, so it shows from the front
+    c, s = np.cos(0.42), np.sin(0.42)
+    q = np.stack([q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c], axis=1)
+    outer = ellipsoid(q, (0.0, 0.0, 0.0), (0.07, 0.22, 0.14))
+    bowl = ellipsoid(q, (0.05, 0.0, 0.01), (0.05, 0.15, 0.09))
+    return smax(outer, -bowl, 0.03)
+
+
+def lips(p: F) -> F:
+    m = _curved(_mirror(p))
+    q = _curved(p)
+    y, z = L.MOUTH_Y, L.MOUTH_Z
+    up = ellipsoid(m, (0.075, y + 0.034, z + 0.02), (0.11, 0.035, 0.05))  # two lobes: cupid's bow
+    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.01), (0.2, 0.027, 0.045)), 0.03)
+    low = ellipsoid(q, (0.0, y - 0.04, z + 0.008), (0.165, 0.042, 0.058))
+    return smin(up, low, 0.015)
+
+
+def _curved(p: F) -> F:
+    """Points in the mouth's frame: the line between the lips bends up at the corners."""
+    q = p.copy()
+    q[:, 1] -= L.mouth_curve(p[:, 0])
+    return q
+
+
+def neck_and_shoulders(p: F) -> F:
+    m = _mirror(p)
+    # A short, sturdy neck on high shoulders (a young person's, not a giraffe's).
+    d = capsule(p, (0.0, -0.45, -0.16), (0.0, -1.7, -0.2), 0.44)
+    d = smin(d, ellipsoid(m, (0.0, -0.92, -0.02), (0.36, 0.3, 0.36)), 0.16)  # throat
+    d = smin(d, capsule(m, (0.25, -1.72, -0.22), (1.3, -1.95, -0.28), 0.4), 0.45)  # shoulders
+    d = smin(d, ellipsoid(p, (0.0, -2.05, -0.12), (0.98, 0.5, 0.57)), 0.3)  # chest
+    return d
+
+
+def bald(p: F) -> F:
+    """The skin with no hair and no openings."""
+    d = smin(face_mass(p), nose(p), 0.07)
+    d = smin(d, ears(p), 0.05)
+    d = smin(d, lips(p), 0.035)
+    return smin(d, neck_and_shoulders(p), 0.15)
+
+
+def hair_height(p: F) -> F:
+    """Height of the hairline around the head: a side-swept fringe, high at the temples,
+    over the ears, low at the nape."""
+    ang = np.arctan2(p[:, 0], p[:, 2])  # 0 at the front, +-pi at the back
+    front = np.clip(np.cos(ang), 0, 1)
+    back = np.clip(-np.cos(ang), 0, 1)
+    side = np.exp(-(((np.abs(ang) - 1.62) / 0.32) ** 2))  # clear of the ears
+    h = 0.14 + 0.48 * front ** 1.3 - 0.6 * back ** 1.2 + 0.1 * side
+    x = p[:, 0]
+    # a fringe swept from a parting on the model's left: low over the right brow, with soft
+    # broad scallops (low frequency, so the colour edge survives decimation)
+    sweep = -0.15 + 0.2 * smoothstep(-0.5, 0.4, x) - 0.05 * np.exp(-(((x + 0.12) / 0.2) ** 2))
+    out: F = h + sweep * front
+    return out
+
+
+def cone(p: F, a: tuple[float, float, float], b: tuple[float, float, float], ra: float, rb: float) -> F:
+    """A capsule tapering from radius ``ra`` at ``a`` to ``rb`` at ``b`` (approximate)."""
+    pa = p - np.asarray(a)
+    ba = np.asarray(b) - np.asarray(a)
+    h = np.clip(pa @ ba / float(ba @ ba), 0.0, 1.0)
+    out: F = np.linalg.norm(pa - h[:, None] * ba, axis=1) - (ra + (rb - ra) * h)
+    return out
+
+
+# Locks of the fringe, root to tip, swept from a parting on the model's right.
+LOCKS = (
+    ((-0.25, 0.98, 0.35), (0.02, 0.5, 0.8)),
+    ((-0.1, 1.0, 0.3), (0.22, 0.48, 0.77)),
+    ((0.05, 1.0, 0.25), (0.42, 0.46, 0.67)),
+    ((0.2, 0.95, 0.2), (0.6, 0.36, 0.5)),
+    ((-0.3, 0.95, 0.35), (-0.2, 0.55, 0.77)),
+    ((-0.45, 0.85, 0.3), (-0.58, 0.42, 0.47)),
+)
+TUFTS = (  # volume at the back of the crown and the nape
+    ((0.0, 0.8, -0.5), (0.5, 0.36, 0.36)),
+    ((0.0, 0.32, -0.72), (0.52, 0.42, 0.27)),
+)
+
+
+def hair(p: F) -> F:
+    """Hair volume: a cap thickening towards the crown, and a side-swept fringe of locks."""
+    h = hair_height(p)
+    # Thickness grows smoothly from nothing at the hairline, so that the hairline is a
+    # clean colour edge rather than a shelf (shelves decimate into a ragged zigzag).
+    front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1) ** 2
+    g = np.clip((p[:, 1] - h) / (0.16 - 0.06 * front), 0.0, 1.0)  # a smoothstep, narrower at the front
+    grow = g * g * (3.0 - 2.0 * g)
+    # fuller over the forehead: the fringe stands off the brow in a soft roll
+    thick = (0.035 + 0.1 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
+    cap = ellipsoid(p, (0.0, 0.22, -0.08), (0.76, 0.9, 0.9)) - thick
+    for c, r in TUFTS:
+        cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
+    return cap
+
+
+def mouth_opening(p: F) -> F:
+    slit = ellipsoid(_curved(p), (0.0, L.MOUTH_Y, L.MOUTH_Z), (L.MOUTH_HALF_WIDTH, 0.009, 0.22))
+    cavity = ellipsoid(p, (0.0, L.MOUTH_Y - 0.03, 0.42), (0.21, 0.17, 0.3))
+    return smin(slit, cavity, 0.05)
+
+
+EYE_CUT_DEPTH = 0.05  # beyond the eyeball: how deep the eye openings are cut
+EYE_CUT_MARGIN_DEG = 3.0  # how far the skin's opening lies outside the open lids' edges
+
+
+def eye_dimples(p: F) -> F:
+    """The eye openings: for each eye, the almond between the open lids' edges (seen from the
+    eye centre, a little wider), cut to just beyond the eyeball. The skin itself frames the eye,
+    so the lid shells stay under the skin except in the opening (no ring of lid round the eye)."""
+    from ruth_engine.face.build.parts import BETA_INNER, BETA_OUTER, _lid_frame, lid_edge, lid_opening
+
+    d = np.full(len(p), 10.0)
+    for c in L.EYE_CENTRES:
+        side = -1 if c[0] < 0 else 1
+        q = (p - np.asarray(c)) @ _lid_frame(side)
+        r = np.maximum(np.linalg.norm(q, axis=1), 1e-9)
+        beta = np.degrees(np.arccos(np.clip(side * q[:, 0] / r, -1.0, 1.0)))
+        alpha = np.degrees(np.arctan2(q[:, 1], q[:, 2]))
+        up, lo = lid_edge(beta, True), lid_edge(beta, False)
+        ang = np.maximum(np.maximum(lo - alpha, alpha - up), np.maximum(BETA_OUTER - beta, beta - BETA_INNER))
+        # wider than the open lids in the middle, narrower at the corners, so the skin closes
+        # over the lids' corners in a rounded end rather than a thin slot
+        s = lid_opening(beta)
+        ang = ang - (EYE_CUT_MARGIN_DEG + 1.5) * s + 1.5
+        wedge = np.radians(ang) * r * np.maximum(np.sin(np.radians(beta)), 0.3)
+        ball = r - (L.EYE_RADIUS + EYE_CUT_DEPTH)
+        d = np.minimum(d, np.maximum(wedge, ball))
+    return d
+
+
+def solid(p: F) -> F:
+    """Skin and hair, with no openings: used to tell the inside of the mouth by depth."""
+    return smin(bald(p), hair(p), 0.04)
+
+
+def skin(p: F) -> F:
+    d = smax(solid(p), -eye_dimples(p), 0.025)
+    return smax(d, -mouth_opening(p), 0.012)
