@@ -1,0 +1,7 @@
+"""``python -m workbench [FILE]``."""
+
+import sys
+
+from workbench.app import main
+
+sys.exit(main())

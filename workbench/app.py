@@ -1,0 +1,97 @@
+"""``ruth-workbench [FILE]``: the application, and ``--screenshot`` for tests and docs."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+
+EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT = 0, 1, 2, 3
+SCREENSHOT_TIMEOUT_S = 120.0
+NO_DISPLAY = """ruth-workbench: there is no display (DISPLAY and WAYLAND_DISPLAY are not set).
+On a machine without one, run it inside a virtual X server:
+    xvfb-run -a ruth-workbench [FILE]
+    xvfb-run -a ruth-workbench --screenshot OUT.png [FILE]
+(Debian: apt-get install xvfb xauth, or `make setup`.) For a screenshot with no X server at
+all, QT_QPA_PLATFORM=offscreen ruth-workbench --screenshot OUT.png draws the face through EGL."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ruth-workbench", description="RUTH Workbench: waveform, "
+                                "pitch and tiers beside a live RUTH viewport.")
+    p.add_argument("file", nargs="?", type=Path, help="RUTH markup (.ruth, synthesised with "
+                   "Festival) or a schedule .json beside its audio; default: the bundled example")
+    p.add_argument("--voice", default=DEFAULT_VOICE, choices=sorted(VOICES),
+                   help=f"Festival voice for markup (default {DEFAULT_VOICE})")
+    p.add_argument("--screenshot", metavar="OUT.png", type=Path,
+                   help="load, draw the window once, save a screenshot and exit")
+    p.add_argument("--at", type=float, default=0.0, metavar="SECONDS",
+                   help="put the cursor here once loaded (default 0)")
+    p.add_argument("--select", type=float, nargs=2, metavar=("FROM", "TO"),
+                   help="select this span once loaded")
+    p.add_argument("--size", default=(1440, 900), type=window_size, metavar="WxH",
+                   help="window size in pixels (default 1440x900)")
+    return p
+
+
+def window_size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, e.g. 1440x900, not {text!r}")
+    if width < 320 or height < 240:
+        raise argparse.ArgumentTypeError(f"{text} is smaller than 320x240")
+    return width, height
+
+
+def has_display() -> bool:
+    platform = os.environ.get("QT_QPA_PLATFORM", "")
+    if platform and not platform.startswith(("xcb", "wayland")):
+        return True  # offscreen, minimal, eglfs, ...: Qt needs no display server
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if not has_display():
+        print(NO_DISPLAY, file=sys.stderr)
+        return EXIT_NO_DISPLAY
+    from PySide6.QtWidgets import QApplication
+
+    from workbench.qt.viewport import request_gl_format
+
+    request_gl_format()
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setApplicationName("RUTH Workbench")
+    return run(args)
+
+
+def run(args: argparse.Namespace) -> int:
+    from PySide6.QtWidgets import QApplication
+
+    from workbench.qt.build import build_workbench
+    from workbench.qt.screenshot import arrange_screenshot, place, when_loaded
+    from workbench.session import bundled_example
+
+    wb = build_workbench(args.voice)
+    wb.window.resize(*args.size)
+    wb.window.show()
+    code = [EXIT_OK]
+
+    def done(result: int) -> None:
+        code[0] = result
+        QApplication.quit()
+    wb.session.open(args.file or bundled_example())
+    if args.screenshot is not None:
+        arrange_screenshot(wb, args.screenshot, args.at, args.select, SCREENSHOT_TIMEOUT_S, done)
+    else:
+        when_loaded(wb, lambda ok: place(wb, args.at, args.select) if ok else None)
+    try:
+        QApplication.exec()
+    finally:
+        wb.close()
+    return code[0]

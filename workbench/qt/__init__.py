@@ -1,0 +1,1 @@
+"""The Qt layer: views constructed with the document, subscribing to its signals."""

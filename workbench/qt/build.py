@@ -1,0 +1,51 @@
+"""Building one workbench: document, loader thread, session, playback and window."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ruth_engine.speech.voices import DEFAULT_VOICE
+from workbench.clock import AnimationClock, TimeSource
+from workbench.document import Document
+from workbench.loader import Loader, SyncLoader
+from workbench.qt.model import QtDocument, ReplyBridge
+from workbench.qt.playback import Playback
+from workbench.qt.window import MainWindow
+from workbench.session import Session
+from workbench.sources import FestivalSynthesiser, Synthesiser
+
+
+@dataclass
+class Workbench:
+    document: Document
+    qdoc: QtDocument
+    session: Session
+    loader: Loader | SyncLoader
+    synthesiser: Synthesiser
+    playback: Playback
+    window: MainWindow
+
+    def close(self) -> None:
+        """Stop playback, close the window, end the loader thread and Festival."""
+        self.playback.stop()
+        self.window.close()
+        self.window.deleteLater()
+        self.loader.close()
+        closer = getattr(self.synthesiser, "close", None)
+        if callable(closer):
+            closer()
+
+
+def build_workbench(voice: str = DEFAULT_VOICE, synthesiser: Synthesiser | None = None,
+                    sync: bool = False, time_source: TimeSource | None = None) -> Workbench:
+    """A QApplication must exist. ``sync`` runs loads on the calling thread (tests)."""
+    document = Document()
+    qdoc = QtDocument(document)
+    bridge = ReplyBridge(document, qdoc)
+    loader: Loader | SyncLoader = (SyncLoader if sync else Loader)(bridge.deliver)
+    synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
+    session = Session(document, loader.submit, synth)
+    clock = AnimationClock(time_source) if time_source is not None else AnimationClock()
+    playback = Playback(qdoc, clock, qdoc)
+    window = MainWindow(qdoc, session, playback)
+    return Workbench(document, qdoc, session, loader, synth, playback, window)

@@ -1,0 +1,74 @@
+"""Waiting for the first load, and ``--screenshot``: draw the window once and save it."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QApplication
+
+from workbench.qt.build import Workbench
+
+
+def when_loaded(wb: Workbench, then: Callable[[bool], None]) -> None:
+    """Call ``then(ok)`` once the request in flight is answered (at once if none is)."""
+    doc = wb.document
+    if not doc.busy:
+        QTimer.singleShot(0, lambda: then(doc.loaded is not None))
+        return
+
+    def answered(busy: bool) -> None:
+        if not busy:
+            doc.busy_changed.disconnect(answered)
+            then(doc.loaded is not None)
+    doc.busy_changed.connect(answered)
+
+
+def place(wb: Workbench, at: float, select: Sequence[float] | None) -> None:
+    if select:
+        wb.document.set_selection((select[0], select[1]))
+    wb.document.set_cursor(at)
+
+
+def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[float] | None,
+                       timeout_s: float, done: Callable[[int], None]) -> None:
+    """Once loaded: place the cursor, wait for the viewport's next frame, save the window
+    to ``out`` and call ``done(0)``; ``done(1)`` if loading failed, ``done(3)`` on timeout."""
+    status: list[str] = []
+    wb.qdoc.status.connect(status.append)
+    QTimer.singleShot(int(timeout_s * 1000), lambda: _give_up(done, timeout_s))
+
+    def loaded(ok: bool) -> None:
+        if not ok:
+            print(f"ruth-workbench: {status[-1] if status else 'loading failed'}", file=sys.stderr)
+            done(1)
+            return
+        place(wb, at, select)
+        viewport = wb.window.viewport
+        armed = [True]
+
+        def painted() -> None:
+            if armed[0]:
+                armed[0] = False
+                QTimer.singleShot(100, save)
+        viewport.painted.connect(painted)
+        viewport.update()
+
+    def save() -> None:
+        QApplication.processEvents()
+        out.parent.mkdir(parents=True, exist_ok=True)
+        if not wb.window.grab().save(str(out)):
+            print(f"ruth-workbench: cannot write {out}", file=sys.stderr)
+            done(1)
+            return
+        print(f"screenshot: {out}")
+        done(0)
+    when_loaded(wb, loaded)
+
+
+def _give_up(done: Callable[[int], None], timeout_s: float) -> None:
+    print(f"ruth-workbench: nothing loaded within {timeout_s:.0f} s", file=sys.stderr)
+    done(3)
+

@@ -1,0 +1,206 @@
+"""Waveform, pitch track and tiers on one time axis, with the cursor and the selection."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
+
+from workbench.document import Loaded
+from workbench.qt.model import QtDocument
+from workbench.qt.tierplot import draw_tiers
+from workbench.qt.timeview import TimeViewBox
+from workbench.tiers import empty_tiers, schedule_tiers
+
+AXIS_WIDTH = 78  # px: the same for every plot, so their time axes line up
+CURSOR = QColor(220, 30, 30)
+SELECTION = QColor(255, 205, 80, 70)
+WAVE = QColor(20, 20, 20)
+PITCH = QColor(30, 90, 220)
+SCROLL_STEPS_PER_S = 1000  # the scrollbar moves in milliseconds
+
+pg.setConfigOptions(foreground="k", antialias=True)
+
+
+class TimelineView(QWidget):
+    """Constructed with the document; follows its loaded result, cursor and selection."""
+
+    def __init__(self, qdoc: QtDocument, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.qdoc = qdoc
+        self.graphics = pg.GraphicsLayoutWidget()
+        self.graphics.setBackground("w")
+        self.graphics.ci.layout.setSpacing(0)
+        self.wave = self._plot(0, "Sound")
+        self.pitch = self._plot(1, "F0 (Hz)")
+        self.tiers = self._plot(2, "")
+        self.graphics.ci.layout.setRowStretchFactor(0, 3)
+        self.graphics.ci.layout.setRowStretchFactor(1, 2)
+        self.graphics.ci.layout.setRowStretchFactor(2, 5)
+        self.tiers.invertY(True)
+        self.tiers.showAxis("bottom")
+        self.tiers.setLabel("bottom", "time", units="s")
+        self.scrollbar = QScrollBar(Qt.Orientation.Horizontal)
+        self.scrollbar.valueChanged.connect(self._scrolled)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.graphics, 1)
+        layout.addWidget(self.scrollbar)
+        self.wave_curve = pg.PlotDataItem(pen=pg.mkPen(WAVE, width=1))
+        self.wave_curve.setDownsampling(auto=True, method="peak")
+        self.wave_curve.setClipToView(True)
+        self.pitch_curve = pg.PlotDataItem(pen=pg.mkPen(PITCH, width=2.5), connect="finite")
+        self.wave.addItem(self.wave_curve)
+        self.pitch.addItem(self.pitch_curve)
+        self.cursors = [self._cursor_line(p) for p in self.plots]
+        self.regions = [self._region(p) for p in self.plots]
+        draw_tiers(self.tiers, empty_tiers(), 1.0)
+        self._readd_overlays(self.tiers, 2)
+        self.wave.setYRange(-1, 1, padding=0.05)
+        self.pitch.setYRange(50, 300, padding=0)
+        self.wave.vb.sigXRangeChanged.connect(self._range_changed)
+        qdoc.loaded.connect(self._show)
+        qdoc.cursor.connect(self._move_cursor)
+        qdoc.selection.connect(self._show_selection)
+
+    @property
+    def plots(self) -> list[pg.PlotItem]:
+        return [self.wave, self.pitch, self.tiers]
+
+    # -- building ---------------------------------------------------------------------
+
+    def _plot(self, row: int, label: str) -> pg.PlotItem:
+        vb = TimeViewBox()
+        plot = self.graphics.addPlot(row=row, col=0, viewBox=vb)
+        plot.hideButtons()
+        plot.hideAxis("bottom")
+        axis = plot.getAxis("left")
+        axis.setWidth(AXIS_WIDTH)
+        axis.enableAutoSIPrefix(False)
+        if label:
+            plot.setLabel("left", label)
+        vb.clicked.connect(self._clicked)
+        vb.dragged.connect(self._dragged)
+        if row:
+            plot.setXLink(self.wave)
+        return plot
+
+    def _cursor_line(self, plot: pg.PlotItem) -> pg.InfiniteLine:
+        line = pg.InfiniteLine(0.0, angle=90, movable=True, pen=pg.mkPen(CURSOR, width=1.5),
+                               hoverPen=pg.mkPen(CURSOR, width=3))
+        line.setZValue(20)
+        line.sigPositionChanged.connect(self._cursor_dragged)
+        plot.addItem(line, ignoreBounds=True)
+        return line
+
+    def _region(self, plot: pg.PlotItem) -> pg.LinearRegionItem:
+        region = pg.LinearRegionItem((0, 0), movable=False, brush=pg.mkBrush(SELECTION),
+                                     pen=pg.mkPen(None))
+        region.setZValue(-10)
+        region.setVisible(False)
+        plot.addItem(region, ignoreBounds=True)
+        return region
+
+    def _readd_overlays(self, plot: pg.PlotItem, index: int) -> None:
+        plot.addItem(self.regions[index], ignoreBounds=True)
+        plot.addItem(self.cursors[index], ignoreBounds=True)
+
+    # -- the document's changes -------------------------------------------------------
+
+    def _show(self, loaded: Loaded) -> None:
+        duration = loaded.duration
+        n = len(loaded.samples)
+        self.wave_curve.setData(np.arange(n, dtype=np.float64) / loaded.sample_rate_hz,
+                                loaded.samples.astype(np.float64))
+        peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
+        self.wave.setYRange(-peak, peak, padding=0.05)
+        self._show_pitch(loaded)
+        draw_tiers(self.tiers, schedule_tiers(loaded.schedule), duration)
+        self._readd_overlays(self.tiers, 2)
+        for plot in self.plots:
+            plot.vb.setLimits(xMin=0.0, xMax=duration, minXRange=0.01)
+        self.wave.setXRange(0.0, duration, padding=0)
+        self._update_scrollbar()
+
+    def _show_pitch(self, loaded: Loaded) -> None:
+        f0 = loaded.pitch.values
+        self.pitch_curve.setData(loaded.pitch.times(), f0)
+        voiced = f0[np.isfinite(f0)]
+        if len(voiced):
+            lo, hi = float(np.min(voiced)), float(np.max(voiced))
+            self.pitch.setYRange(max(0.0, lo - 20.0), hi + 20.0, padding=0)
+
+    def _move_cursor(self, t: float) -> None:
+        for line in self.cursors:
+            if line.value() != t:
+                line.blockSignals(True)
+                line.setValue(t)
+                line.blockSignals(False)
+
+    def _show_selection(self, span: object) -> None:
+        for region in self.regions:
+            if isinstance(span, tuple):
+                region.setRegion(span)
+                region.setVisible(True)
+            else:
+                region.setVisible(False)
+
+    # -- the user's gestures ----------------------------------------------------------
+
+    def _clicked(self, t: float) -> None:
+        self.qdoc.document.set_selection(None)
+        self.qdoc.document.set_cursor(t)
+
+    def _dragged(self, t0: float, t1: float, finished: bool) -> None:
+        self.qdoc.document.set_selection((t0, t1))
+        if finished:
+            self.qdoc.document.set_cursor(min(t0, t1))
+
+    def _cursor_dragged(self, line: pg.InfiniteLine) -> None:
+        self.qdoc.document.set_cursor(float(line.value()))
+
+    # -- zoom and scroll --------------------------------------------------------------
+
+    def visible_range(self) -> tuple[float, float]:
+        lo, hi = self.wave.vb.viewRange()[0]
+        return float(lo), float(hi)
+
+    def zoom(self, factor: float) -> None:
+        """Zoom time by ``factor`` (< 1 zooms in) around the cursor when it is in view."""
+        lo, hi = self.visible_range()
+        t = self.qdoc.document.cursor
+        centre = t if lo <= t <= hi else (lo + hi) / 2
+        half = (hi - lo) * factor / 2
+        self.wave.setXRange(centre - half, centre + half, padding=0)
+
+    def zoom_all(self) -> None:
+        self.wave.setXRange(0.0, max(self.qdoc.document.duration, 0.01), padding=0)
+
+    def zoom_selection(self) -> None:
+        span = self.qdoc.document.selection
+        if span is not None:
+            self.wave.setXRange(span[0], span[1], padding=0)
+
+    def _range_changed(self, *_: object) -> None:
+        self._update_scrollbar()
+
+    def _update_scrollbar(self) -> None:
+        lo, hi = self.visible_range()
+        duration = self.qdoc.document.duration
+        page = max(1, round((hi - lo) * SCROLL_STEPS_PER_S))
+        self.scrollbar.blockSignals(True)
+        self.scrollbar.setRange(0, max(0, math.ceil(duration * SCROLL_STEPS_PER_S) - page))
+        self.scrollbar.setPageStep(page)
+        self.scrollbar.setSingleStep(max(1, page // 10))
+        self.scrollbar.setValue(round(lo * SCROLL_STEPS_PER_S))
+        self.scrollbar.blockSignals(False)
+
+    def _scrolled(self, value: int) -> None:
+        lo, hi = self.visible_range()
+        start = value / SCROLL_STEPS_PER_S
+        self.wave.setXRange(start, start + (hi - lo), padding=0)

@@ -1,0 +1,157 @@
+"""The main window: timeline (waveform, pitch, tiers) on the left, the RUTH viewport and
+its panels on the right, the transport in the tool bar."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QResizeEvent
+from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, QSizePolicy, QSplitter,
+                               QTabWidget, QToolBar, QVBoxLayout, QWidget)
+
+from workbench.qt.model import QtDocument
+from workbench.qt.panels import FaceTable, MarkupText
+from workbench.qt.playback import Playback
+from workbench.qt.timeline import TimelineView
+from workbench.qt.viewport import GLViewport, ImageViewport, make_viewport
+from workbench.session import Session
+
+class AspectBox(QWidget):
+    """Holds one widget at the 4:3 of RUTH's video frames, centred in whatever space it gets."""
+
+    def __init__(self, child: QWidget, aspect: float = 4 / 3) -> None:
+        super().__init__()
+        self.child = child
+        self.aspect = aspect
+        child.setParent(self)
+        self.setMinimumSize(240, 180)
+        policy = QSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Preferred)
+        policy.setHeightForWidth(True)
+        self.setSizePolicy(policy)
+
+    def hasHeightForWidth(self) -> bool:
+        return True
+
+    def heightForWidth(self, width: int) -> int:
+        return round(width / self.aspect)
+
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        w, h = self.width(), self.height()
+        cw = min(w, round(h * self.aspect))
+        ch = min(h, round(cw / self.aspect))
+        self.child.setGeometry((w - cw) // 2, (h - ch) // 2, cw, ch)
+        super().resizeEvent(event)
+
+
+FILE_FILTER = "RUTH markup or schedule (*.ruth *.json);;All files (*)"
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, qdoc: QtDocument, session: Session, playback: Playback) -> None:
+        super().__init__()
+        self.qdoc = qdoc
+        self.session = session
+        self.playback = playback
+        self.timeline = TimelineView(qdoc)
+        self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
+        self.face_table = FaceTable(qdoc)
+        self.markup_text = MarkupText(qdoc)
+        self.time_label = QLabel()
+        self.busy_bar = QProgressBar()
+        self.setCentralWidget(self._central())
+        self.actions_by_name: dict[str, QAction] = {}
+        self._tool_bar()
+        self._status_bar()
+        qdoc.cursor.connect(self._show_time)
+        qdoc.selection.connect(self._show_time)
+        qdoc.loaded.connect(self._show_time)
+        qdoc.markup.connect(self._retitle)
+        qdoc.status.connect(self.statusBar().showMessage)
+        qdoc.busy.connect(self.busy_bar.setVisible)
+        playback.state.connect(self._show_playing)
+        self._retitle()
+        self._show_time()
+
+    def _central(self) -> QWidget:
+        right = QWidget()
+        column = QVBoxLayout(right)
+        column.setContentsMargins(4, 4, 4, 4)
+        column.addWidget(AspectBox(self.viewport), 0)
+        tabs = QTabWidget()
+        tabs.addTab(self.face_table, "Face at cursor")
+        tabs.addTab(self.markup_text, "Markup")
+        column.addWidget(tabs, 1)
+        splitter = QSplitter(Qt.Orientation.Horizontal)
+        splitter.addWidget(self.timeline)
+        splitter.addWidget(right)
+        splitter.setStretchFactor(0, 5)
+        splitter.setStretchFactor(1, 2)
+        splitter.setSizes([920, 520])
+        return splitter
+
+    def _action(self, name: str, text: str, slot: object, shortcut: str | None = None,
+                checkable: bool = False) -> QAction:
+        action = QAction(text, self)
+        if shortcut:
+            action.setShortcut(QKeySequence(shortcut))
+            action.setToolTip(f"{text} ({shortcut})")
+        action.setCheckable(checkable)
+        (action.toggled if checkable else action.triggered).connect(slot)
+        self.actions_by_name[name] = action
+        self.addAction(action)
+        return action
+
+    def _tool_bar(self) -> None:
+        bar = QToolBar("Transport")
+        bar.setMovable(False)
+        tl, pb = self.timeline, self.playback
+        bar.addAction(self._action("open", "Open…", self._open_dialog, "Ctrl+O"))
+        bar.addAction(self._action("resynthesise", "Resynthesise", self.session.resynthesise, "F5"))
+        bar.addSeparator()
+        bar.addAction(self._action("play", "▶ Play", pb.toggle, "Space"))
+        bar.addAction(self._action("play_selection", "▶ Selection", pb.play_selection, "Shift+Space"))
+        bar.addAction(self._action("stop", "■ Stop", pb.stop, "Esc"))
+        bar.addAction(self._action("loop", "Loop", self._set_loop, "L", checkable=True))
+        bar.addSeparator()
+        bar.addAction(self._action("zoom_in", "Zoom in", lambda: tl.zoom(0.5), "Ctrl+="))
+        bar.addAction(self._action("zoom_out", "Zoom out", lambda: tl.zoom(2.0), "Ctrl+-"))
+        bar.addAction(self._action("zoom_selection", "Zoom to selection", tl.zoom_selection, "Ctrl+N"))
+        bar.addAction(self._action("zoom_all", "Show all", tl.zoom_all, "Ctrl+A"))
+        bar.addSeparator()
+        bar.addWidget(self.time_label)
+        self.addToolBar(bar)
+
+    def _status_bar(self) -> None:
+        self.busy_bar.setRange(0, 0)
+        self.busy_bar.setMaximumWidth(140)
+        self.busy_bar.setVisible(self.qdoc.document.busy)
+        self.statusBar().addPermanentWidget(self.busy_bar)
+        self.statusBar().addPermanentWidget(QLabel(f"viewport: {type(self.viewport).__name__}"))
+
+    def _set_loop(self, on: bool) -> None:
+        self.playback.loop = on
+
+    def _open_dialog(self) -> None:
+        name, _ = QFileDialog.getOpenFileName(self, "Open markup or schedule", "", FILE_FILTER)
+        if name:
+            self.session.open(Path(name))
+
+    def _show_playing(self, playing: bool) -> None:
+        self.actions_by_name["play"].setText("❚❚ Pause" if playing else "▶ Play")
+
+    def _show_time(self, *_: object) -> None:
+        doc = self.qdoc.document
+        text = f"  cursor {doc.cursor:7.3f} s"
+        if doc.selection is not None:
+            a, b = doc.selection
+            text += f"   selection {a:.3f}–{b:.3f} s ({b - a:.3f} s)"
+        self.time_label.setText(text + f"   of {doc.duration:.3f} s")
+
+    def _retitle(self, *_: object) -> None:
+        path = self.qdoc.document.path
+        self.setWindowTitle(f"{path.name if path else 'untitled'} — RUTH Workbench")
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        self.playback.stop()
+        super().closeEvent(event)

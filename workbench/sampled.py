@@ -1,0 +1,41 @@
+"""The sampled signals the workbench plots: the waveform and its pitch track (Qt-free)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+PITCH_FLOOR_HZ = 60.0
+PITCH_CEILING_HZ = 500.0
+PITCH_STEP_S = 0.01
+
+
+@dataclass(frozen=True)
+class Sampled:
+    """A signal sampled every ``dt`` seconds from ``t0``; NaN where undefined (unvoiced)."""
+
+    t0: float
+    dt: float
+    values: Array  # (n,)
+
+    def times(self) -> Array:  # (n,)
+        return self.t0 + self.dt * np.arange(len(self.values), dtype=np.float64)
+
+
+def pitch_track(samples: npt.NDArray[np.float32], sample_rate_hz: int) -> Sampled:
+    """F0 in Hz from Praat's autocorrelation method (``to_pitch_ac``), NaN when unvoiced."""
+    import parselmouth
+
+    if len(samples) < sample_rate_hz * 3 / PITCH_FLOOR_HZ:  # shorter than Praat's window
+        return Sampled(0.0, PITCH_STEP_S, np.zeros(0))
+    sound = parselmouth.Sound(np.asarray(samples, np.float64), sampling_frequency=sample_rate_hz)
+    pitch = sound.to_pitch_ac(time_step=PITCH_STEP_S, pitch_floor=PITCH_FLOOR_HZ,
+                              pitch_ceiling=PITCH_CEILING_HZ)
+    f0 = np.array(pitch.selected_array["frequency"], dtype=np.float64)
+    f0[f0 <= 0.0] = math.nan
+    return Sampled(float(pitch.xs()[0]) if len(f0) else 0.0, float(pitch.time_step), f0)

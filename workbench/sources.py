@@ -1,0 +1,70 @@
+"""Where speech comes from: Festival from markup, or a saved schedule with its audio.
+
+Each function returns a job for the loader: a function of no arguments that builds a
+:class:`~workbench.document.Loaded` and runs on the loader thread.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import soundfile
+
+from ruth_engine.markup.model import Markup
+from ruth_engine.schedule.derive import derive_schedule
+from ruth_engine.schedule.io import load_schedule
+from ruth_engine.speech.festival import FestivalProcess
+from ruth_engine.speech.synthesize import Speech, synthesize
+from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+from workbench.document import Loaded
+from workbench.loader import Job
+from workbench.sampled import pitch_track
+
+AUDIO_NAME = "speech.wav"  # what a synthesised document's schedule names as its audio
+
+Synthesiser = Callable[[Markup], Speech]
+
+
+class FestivalSynthesiser:
+    """Festival through the engine; one child process, started on first use."""
+
+    def __init__(self, voice: str = DEFAULT_VOICE) -> None:
+        self.voice = voice
+        self._festival: FestivalProcess | None = None
+        self._lock = threading.Lock()
+
+    def __call__(self, markup: Markup) -> Speech:
+        with self._lock:
+            if self._festival is None:
+                self._festival = FestivalProcess()
+                self._festival.start(preload=VOICES[self.voice].selection_call())
+            return synthesize(markup, self.voice, self._festival)
+
+    def close(self) -> None:
+        with self._lock:
+            if self._festival is not None:
+                self._festival.close()
+                self._festival = None
+
+
+def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:
+    def job() -> Loaded:
+        speech = synthesiser(markup)
+        schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, voice=speech.voice)
+        return Loaded(schedule, speech.samples, speech.sample_rate_hz,
+                      pitch_track(speech.samples, speech.sample_rate_hz), markup, speech.warnings)
+    return job
+
+
+def schedule_file_job(path: Path) -> Job:
+    """A schedule.json and the audio it names (relative to the schedule's folder)."""
+    def job() -> Loaded:
+        schedule = load_schedule(path)
+        samples, rate = soundfile.read(str(path.parent / schedule.audio), dtype="float32",
+                                       always_2d=True)
+        mono = np.ascontiguousarray(samples.mean(axis=1), dtype=np.float32)
+        return Loaded(schedule, mono, int(rate), pitch_track(mono, int(rate)))
+    return job
