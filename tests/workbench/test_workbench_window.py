@@ -173,3 +173,27 @@ def test_playback_redraws_the_viewport_on_the_timer(workbench: Workbench, qtbot)
     qtbot.waitUntil(lambda: viewport.frames_painted >= before + 10, timeout=5000)
     workbench.playback.stop()
     assert workbench.document.cursor > 0.0
+
+
+
+def test_real_mouse_click_and_drag_on_the_waveform(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    from PySide6.QtCore import QPoint, QPointF, Qt
+    from PySide6.QtTest import QTest
+
+    open_example(workbench, qtbot)
+    tl, doc = workbench.window.timeline, workbench.document
+    view = tl.graphics
+    qtbot.waitUntil(lambda: tl.wave.vb.width() > 100)
+
+    def pixel(t: float) -> QPoint:
+        ylo, yhi = tl.wave.vb.viewRange()[1]
+        return view.mapFromScene(tl.wave.vb.mapViewToScene(QPointF(t, (ylo + yhi) / 2)))
+    QTest.mouseClick(view.viewport(), Qt.MouseButton.LeftButton, pos=pixel(1.0))
+    assert doc.cursor == pytest.approx(1.0, abs=0.02)
+    a, b = pixel(1.5), pixel(2.5)
+    QTest.mousePress(view.viewport(), Qt.MouseButton.LeftButton, pos=a)
+    for k in range(1, 11):
+        QTest.mouseMove(view.viewport(), a + (b - a) * (k / 10))
+    QTest.mouseRelease(view.viewport(), Qt.MouseButton.LeftButton, pos=b)
+    assert doc.selection == pytest.approx((1.5, 2.5), abs=0.05)
+    assert doc.cursor == pytest.approx(1.5, abs=0.05)
