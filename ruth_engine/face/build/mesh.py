@@ -25,7 +25,7 @@ def marching(f: SdfFn, lo: tuple[float, float, float], hi: tuple[float, float, f
     from skimage.measure import marching_cubes
 
     vol = sample(f, lo, hi, step)
-    v, t, _, _ = marching_cubes(vol, 0.0, spacing=(step, step, step))  # type: ignore[no-untyped-call]
+    v, t, _, _ = marching_cubes(vol, 0.0, spacing=(step, step, step))  # type: ignore[no-untyped-call,unused-ignore]  # typed only where scikit-image (bake-only) is installed
     return orient(np.asarray(v, np.float64) + np.asarray(lo), np.asarray(t, np.int64))
 
 
