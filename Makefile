@@ -51,6 +51,7 @@ test: setup
 bench: setup
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/render.py
+	$(BIN)/python benchmarks/align.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis
