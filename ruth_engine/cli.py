@@ -7,11 +7,13 @@ import io
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from ruth_engine import __version__
 from ruth_engine.align.errors import AlignmentError
+from ruth_engine.animate.errors import AnimationConfigError
 from ruth_engine.audio import AudioError
+from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_text, write_files
@@ -24,9 +26,12 @@ from ruth_engine.speech.spoken import spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES, UnknownVoice
 from ruth_engine.tiers.errors import TierError
 
+if TYPE_CHECKING:
+    from ruth_engine.animate.settings import Coarticulation, Jogs
+
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError)
+             TierError, CorpusError, AnimationConfigError, ParamError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -228,6 +233,7 @@ def _add_still(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("-o", "--out", required=True, metavar="FILE.png", help="PNG file to write")
     p.add_argument("--size", type=parse_size, default=(640, 480), help="WxH (default 640x480)")
     p.add_argument("--view", choices=VIEW_NAMES, default="front", help="camera (default front)")
+    _add_animation_options(p)
     p.set_defaults(run=_still)
 
 
@@ -240,7 +246,9 @@ def _still(args: argparse.Namespace) -> int:
     if not 0.0 <= args.at <= schedule.duration:
         raise ScheduleError(f"--at {args.at} lies outside the schedule's audio "
                             f"(0 to {schedule.duration:.3f} s)")
-    render_png(params_at(schedule, args.at), args.out, size=args.size, view=args.view)
+    coarticulation, jogs = _animation_settings(args)
+    params = params_at(schedule, args.at, coarticulation=coarticulation, jogs=jogs)
+    render_png(params, args.out, size=args.size, view=args.view)
     print(f"still: {args.out}")
     return EXIT_OK
 
@@ -254,6 +262,7 @@ def _add_render(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -
     p.add_argument("--size", type=parse_size, default=(640, 480), help="WxH (default 640x480)")
     p.add_argument("--fps", type=int, default=30, help="frames per second (default 30)")
     p.add_argument("--view", choices=VIEW_NAMES, default="front", help="camera (default front)")
+    _add_animation_options(p)
     p.set_defaults(run=_render)
 
 
@@ -268,12 +277,27 @@ def _render(args: argparse.Namespace) -> int:
     schedule = load_schedule(args.schedule)
     audio = Path(args.schedule).parent / schedule.audio
     started = time.monotonic()
+    coarticulation, jogs = _animation_settings(args)
     info = render_video(schedule, audio, args.out, size=args.size, fps=args.fps,
-                        view=args.view, progress=ProgressBar(sys.stderr))
+                        view=args.view, progress=ProgressBar(sys.stderr),
+                        coarticulation=coarticulation, jogs=jogs)
     took = time.monotonic() - started
     print(f"video: {info.path} ({info.frames} frames at {info.fps} fps, "
           f"{info.video_seconds:.2f} s; rendered in {took:.1f} s)")
     return EXIT_OK
+
+
+def _add_animation_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--coarticulation", metavar="FILE", help="lip coarticulation settings (TOML) "
+                   "laid over ruth_engine/data/coarticulation.toml")
+    p.add_argument("--jogs", metavar="FILE", help="head-movement settings (TOML) laid over "
+                   "ruth_engine/data/jogs.toml")
+
+
+def _animation_settings(args: argparse.Namespace) -> tuple[Coarticulation, Jogs]:
+    from ruth_engine.animate.settings import load_coarticulation, load_jogs
+
+    return load_coarticulation(args.coarticulation), load_jogs(args.jogs)
 
 
 class ProgressBar:

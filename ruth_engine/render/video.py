@@ -19,6 +19,7 @@ import numpy as np
 import numpy.typing as npt
 import soundfile
 
+from ruth_engine.animate.settings import Coarticulation, Jogs
 from ruth_engine.animate.track import FaceTrack, animate
 from ruth_engine.errors import RuthError
 from ruth_engine.render.offscreen import Offscreen
@@ -43,15 +44,18 @@ class VideoInfo:
 
 def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Path,
                  size: tuple[int, int] = (640, 480), fps: int = 30, view: str = "front",
-                 supersample: int = 1, progress: Progress | None = None) -> VideoInfo:
-    """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4)."""
+                 supersample: int = 1, progress: Progress | None = None,
+                 coarticulation: Coarticulation | None = None,
+                 jogs: Jogs | None = None) -> VideoInfo:
+    """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4);
+    ``coarticulation`` and ``jogs`` replace the default animation settings."""
     if size[0] % 2 or size[1] % 2:
         raise VideoError(f"H.264 needs an even width and height, not {size[0]}x{size[1]}")
     out = Path(out_path)
     if not out.parent.is_dir():
         raise VideoError(f"{out}: the folder {out.parent} does not exist")
     samples, rate = _read_audio(Path(audio_path))
-    track = animate(schedule, fps)
+    track = animate(schedule, fps, coarticulation=coarticulation, jogs=jogs)
     n_frames = track.values.shape[0]
     video_seconds = n_frames / fps
     samples = _fit(samples, round(video_seconds * rate))

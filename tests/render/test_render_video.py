@@ -139,3 +139,25 @@ def test_still_command_writes_a_png_and_refuses_a_time_outside(synthesized: Path
     bad = ruth("still", str(synthesized), "--at", str(duration + 5), "-o", str(tmp_path / "x.png"))
     assert bad.returncode == 2 and "outside the schedule's audio" in bad.stderr
     assert not (tmp_path / "x.png").exists()
+
+
+def test_animation_settings_files_change_the_still(synthesized: Path, schedule: Schedule,
+                                                   tmp_path: Path) -> None:
+    """`--jogs FILE` lays the user's head movements over the defaults."""
+    _, peak, _, _ = _action(schedule, "D*")
+    strong = tmp_path / "jogs.toml"
+    strong.write_text("[codes.D]\nbaton = 20.0\n")
+    shots = {}
+    for name, extra in (("default", []), ("strong", ["--jogs", str(strong)])):
+        png = tmp_path / f"{name}.png"
+        result = ruth("still", str(synthesized), "--at", f"{peak:.3f}", "-o", str(png),
+                      "--size", "160x120", *extra)
+        assert result.returncode == 0, result.stderr
+        shots[name] = png.read_bytes()
+    assert shots["default"] != shots["strong"]
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[codes.D]\nbaton = \"lots\"\n")
+    result = ruth("still", str(synthesized), "--at", f"{peak:.3f}", "-o",
+                  str(tmp_path / "x.png"), "--jogs", str(bad))
+    assert result.returncode == 2
+    assert "bad.toml" in result.stderr and "codes.D.baton" in result.stderr
