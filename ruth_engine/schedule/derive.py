@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ruth_engine.errors import ScheduleError
 from ruth_engine.markup.model import Markup
+from ruth_engine.markup.spans import underliner_spans
 from ruth_engine.markup.validate import phrase_spans
 from ruth_engine.schedule.model import Action, Phone, Phrase, Schedule, Syllable, Tone, Word
 from ruth_engine.schedule.rules import BatonRule, Rules, UnderlinerRule, default_rules
@@ -69,19 +70,9 @@ def _actions(markup: Markup, utterance: TimedUtterance, phrases: tuple[Phrase, .
 
 def _underliners(markup: Markup, utterance: TimedUtterance, phrases: tuple[Phrase, ...],
                  channel: Channel, rule: UnderlinerRule) -> list[Action]:
-    actions = []
-    opened: tuple[int, str] | None = None
-    for index, word in enumerate(markup.words):
-        attribute = word.get(channel.value)
-        if attribute is None:
-            continue
-        if attribute.is_bare and opened is not None:
-            actions.append(_underliner(utterance, phrases, channel, opened[1], opened[0],
-                                       index, rule))
-            opened = None
-        elif attribute.value is not None and not is_baton(attribute.value):
-            opened = (index, attribute.value)
-    return actions
+    return [_underliner(utterance, phrases, channel, span.label, span.first_word,
+                        span.last_word, rule)
+            for span in underliner_spans(markup, channel)]
 
 
 def _underliner(utterance: TimedUtterance, phrases: tuple[Phrase, ...], channel: Channel,

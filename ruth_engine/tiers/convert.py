@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 
+from ruth_engine.markup.spans import underliner_spans
 from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.markup.validate import phrase_spans
 from ruth_engine.schedule.model import Schedule
@@ -96,17 +97,8 @@ def _registers(markup: Markup, spans: Sequence[tuple[float, float]]) -> Iterator
 
 def _underliners(markup: Markup, spans: Sequence[tuple[float, float]],
                  channel: Channel) -> Iterator[Interval]:
-    """Open label to bare tag, inclusive, as derive.py reads them."""
-    opened: tuple[int, str] | None = None
-    for index, word in enumerate(markup.words):
-        attribute = word.get(channel.value)
-        if attribute is None:
-            continue
-        if attribute.is_bare and opened is not None:
-            yield Interval(spans[opened[0]][0], spans[index][1], opened[1])
-            opened = None
-        elif attribute.value is not None and not is_baton(attribute.value):
-            opened = (index, attribute.value)
+    for span in underliner_spans(markup, channel):
+        yield Interval(spans[span.first_word][0], spans[span.last_word][1], span.label)
 
 
 def _batons(markup: Markup, schedule: Schedule, channel: Channel) -> Iterator[Point]:
