@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 
-from ruth_engine.markup.spans import underliner_spans
 from ruth_engine.markup.model import Attribute, Markup, Word
+from ruth_engine.markup.spans import underliner_spans
 from ruth_engine.markup.validate import phrase_spans
 from ruth_engine.schedule.model import Schedule
 from ruth_engine.tiers.errors import TierError
