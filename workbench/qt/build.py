@@ -8,6 +8,7 @@ from ruth_engine.speech.voices import DEFAULT_VOICE
 from workbench.clock import AnimationClock, TimeSource
 from workbench.document import Document
 from workbench.loader import Loader, SyncLoader
+from workbench.qt.audio import make_sound_output
 from workbench.qt.model import QtDocument, ReplyBridge
 from workbench.qt.playback import Playback
 from workbench.qt.window import MainWindow
@@ -27,7 +28,7 @@ class Workbench:
 
     def close(self) -> None:
         """Stop playback, close the window, end the loader thread and Festival."""
-        self.playback.stop()
+        self.playback.close()
         self.window.close()
         self.window.deleteLater()
         self.loader.close()
@@ -38,14 +39,18 @@ class Workbench:
 
 def build_workbench(voice: str = DEFAULT_VOICE, synthesiser: Synthesiser | None = None,
                     sync: bool = False, time_source: TimeSource | None = None) -> Workbench:
-    """A QApplication must exist. ``sync`` runs loads on the calling thread (tests)."""
+    """A QApplication must exist. ``sync`` runs loads on the calling thread (tests). The
+    clock follows the sound output where there is a sound device, else the system clock;
+    ``time_source`` replaces both (tests), and then no sound is played."""
     document = Document()
     qdoc = QtDocument(document)
     bridge = ReplyBridge(document, qdoc)
     loader: Loader | SyncLoader = (SyncLoader if sync else Loader)(bridge.deliver)
     synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
     session = Session(document, loader.submit, synth)
-    clock = AnimationClock(time_source) if time_source is not None else AnimationClock()
-    playback = Playback(qdoc, clock, qdoc)
+    sound = make_sound_output(qdoc) if time_source is None else None
+    source = time_source if time_source is not None else (sound.played if sound else None)
+    clock = AnimationClock(source) if source is not None else AnimationClock()
+    playback = Playback(qdoc, clock, qdoc, sound)
     window = MainWindow(qdoc, session, playback)
     return Workbench(document, qdoc, session, loader, synth, playback, window)

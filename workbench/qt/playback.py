@@ -1,6 +1,8 @@
-"""Playback: the animation clock drives the cursor (and so the viewport) from a QTimer.
+"""Playback: the sound goes to the sound thread (``workbench.qt.audio``), and a QTimer reads
+the animation clock and moves the cursor, so the viewport (and the footage) redraw from it.
 
-No audio output yet: the clock runs on the system clock, as it will with no audio device.
+With a sound output the clock's source is the time the sound has actually played; with
+none (no sound device) it is the system clock.
 """
 
 from __future__ import annotations
@@ -8,6 +10,7 @@ from __future__ import annotations
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
 from workbench.clock import AnimationClock
+from workbench.qt.audio import SoundOutput
 from workbench.qt.model import QtDocument
 
 FRAME_INTERVAL_MS = 16  # about 60 redraws a second
@@ -17,10 +20,11 @@ class Playback(QObject):
     state = Signal(bool)  # playing
 
     def __init__(self, qdoc: QtDocument, clock: AnimationClock,
-                 parent: QObject | None = None) -> None:
+                 parent: QObject | None = None, sound: SoundOutput | None = None) -> None:
         super().__init__(parent)
         self.qdoc = qdoc
         self.clock = clock
+        self.sound = sound
         self.loop = False
         self._ticking = False
         self.timer = QTimer(self)
@@ -55,18 +59,31 @@ class Playback(QObject):
     def stop(self) -> None:
         if not self.timer.isActive():
             return
-        self.clock.stop()
-        self.timer.stop()
+        self._halt()
         self.tick()
-        self.state.emit(False)
+
+    def close(self) -> None:
+        self.stop()
+        if self.sound is not None:
+            self.sound.close()
 
     def _start(self, start: float, end: float) -> None:
-        if self.qdoc.document.loaded is None or not end > start:
+        loaded = self.qdoc.document.loaded
+        if loaded is None or not end > start:
             return
+        if self.sound is not None:  # first, so that the clock starts from the sound's time
+            self.sound.play(loaded.samples, loaded.sample_rate_hz, start, end, self.loop)
         self.clock.play(start, end, self.loop)
         self.timer.start()
         self.state.emit(True)
         self.tick()
+
+    def _halt(self) -> None:
+        self.clock.stop()
+        if self.sound is not None:
+            self.sound.stop()
+        self.timer.stop()
+        self.state.emit(False)
 
     def tick(self) -> None:
         t = self.clock.now()
@@ -81,6 +98,4 @@ class Playback(QObject):
 
     def _cursor_moved(self, _: float) -> None:
         if self.timer.isActive() and not self._ticking:  # the user took the cursor: stop
-            self.clock.stop()
-            self.timer.stop()
-            self.state.emit(False)
+            self._halt()
