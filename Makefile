@@ -38,10 +38,29 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[test]'
 	@touch $(STAMP)
 
+# The main job: Figure 6 into out/, then the workbench on it. With no display it says how
+# to run the workbench under Xvfb and takes a screenshot there instead (never waits);
+# so it does where CI is set (a CI job must not wait for a window to be closed).
 run: setup
 	$(BIN)/ruth synth examples/figure6.ruth -o $(OUT)
 	$(BIN)/ruth render $(OUT)/schedule.json -o $(OUT)/figure6.mp4
 	$(BIN)/ruth still $(OUT)/schedule.json --at 1.9 -o $(OUT)/figure6-brows-raised.png
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ] && [ -z "$$CI" ]; then \
+	  echo "Opening the workbench on examples/figure6.ruth (close its window to finish)"; \
+	  $(BIN)/ruth-workbench examples/figure6.ruth; \
+	else \
+	  echo "No workbench window here: there is no display (DISPLAY and WAYLAND_DISPLAY are"; \
+	  echo "not set), or CI is set. To run it on a virtual X server:"; \
+	  echo "    xvfb-run -a $(BIN)/ruth-workbench examples/figure6.ruth"; \
+	  if command -v xvfb-run >/dev/null 2>&1; then \
+	    echo "Taking a screenshot of it under Xvfb instead: $(OUT)/workbench.png"; \
+	    timeout 300 xvfb-run -a $(BIN)/ruth-workbench --screenshot $(OUT)/workbench.png \
+	      --at 1.9 examples/figure6.ruth \
+	      || echo "warning: the workbench screenshot failed (exit $$?); the files above are made"; \
+	  else \
+	    echo "(xvfb-run is missing: make setup installs it)"; \
+	  fi; \
+	fi
 
 test: setup
 	$(BIN)/python -m pytest -q

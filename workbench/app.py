@@ -7,8 +7,13 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+
+if TYPE_CHECKING:
+    from workbench.qt.build import Workbench
+    from workbench.qt.menus import FileActions
 
 EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT = 0, 1, 2, 3
 SCREENSHOT_TIMEOUT_S = 120.0
@@ -35,7 +40,24 @@ def build_parser() -> argparse.ArgumentParser:
                    help="select this span once loaded")
     p.add_argument("--size", default=(1440, 900), type=window_size, metavar="WxH",
                    help="window size in pixels (default 1440x900)")
+    p.add_argument("--recover", action="store_true",
+                   help="take the autosaved edits of FILE at once, if there are any newer "
+                   "than it (otherwise a banner offers them)")
+    # Test hooks (the kill -9 recovery test): an edit once loaded, the markup at exit.
+    p.add_argument("--test-edit", metavar="INDEX:NAME=VALUE", type=test_edit,
+                   help=argparse.SUPPRESS)
+    p.add_argument("--test-markup-out", metavar="FILE", type=Path, help=argparse.SUPPRESS)
     return p
+
+
+def test_edit(text: str) -> tuple[int, str, str | None]:
+    """``3:accent=H*`` sets word 3's accent; ``3:accent=`` removes it."""
+    try:
+        index, rest = text.split(":", 1)
+        name, value = rest.split("=", 1)
+        return int(index), name, value or None
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected INDEX:NAME=VALUE, not {text!r}")
 
 
 def window_size(text: str) -> tuple[int, int]:
@@ -74,10 +96,13 @@ def run(args: argparse.Namespace) -> int:
     from PySide6.QtWidgets import QApplication
 
     from workbench.qt.build import build_workbench
-    from workbench.qt.screenshot import arrange_screenshot, place, when_loaded
+    from workbench.qt.menus import FileActions
+    from workbench.qt.screenshot import arrange_screenshot, when_loaded
     from workbench.session import bundled_example
 
     wb = build_workbench(args.voice)
+    file_actions = FileActions(wb.window, wb.session, wb.qdoc)
+    file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
     wb.window.resize(*args.size)
     wb.window.show()
     code = [EXIT_OK]
@@ -89,9 +114,51 @@ def run(args: argparse.Namespace) -> int:
     if args.screenshot is not None:
         arrange_screenshot(wb, args.screenshot, args.at, args.select, SCREENSHOT_TIMEOUT_S, done)
     else:
-        when_loaded(wb, lambda ok: place(wb, args.at, args.select) if ok else None)
+        when_loaded(wb, lambda ok: loaded(wb, args, ok))
     try:
         QApplication.exec()
     finally:
+        if args.test_markup_out is not None and wb.document.markup is not None:
+            from ruth_engine.markup.writer import format_markup
+
+            args.test_markup_out.write_text(format_markup(wb.document.markup), "utf-8")
+        file_actions.close()
         wb.close()
     return code[0]
+
+
+def offered(file_actions: FileActions, path: Path, take: bool) -> None:
+    print(f"ruth-workbench: unsaved edits were autosaved to {path}; "
+          + ("recovering them" if take else "the window offers to recover them"), flush=True)
+    if take:
+        file_actions.recover()
+
+
+def loaded(wb: Workbench, args: argparse.Namespace, ok: bool) -> None:
+    from workbench.files import with_attribute
+    from workbench.qt.screenshot import place
+
+    if not ok:
+        return
+    place(wb, args.at, args.select)
+    markup = wb.document.markup
+    if args.test_edit is not None and markup is not None:
+        index, name, value = args.test_edit
+        edited = with_attribute(markup, index, name, value)
+        if not test_edit_tiers(wb, index, name, value):
+            wb.document.set_markup(edited)  # a document without tiers to edit
+        wb.session.resynthesise(wb.document.markup if wb.document.markup != markup else edited)
+        print(f"ruth-workbench: test edit {index}:{name}={value or ''}", flush=True)
+
+
+def test_edit_tiers(wb: Workbench, index: int, name: str, value: str | None) -> bool:
+    """An accent added through the document's edit commands, where it has them."""
+    edit = getattr(wb.document, "edit", None)
+    if edit is None or name != "accent" or value is None or wb.document.loaded is None:
+        return False
+    import importlib
+
+    edits = importlib.import_module("workbench.edits")
+    word = wb.document.loaded.schedule.words[index]
+    point = edits.AddPoint("tones", round((word.start + word.end) / 2, 3), value)
+    return bool(edit(point))

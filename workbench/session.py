@@ -6,9 +6,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ruth_engine.errors import RuthError
+from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import read_markup
+from ruth_engine.speech.voices import VOICES
+from workbench.docfile import RECORDING, Media, Setting
 from workbench.document import Document
+from workbench.events import Event
 from workbench.loader import Job, Request
+from workbench.recording import Aligner, RecordingSource
 from workbench.sources import Synthesiser, schedule_file_job, synthesis_job
 
 Submit = Callable[[Request], None]
@@ -24,13 +29,27 @@ class Session:
         self.document = document
         self._submit = submit
         self.synthesiser = synthesiser
+        # What the speech comes from (Festival, or a recording): workbench/files.py
+        voice = getattr(synthesiser, "voice", None)
+        self.media = Media(voice=voice) if voice in VOICES else Media()
+        self.recording: RecordingSource | None = None
+        self.aligner: Aligner | None = None  # None: the engine's align_markup
+        self.settings: dict[str, Setting] = {}
+        self.opened: Event[Path] = Event()  # after a file was opened (autosave, recovery)
+        self.media_changed: Event[Media] = Event()
 
     def open(self, path: Path) -> int | None:
         """Start loading ``path`` (markup, or a schedule .json beside its audio); the
         request id, or None when the file could not even be read (said on the status)."""
+        from workbench.files import open_path
+
+        if path.suffix.lower() not in (".json", ".ruth"):
+            return open_path(self, path)
+        self.set_media(Media(voice=self.media.voice), None)
         doc = self.document
         if path.suffix.lower() == ".json":
             doc.set_markup(None, path)
+            self.opened.emit(path)
             return self._request(schedule_file_job(path), f"Loading {path.name}")
         try:
             markup = read_markup(path)
@@ -38,13 +57,19 @@ class Session:
             doc.status_changed.emit(f"Cannot open {path}: {exc}")
             return None
         doc.set_markup(markup, path)
+        self.opened.emit(path)
         return self.resynthesise()
 
-    def resynthesise(self) -> int | None:
-        """Synthesise the document's markup again; the last result stays until then."""
-        markup = self.document.markup
+    def resynthesise(self, markup: Markup | None = None) -> int | None:
+        """Synthesise the document's markup (or ``markup``) again, or time it on the
+        recording in recording mode; the last result stays until then."""
+        # (a QAction's triggered(bool) may arrive here as ``markup``)
+        markup = markup if isinstance(markup, Markup) else self.document.markup
         if markup is None:
             return None
+        if self.media.mode == RECORDING and self.recording is not None:
+            return self._request(self.recording.job(markup),
+                                 f"Timing the markup on {self.recording.path.name}")
         voice = getattr(self.synthesiser, "voice", "")
         return self._request(synthesis_job(markup, self.synthesiser),
                              f"Synthesising with Festival {voice}".rstrip())
@@ -54,3 +79,11 @@ class Session:
         self.document.status_changed.emit(f"{what}…")
         self._submit(Request(request_id, job))
         return request_id
+
+    def set_media(self, media: Media, recording: RecordingSource | None) -> None:
+        """Where the speech comes from from now on (no request is made)."""
+        self.media, self.recording = media, recording
+        set_voice = getattr(self.synthesiser, "set_voice", None)
+        if callable(set_voice):
+            set_voice(media.voice)
+        self.media_changed.emit(media)

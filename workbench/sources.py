@@ -43,6 +43,12 @@ class FestivalSynthesiser:
                 self._festival.start(preload=VOICES[self.voice].selection_call())
             return synthesize(markup, self.voice, self._festival)
 
+    def set_voice(self, voice: str) -> None:
+        """Speak with ``voice`` from the next call (Festival is started again)."""
+        if voice != self.voice:
+            self.close()
+            self.voice = voice
+
     def close(self) -> None:
         with self._lock:
             if self._festival is not None:

@@ -5,6 +5,7 @@ platform (QOpenGLWidget cannot work under "offscreen"); a Qt warning fails the t
 from __future__ import annotations
 
 import os
+import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -12,10 +13,13 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 QT_FREE = {"test_workbench_document.py", "test_workbench_clock.py", "test_workbench_loader.py",
-           "test_workbench_tiers.py"}
+           "test_workbench_tiers.py", "test_workbench_files.py", "test_workbench_autosave.py",
+           "test_workbench_recording.py"}
 
 os.environ["QT_QPA_PLATFORM"] = "xcb"
 os.environ.pop("RUTH_WORKBENCH_VIEWPORT", None)
+# Autosave and recovery files go to a folder of this run, never the user's own.
+os.environ["RUTH_WORKBENCH_STATE_DIR"] = tempfile.mkdtemp(prefix="ruth-workbench-state-")
 
 
 def pytest_configure(config: pytest.Config) -> None:

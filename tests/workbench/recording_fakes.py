@@ -1,0 +1,54 @@
+"""A recording without pocketsphinx: the fake voiced Figure 6 buzz as a WAV, and an
+aligner that times any markup with Figure 6's words as the golden schedule does."""
+
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+from typing import Any
+
+import soundfile
+
+from ruth_engine.markup.model import Markup
+from ruth_engine.timed import TimedUtterance
+from workbench.document import Document, Reply
+from workbench.loader import SyncLoader
+from workbench.session import Session
+from workbench_fakes import RATE_HZ, FakeSynthesiser, golden_schedule, utterance_of, voiced_samples
+
+
+def recording_wav(folder: Path, name: str = "take1.wav") -> Path:
+    path = folder / name
+    soundfile.write(str(path), voiced_samples(golden_schedule()), RATE_HZ)
+    return path
+
+
+class FakeAligner:
+    """Figure 6's golden timing for its eight words; ``calls`` counts alignments."""
+
+    def __init__(self) -> None:
+        self.utterance = utterance_of(golden_schedule())
+        self.calls = 0
+        self.lock = threading.Lock()
+
+    def __call__(self, samples: Any, rate: int, markup: Markup, source: str = "") -> TimedUtterance:
+        with self.lock:
+            self.calls += 1
+        if [w.text for w in markup.words] != [w.text for w in self.utterance.words]:
+            from ruth_engine.align import AlignmentError
+
+            raise AlignmentError(f"{source}: the transcript does not fit the recording")
+        return self.utterance
+
+
+def sync_session() -> tuple[Session, Document, list[Reply]]:
+    """A session on the calling thread, with the fake synthesiser and aligner."""
+    document = Document()
+    replies: list[Reply] = []
+
+    def take(reply: Reply) -> None:
+        replies.append(reply)
+        document.accept(reply)
+    session = Session(document, SyncLoader(take).submit, FakeSynthesiser())
+    session.aligner = FakeAligner()
+    return session, document, replies

@@ -1,0 +1,130 @@
+"""Autosave and recovery files (Qt-free).
+
+After an edit, the document is written to a recovery file in the state folder once edits
+pause for ``quiet_s`` seconds, and at least every ``max_s`` seconds while they go on; a
+crash then loses at most the last few seconds. A clean exit (or a save) removes the file;
+the next start offers any recovery file newer than the document it belongs to.
+
+The folder: ``$RUTH_WORKBENCH_STATE_DIR``, else ``$XDG_STATE_HOME/ruth-workbench``, else
+``~/.local/state/ruth-workbench``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from workbench.docfile import SUFFIX, WorkbenchFile, document_text, load_document
+from ruth_engine.fileio import atomic_write_text
+
+STATE_ENV = "RUTH_WORKBENCH_STATE_DIR"
+QUIET_S = 1.0
+MAX_S = 5.0
+Snapshot = Callable[[], WorkbenchFile | None]
+
+
+def state_dir() -> Path:
+    if folder := os.environ.get(STATE_ENV):
+        return Path(folder)
+    base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
+    return Path(base) / "ruth-workbench"
+
+
+def recovery_path(document: Path | None, folder: Path | None = None) -> Path:
+    """The recovery file of ``document`` (one per document path; one for untitled)."""
+    folder = folder or state_dir()
+    if document is None:
+        return folder / f"untitled.recovery{SUFFIX}"
+    key = hashlib.sha1(str(document.resolve()).encode("utf-8")).hexdigest()[:12]
+    return folder / f"{document.stem}-{key}.recovery{SUFFIX}"
+
+
+def pending_recovery(document: Path | None, folder: Path | None = None) -> Path | None:
+    """The recovery file to offer for ``document``: one newer than the document itself."""
+    path = recovery_path(document, folder)
+    try:
+        mtime = path.stat().st_mtime
+    except OSError:
+        return None
+    try:
+        if document is not None and document.stat().st_mtime >= mtime:
+            return None
+    except OSError:
+        pass  # the document is gone: its recovery is all there is
+    return path
+
+
+def read_recovery(path: Path) -> WorkbenchFile:
+    return load_document(path)
+
+
+class Autosaver:
+    """Writes ``snapshot()`` to ``target`` when it differs from the clean state.
+
+    Call :meth:`changed` after each change and :meth:`poll` often (a timer); :meth:`clean`
+    when the document was opened or saved; :meth:`discard` on a clean exit."""
+
+    def __init__(self, snapshot: Snapshot, target: Path, clock: Callable[[], float] = time.monotonic,
+                 quiet_s: float = QUIET_S, max_s: float = MAX_S) -> None:
+        self._snapshot, self.target, self._clock = snapshot, target, clock
+        self.quiet_s, self.max_s = quiet_s, max_s
+        self._clean_text: str | None = None
+        self._first: float | None = None  # first change not yet written
+        self._last = 0.0
+        self.writes = 0
+
+    def _text(self) -> str | None:
+        doc = self._snapshot()
+        return None if doc is None else document_text(doc, self.target)
+
+    @property
+    def pending(self) -> bool:
+        return self._first is not None
+
+    def clean(self, target: Path | None = None, remove: bool = True) -> None:
+        """The document as it is now is saved (or freshly opened): nothing to recover.
+
+        ``target``: the recovery file from now on (another document's recovery file
+        stays, so that opening that document again offers its unsaved edits);
+        ``remove=False`` keeps the file at ``target`` (it is on offer)."""
+        if target is not None:
+            self.target = target
+        self._clean_text = self._text()
+        self._first = None
+        if remove:
+            self.target.unlink(missing_ok=True)
+
+    def changed(self) -> None:
+        now = self._clock()
+        if self._text() == self._clean_text:
+            self._first = None
+            return
+        if self._first is None:
+            self._first = now
+        self._last = now
+
+    def poll(self) -> bool:
+        """Write the recovery file if an edit burst ended or went on too long."""
+        if self._first is None:
+            return False
+        now = self._clock()
+        if now - self._last < self.quiet_s and now - self._first < self.max_s:
+            return False
+        return self.write_now()
+
+    def write_now(self) -> bool:
+        text = self._text()
+        self._first = None
+        if text is None or text == self._clean_text:
+            return False
+        self.target.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(self.target, text)
+        self.writes += 1
+        return True
+
+    def discard(self) -> None:
+        self._first = None
+        self.target.unlink(missing_ok=True)

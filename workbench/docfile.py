@@ -1,0 +1,198 @@
+"""The workbench document file (``.ruthwb``): annotations, media and settings (Qt-free).
+
+A readable, versioned JSON file (docs/workbench.md, "The document file"). The annotations
+are RUTH markup, one word entry a line, as ``ruth_engine.markup.writer`` writes them: the
+times come again from Festival or from aligning the recording. Media paths are stored
+relative to the document's folder and given back absolute. Saves are atomic; a file that
+cannot be read raises :class:`DocumentFileError` naming the file, the line and what was
+expected, and nothing on disk is touched.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NoReturn
+
+from ruth_engine.errors import MarkupError, RuthError
+from ruth_engine.fileio import atomic_write_text
+from ruth_engine.markup.model import Markup
+from ruth_engine.markup.reader import parse_markup
+from ruth_engine.markup.writer import format_markup
+from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+
+FORMAT = "ruth-workbench"
+VERSION = 1
+SUFFIX = ".ruthwb"
+FESTIVAL, RECORDING = "festival", "recording"
+MODES = (FESTIVAL, RECORDING)
+DEFAULT_TEMPLATE = "ruth-coding"
+Setting = str | int | float | bool | None
+
+
+class DocumentFileError(RuthError):
+    """A workbench document that cannot be read: the file, the line (1-based, 0 if
+    unknown) and what was expected there."""
+
+    def __init__(self, source: str, line: int, message: str) -> None:
+        self.source, self.line, self.message = source, line, message
+        where = f"{source}:{line}" if line else source
+        super().__init__(f"{where}: {message}")
+
+
+@dataclass(frozen=True)
+class Media:
+    """Where the speech comes from and what goes with it; paths absolute (or None)."""
+
+    mode: str = FESTIVAL
+    voice: str = DEFAULT_VOICE
+    recording: Path | None = None
+    footage: Path | None = None
+    footage_offset_s: float = 0.0  # footage time = media time + offset
+    template: str = DEFAULT_TEMPLATE
+
+
+@dataclass(frozen=True)
+class WorkbenchFile:
+    markup: Markup
+    media: Media = Media()
+    settings: dict[str, Setting] = field(default_factory=dict)
+    recovery_of: Path | None = None  # only in recovery files: the file being edited
+
+
+# -- writing -----------------------------------------------------------------------------
+
+def document_text(doc: WorkbenchFile, path: Path) -> str:
+    """The JSON text of ``doc`` saved as ``path`` (media paths relative to its folder)."""
+    base = path.resolve().parent
+    m = doc.media
+    data: dict[str, Any] = {
+        "format": FORMAT, "version": VERSION, "mode": m.mode, "voice": m.voice,
+        "template": m.template,
+        "media": {"recording": _relative(m.recording, base), "footage": _relative(m.footage, base),
+                  "footage_offset_s": m.footage_offset_s},
+        "settings": dict(sorted(doc.settings.items())),
+        "markup": format_markup(doc.markup).rstrip("\n").split("\n"),
+    }
+    if doc.recovery_of is not None:
+        data["recovery_of"] = str(doc.recovery_of.resolve())
+    return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+
+
+def save_document(doc: WorkbenchFile, path: str | Path) -> None:
+    atomic_write_text(path, document_text(doc, Path(path)))
+
+
+def _relative(path: Path | None, base: Path) -> str | None:
+    if path is None:
+        return None
+    return os.path.relpath(path.resolve(), base).replace(os.sep, "/")
+
+
+# -- reading -----------------------------------------------------------------------------
+
+def load_document(path: str | Path) -> WorkbenchFile:
+    source = Path(path)
+    try:
+        text = source.read_text("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DocumentFileError(str(source), 0, f"cannot read the file ({exc})") from exc
+    return parse_document(text, str(source), source.resolve().parent)
+
+
+def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
+    """A document from its JSON ``text``; relative media paths are taken from ``base``."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise DocumentFileError(source, exc.lineno, f"not JSON: {exc.msg} at column "
+                                f"{exc.colno}; expected a {FORMAT} document") from exc
+    reader = _Reader(text, source)
+    top = reader.table(data, "the document")
+    if top.get("format") != FORMAT:
+        reader.fail("format", f"expected \"format\": \"{FORMAT}\", found {top.get('format')!r}")
+    version = top.get("version")
+    if not isinstance(version, int) or isinstance(version, bool) or not 1 <= version <= VERSION:
+        reader.fail("version", f"expected \"version\" {VERSION} (this workbench reads up to "
+                    f"{VERSION}), found {version!r}")
+    media = _media(top, reader, base)
+    settings = reader.table(top.get("settings", {}), "settings")
+    for key, value in settings.items():
+        if not isinstance(value, (str, int, float, bool)) and value is not None:
+            reader.fail(key, f"setting {key!r}: expected a string, number, true/false or "
+                        f"null, found {type(value).__name__}")
+    recovery_of = top.get("recovery_of")
+    return WorkbenchFile(_markup(top, reader), media, dict(settings),
+                         Path(recovery_of) if isinstance(recovery_of, str) else None)
+
+
+def _media(top: dict[str, Any], reader: _Reader, base: Path) -> Media:
+    mode = reader.choice(top, "mode", MODES, FESTIVAL)
+    voice = reader.choice(top, "voice", tuple(sorted(VOICES)), DEFAULT_VOICE)
+    template = top.get("template", DEFAULT_TEMPLATE)
+    if not isinstance(template, str) or not template:
+        reader.fail("template", f"expected a template name, found {template!r}")
+    media = reader.table(top.get("media", {}), "media")
+    offset = media.get("footage_offset_s", 0.0)
+    if not isinstance(offset, (int, float)) or isinstance(offset, bool) or offset != offset:
+        reader.fail("footage_offset_s", f"expected seconds (a number), found {offset!r}")
+    found = Media(mode, voice, reader.path(media, "recording", base),
+                  reader.path(media, "footage", base), float(offset), template)
+    if found.mode == RECORDING and found.recording is None:
+        reader.fail("mode", "mode \"recording\" needs media.recording (the audio file)")
+    return found
+
+
+def _markup(top: dict[str, Any], reader: _Reader) -> Markup:
+    lines = top.get("markup")
+    if isinstance(lines, str):
+        lines = lines.split("\n")
+    if not isinstance(lines, list) or not all(isinstance(s, str) for s in lines):
+        reader.fail("markup", "expected \"markup\": a list of lines of RUTH markup")
+    first = reader.line_of("markup")
+    try:
+        return parse_markup("\n".join(lines), reader.source)
+    except MarkupError as exc:
+        problem = exc.problems[0]
+        raise DocumentFileError(reader.source, first + problem.line if first else 0,
+                                f"markup line {problem.line}: {problem.message}"
+                                + (f"; expected {', '.join(problem.expected)}"
+                                   if problem.expected else "")) from exc
+
+
+class _Reader:
+    """Type checks that name the line of the key concerned."""
+
+    def __init__(self, text: str, source: str) -> None:
+        self.text, self.source = text, source
+
+    def line_of(self, key: str) -> int:
+        match = re.search(rf'"{re.escape(key)}"\s*:', self.text)
+        return self.text.count("\n", 0, match.start()) + 1 if match else 0
+
+    def fail(self, key: str, message: str) -> NoReturn:
+        raise DocumentFileError(self.source, self.line_of(key), message)
+
+    def table(self, value: Any, what: str) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            self.fail(what, f"{what}: expected a JSON object {{...}}, found {type(value).__name__}")
+        return value
+
+    def choice(self, table: dict[str, Any], key: str, allowed: tuple[str, ...],
+               default: str) -> str:
+        value = table.get(key, default)
+        if value not in allowed:
+            self.fail(key, f"{key!r}: expected one of {', '.join(allowed)}, found {value!r}")
+        return str(value)
+
+    def path(self, table: dict[str, Any], key: str, base: Path) -> Path | None:
+        value = table.get(key)
+        if value is None:
+            return None
+        if not isinstance(value, str) or not value:
+            self.fail(key, f"{key!r}: expected a file name (relative to the document) or "
+                      f"null, found {value!r}")
+        return (base / value).resolve()

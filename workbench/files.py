@@ -1,0 +1,226 @@
+"""Opening, saving, importing and exporting: the File menu's commands (Qt-free).
+
+Every reader and writer is the engine's (markup, TextGrid, EAF, schedule JSON); the
+workbench document is ``workbench/docfile.py``. Errors are the engine's ``RuthError``s
+(or ``OSError``), with the file named; the Qt layer shows them on the status bar.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from dataclasses import replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ruth_engine.errors import RuthError
+from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
+from ruth_engine.markup.model import Attribute, Markup
+from ruth_engine.markup.validate import check_markup
+from ruth_engine.markup.writer import format_markup
+from workbench.docfile import (FESTIVAL, MODES, RECORDING, SUFFIX, Media, WorkbenchFile,
+                               load_document, save_document)
+from ruth_engine.batch import AUDIO_SUFFIXES
+from workbench.recording import RecordingSource, is_recording, read_transcript, transcript_beside
+
+if TYPE_CHECKING:
+    from workbench.session import Session
+
+ANNOTATION_KINDS = (".ruth", ".textgrid", ".eaf", ".txt")
+EXPORT_KINDS = (".ruth", ".textgrid", ".eaf", ".json")
+OPENABLE = (SUFFIX, ".ruth", ".json", ".textgrid", ".eaf") + AUDIO_SUFFIXES
+
+
+class NothingToExport(RuthError):
+    pass
+
+
+def open_path(session: Session, path: Path) -> int | None:
+    """Open any kind the workbench reads (OPENABLE); the request id, or None when the file
+    could not be read (said on the status bar; the document on screen stays)."""
+    suffix = path.suffix.lower()
+    try:
+        if suffix == SUFFIX:
+            return open_document(session, load_document(path), path)
+        if suffix in (".textgrid", ".eaf"):
+            return _open_annotation(session, path)
+        if is_recording(path):
+            transcript = transcript_beside(path)
+            if transcript is None:
+                raise RuthError(f"no transcript beside it ({path.stem}.ruth, .eaf, .TextGrid "
+                                "or .txt): use File ▸ Open recording… to type one")
+            markup, plain = read_transcript(transcript)
+            return open_recording(session, path, markup, plain)
+    except (OSError, RuthError) as exc:
+        session.document.status_changed.emit(f"Cannot open {path}: {exc}")
+        return None
+    session.document.status_changed.emit(
+        f"Cannot open {path}: expected a file ending in {', '.join(OPENABLE)}")
+    return None
+
+
+def _open_annotation(session: Session, path: Path) -> int | None:
+    markup, plain = read_transcript(path)
+    audio = recording_beside(path)
+    if audio is not None:
+        return open_recording(session, audio, markup, plain, path)
+    session.set_media(Media(voice=session.media.voice), None)
+    session.document.set_markup(markup, path)
+    session.opened.emit(path)
+    return session.resynthesise()
+
+
+def recording_beside(annotation: Path) -> Path | None:
+    for candidate in sorted(annotation.parent.glob(annotation.stem + ".*")):
+        if is_recording(candidate):
+            return candidate
+    return None
+
+
+def open_recording(session: Session, audio: Path, markup: Markup, plain: bool = False,
+                   path: Path | None = None) -> int:
+    """Align ``markup`` with the recording ``audio`` (off the GUI thread) and show it;
+    ``plain``: a bare transcript, phrased by its punctuation and pauses."""
+    source = RecordingSource(audio.resolve(), session.aligner)
+    session.set_media(Media(RECORDING, session.media.voice, source.path), source)
+    session.document.set_markup(markup, path or audio)
+    session.opened.emit(path or audio)
+    return session._request(source.job(markup, plain), f"Aligning {audio.name}")
+
+
+def attach_recording(session: Session, audio: Path) -> int | None:
+    """Time the document's annotations on a recording of them (recording mode)."""
+    if session.document.markup is None:
+        session.document.status_changed.emit("Nothing to align: open or import markup first")
+        return None
+    source = RecordingSource(audio.resolve(), session.aligner)
+    session.set_media(replace(session.media, mode=RECORDING, recording=source.path), source)
+    return session._request(source.job(session.document.markup), f"Aligning {audio.name}")
+
+
+def set_mode(session: Session, mode: str) -> int | None:
+    """Festival or the recording, on the same annotations."""
+    if mode not in MODES:
+        raise ValueError(f"mode {mode!r}: expected one of {', '.join(MODES)}")
+    if mode == RECORDING and session.recording is None:
+        session.document.status_changed.emit(
+            "No recording to compare with: File ▸ Attach recording… first")
+        session.media_changed.emit(session.media)  # the toolbar goes back
+        return None
+    if mode == session.media.mode:
+        return None
+    session.set_media(replace(session.media, mode=mode), session.recording)
+    return session.resynthesise()
+
+
+def open_document(session: Session, doc: WorkbenchFile, path: Path | None,
+                  announce: bool = True) -> int | None:
+    """Show a workbench document (``announce``: tell the listeners a file was opened)."""
+    recording = doc.media.recording
+    source = RecordingSource(recording, session.aligner) if recording is not None else None
+    session.set_media(doc.media, source)
+    session.settings = dict(doc.settings)
+    session.document.set_markup(doc.markup, path)
+    if announce and path is not None:
+        session.opened.emit(path)
+    return session.resynthesise(doc.markup)  # the speech of these very annotations
+
+
+def snapshot(session: Session, recovery_of: Path | None = None) -> WorkbenchFile | None:
+    markup = session.document.markup
+    if markup is None:
+        return None
+    return WorkbenchFile(markup, session.media, dict(session.settings), recovery_of)
+
+
+def save(session: Session, path: Path) -> None:
+    doc = snapshot(session)
+    if doc is None:
+        raise NothingToExport(f"{path}: nothing to save (no annotations are open)")
+    save_document(doc, path)
+    session.document.path = path
+
+
+def import_annotation(session: Session, path: Path) -> int | None:
+    """Replace the annotations by those of a markup, TextGrid, EAF or .txt file; the
+    speech source stays (a recording is aligned again only if the words differ)."""
+    markup, plain = read_transcript(path)
+    if session.media.mode == RECORDING and session.recording is not None:
+        session.document.set_markup(markup)
+        return session._request(session.recording.job(markup, plain),
+                                f"Timing {path.name} on {session.recording.path.name}")
+    session.document.set_markup(markup)
+    return session.resynthesise(markup)
+
+
+def export(session: Session, path: Path) -> list[str]:
+    """Write the annotations as markup, TextGrid, EAF or schedule JSON (by the suffix);
+    the warnings (what the format loses)."""
+    from ruth_engine.tiers.commands import LOST_EAF_MS, LOST_TO_MARKUP, format_of
+
+    kind = format_of(path)
+    doc = session.document
+    if kind == "markup":
+        if doc.markup is None:
+            raise NothingToExport(f"{path}: no annotations to export")
+        atomic_write_text(path, format_markup(doc.markup))
+        return [LOST_TO_MARKUP] + [f"the markup breaks a rule of the paper: {p.message}"
+                                   for p in check_markup(doc.markup)]
+    if doc.loaded is None:
+        raise NothingToExport(f"{path}: nothing is loaded yet (wait for the speech)")
+    if kind == "schedule":
+        _export_schedule(session, path)
+        return []
+    _export_tiers(session, path, kind)
+    return [LOST_EAF_MS] if kind == "eaf" else []
+
+
+def _export_tiers(session: Session, path: Path, kind: str) -> None:
+    from ruth_engine.tiers.commands import coding_vocabularies
+    from ruth_engine.tiers.convert import schedule_to_tiers
+    from ruth_engine.tiers.eaf import save_eaf
+    from ruth_engine.tiers.textgrid import save_textgrid
+
+    loaded = session.document.loaded
+    assert loaded is not None
+    tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
+    if kind == "textgrid":
+        save_textgrid(tiers, path)
+    else:
+        media = session.media.recording if session.media.mode == RECORDING else None
+        save_eaf(tiers, path, media=media, vocabularies=coding_vocabularies(tiers))
+
+
+def _export_schedule(session: Session, path: Path) -> None:
+    """The schedule; its audio the recording (relative), or the speech written beside."""
+    import soundfile
+
+    from ruth_engine.schedule.io import save_schedule
+
+    loaded = session.document.loaded
+    assert loaded is not None
+    recording = session.media.recording
+    if session.media.mode == RECORDING and recording is not None:
+        audio = os.path.relpath(recording, path.resolve().parent).replace(os.sep, "/")
+    else:
+        wav = path.with_suffix(".wav")
+        data = io.BytesIO()
+        soundfile.write(data, loaded.samples, loaded.sample_rate_hz, format="WAV",
+                        subtype="PCM_16")
+        atomic_write_bytes(wav, data.getvalue())
+        audio = wav.name
+    save_schedule(replace(loaded.schedule, audio=audio), path)
+
+
+def with_attribute(markup: Markup, index: int, name: str, value: str | None) -> Markup:
+    """``markup`` with word ``index``'s attribute ``name`` set to ``value`` (None: removed)."""
+    word = markup.words[index]
+    kept = tuple(a for a in word.attributes if a.name != name)
+    attributes = kept if value is None else kept + (Attribute(name, value),)
+    words = markup.words[:index] + (replace(word, attributes=attributes),) + markup.words[index + 1:]
+    return replace(markup, words=words)
+
+
+__all__ = ["FESTIVAL", "RECORDING", "open_path", "open_recording", "attach_recording",
+           "set_mode", "open_document", "snapshot", "save", "import_annotation", "export",
+           "with_attribute", "ANNOTATION_KINDS", "EXPORT_KINDS", "OPENABLE"]

@@ -1,0 +1,281 @@
+"""The File menu (open, save, import, export), the speech-source switch (Festival |
+Recording), autosave and the recovery offer. The commands themselves are Qt-free
+(``workbench/files.py``); this module only asks for file names and shows the outcome."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import QFileDialog, QInputDialog, QMainWindow, QMenu, QToolBar, QWidget
+
+from ruth_engine.align.text import text_markup
+from ruth_engine.errors import RuthError
+from workbench import files
+from workbench.autosave import Autosaver, pending_recovery, read_recovery, recovery_path
+from workbench.docfile import FESTIVAL, RECORDING, SUFFIX, Media, WorkbenchFile
+from workbench.qt.model import QtDocument
+from workbench.qt.recovery import RecoveryBanner
+from workbench.recording import is_recording, transcript_beside
+from workbench.session import Session
+
+POLL_MS = 250
+OPEN_FILTER = ("Everything the workbench opens (*.ruthwb *.ruth *.json *.TextGrid *.textgrid "
+               "*.eaf *.wav *.flac *.ogg *.aif *.aiff *.mp3 *.m4a *.mp4 *.mov *.mkv *.webm);;"
+               f"Workbench documents (*{SUFFIX});;RUTH markup (*.ruth);;Schedules (*.json);;"
+               "Praat TextGrid (*.TextGrid *.textgrid);;ELAN (*.eaf);;"
+               "Recordings (*.wav *.flac *.ogg *.aif *.aiff *.mp3 *.m4a *.mp4 *.mov *.mkv *.webm);;"
+               "All files (*)")
+AUDIO_FILTER = ("Recordings (*.wav *.flac *.ogg *.aif *.aiff *.mp3 *.m4a *.mp4 *.mov *.mkv "
+                "*.webm);;All files (*)")
+ANNOTATION_FILTER = ("Annotations (*.ruth *.TextGrid *.textgrid *.eaf *.txt);;All files (*)")
+EXPORTS = {".ruth": ("Markup…", "RUTH markup (*.ruth)"),
+           ".textgrid": ("TextGrid…", "Praat TextGrid (*.TextGrid)"),
+           ".eaf": ("EAF…", "ELAN annotation (*.eaf)"),
+           ".json": ("Schedule JSON…", "Schedule (*.json)")}
+
+
+def open_with_dialog(parent: QWidget, session: Session) -> None:
+    """File ▸ Open…: any kind; a recording with no transcript beside it asks for one."""
+    name, _ = QFileDialog.getOpenFileName(parent, "Open", "", OPEN_FILTER)
+    if not name:
+        return
+    path = Path(name)
+    if is_recording(path) and transcript_beside(path) is None:
+        text, ok = QInputDialog.getText(parent, "Transcript", f"What is said in {path.name}?")
+        if ok and text.strip():
+            files.open_recording(session, path, text_markup(text, "<typed>"), plain=True)
+        return
+    session.open(path)
+
+
+class FileActions(QObject):
+    """Installs the File menu and the source switch on ``window``; runs autosave."""
+
+    recovery_offered = Signal(object)  # Path of the recovery file
+    saved = Signal(object)  # Path
+
+    def __init__(self, window: QMainWindow, session: Session, qdoc: QtDocument) -> None:
+        super().__init__(window)
+        self.window, self.session, self.qdoc = window, session, qdoc
+        self.actions: dict[str, QAction] = {}
+        self.autosaver = Autosaver(self._snapshot, recovery_path(None))
+        self.offer: tuple[Path, WorkbenchFile] | None = None
+        self.banner = RecoveryBanner()
+        self._menu()
+        self._source_bar()
+        self._banner_bar()
+        self._timer = QTimer(self)
+        self._timer.timeout.connect(self.autosaver.poll)
+        self._timer.start(POLL_MS)
+        session.opened.connect(self._opened)
+        qdoc.loaded.connect(self._first_speech)
+        self._reclean = False
+        session.media_changed.connect(self._show_media)
+        session.media_changed.connect(lambda _m: self.autosaver.changed())
+        qdoc.markup.connect(lambda _m: self.autosaver.changed())
+        self.banner.accepted.connect(self.recover)
+        self.banner.discarded.connect(self.discard_recovery)
+
+    # -- building -----------------------------------------------------------------------
+
+    def _add(self, menu: QMenu, name: str, text: str, slot: Callable[[], object],
+             shortcut: str | None = None) -> QAction:
+        action = QAction(text, self.window)
+        if shortcut:
+            action.setShortcut(QKeySequence(shortcut))
+        action.triggered.connect(lambda _checked=False: slot())
+        menu.addAction(action)
+        self.window.addAction(action)  # its shortcut works while the menu is closed
+        self.actions[name] = action
+        return action
+
+    def _menu(self) -> None:
+        menu = self.window.menuBar().addMenu("&File")
+        opener = getattr(self.window, "actions_by_name", {}).get("open")
+        if opener is not None:  # the tool bar's Open… (Ctrl+O), one action for both, which
+            opener.triggered.disconnect()  # now opens every kind, recordings included
+            opener.triggered.connect(lambda _c=False: open_with_dialog(self.window, self.session))
+            menu.addAction(opener)
+            self.actions["open"] = opener
+        else:
+            self._add(menu, "open", "Open…", lambda: open_with_dialog(self.window, self.session),
+                      "Ctrl+O")
+        self._add(menu, "open_recording", "Open recording…", self.open_recording_dialog)
+        self._add(menu, "attach_recording", "Attach recording…", self.attach_recording_dialog)
+        menu.addSeparator()
+        self._add(menu, "save", "Save", self.save, "Ctrl+S")
+        self._add(menu, "save_as", "Save as…", self.save_as_dialog, "Ctrl+Shift+S")
+        menu.addSeparator()
+        self._add(menu, "import", "Import annotations…", self.import_dialog, "Ctrl+I")
+        export = menu.addMenu("Export")
+        for suffix, (text, _) in EXPORTS.items():
+            self._add(export, f"export{suffix}", text,
+                      lambda s=suffix: self.export_dialog(s))  # type: ignore[misc]
+        menu.addSeparator()
+        self._add(menu, "quit", "Quit", self.window.close, "Ctrl+Q")
+
+    def _source_bar(self) -> None:
+        bar = QToolBar("Speech")
+        bar.setMovable(False)
+        group = QActionGroup(bar)
+        group.setExclusive(True)
+        for mode, text, tip in ((FESTIVAL, "Festival", "RUTH's own speech, synthesised"),
+                                (RECORDING, "Recording", "the recorded speaker, aligned")):
+            action = QAction(text, bar)
+            action.setCheckable(True)
+            action.setToolTip(f"Speech from {tip}, on the same annotations")
+            action.triggered.connect(lambda _c=False, m=mode: files.set_mode(self.session, m))
+            group.addAction(action)
+            bar.addAction(action)
+            self.actions[f"mode_{mode}"] = action
+        self.window.addToolBar(bar)
+        self._show_media(self.session.media)
+
+    def _banner_bar(self) -> None:
+        self.banner_bar = QToolBar("Recovery")
+        self.banner_bar.setMovable(False)
+        self.banner_bar.addWidget(self.banner)
+        self.window.addToolBarBreak()
+        self.window.addToolBar(self.banner_bar)
+        self.banner_bar.setVisible(False)
+
+    def _show_media(self, media: Media) -> None:
+        self.actions[f"mode_{media.mode}"].setChecked(True)
+        self.actions[f"mode_{RECORDING}"].setEnabled(self.session.recording is not None)
+
+    # -- autosave and recovery ----------------------------------------------------------
+
+    def _snapshot(self) -> WorkbenchFile | None:
+        return files.snapshot(self.session, self.session.document.path)
+
+    def _opened(self, path: Path) -> None:
+        self.offer = None
+        self.banner_bar.setVisible(False)
+        pending = pending_recovery(path)
+        try:
+            found = read_recovery(pending) if pending is not None else None
+        except RuthError as exc:
+            self._say(f"A recovery file could not be read, it is kept: {exc}")
+            found = None
+        self.autosaver.clean(recovery_path(path), remove=found is None)
+        self._reclean = True  # an offer taken at once (--recover) sets it back
+        if pending is not None and found is not None:
+            self.offer = (pending, found)
+            self.banner.offer(path, pending)
+            self.banner_bar.setVisible(True)
+            self.recovery_offered.emit(pending)
+
+    def _first_speech(self, _loaded: object) -> None:
+        """The document of a file just opened takes the markup of its tiers with the first
+        speech: that is still the file as opened, not an edit."""
+        if self._reclean:
+            self._reclean = False
+            self.autosaver.clean(remove=self.offer is None)
+
+    def recover(self) -> None:
+        """Take the edits offered: the document as autosaved, still saved under its name."""
+        if self.offer is None:
+            return
+        recovery, doc = self.offer
+        self.offer = None
+        self._reclean = False
+        self.banner_bar.setVisible(False)
+        # autosaved again once its speech comes and the document takes the markup
+        files.open_document(self.session, doc, self.session.document.path, announce=False)
+        self._say(f"Recovered the autosaved edits ({recovery.name}); save to keep them")
+
+    def discard_recovery(self) -> None:
+        if self.offer is not None:
+            self.offer[0].unlink(missing_ok=True)
+        self.offer = None
+        self.banner_bar.setVisible(False)
+
+    def close(self) -> None:
+        """A clean exit: no recovery file is left (one still on offer stays)."""
+        self._timer.stop()
+        if self.offer is None:
+            self.autosaver.discard()
+
+    # -- commands -----------------------------------------------------------------------
+
+    def _say(self, text: str) -> None:
+        self.session.document.status_changed.emit(text)
+
+    def _ask(self, title: str, filter_: str, save: bool = False, name: str = "") -> Path | None:
+        ask = QFileDialog.getSaveFileName if save else QFileDialog.getOpenFileName
+        chosen, _ = ask(self.window, title, name, filter_)
+        return Path(chosen) if chosen else None
+
+    def save(self) -> bool:
+        path = self.session.document.path
+        if path is None or path.suffix.lower() != SUFFIX:
+            return self.save_as_dialog()
+        return self.save_as(path)
+
+    def save_as_dialog(self) -> bool:
+        current = self.session.document.path
+        name = str(current.with_suffix(SUFFIX)) if current is not None else f"untitled{SUFFIX}"
+        path = self._ask("Save workbench document", f"Workbench documents (*{SUFFIX})", True, name)
+        return self.save_as(path) if path is not None else False
+
+    def save_as(self, path: Path) -> bool:
+        if path.suffix.lower() != SUFFIX:
+            path = path.with_name(path.name + SUFFIX)
+        try:
+            files.save(self.session, path)
+        except (OSError, RuthError) as exc:
+            self._say(f"Not saved: {exc}")
+            return False
+        self.autosaver.clean(recovery_path(path))
+        self.window.setWindowTitle(f"{path.name} — RUTH Workbench")
+        self._say(f"Saved {path}")
+        self.saved.emit(path)
+        return True
+
+    def open_recording_dialog(self) -> None:
+        audio = self._ask("Open recording", AUDIO_FILTER)
+        if audio is None:
+            return
+        transcript = transcript_beside(audio)
+        if transcript is not None:
+            self.session.open(audio)
+            return
+        text, ok = QInputDialog.getText(self.window, "Transcript", f"What is said in {audio.name}?")
+        if ok and text.strip():
+            files.open_recording(self.session, audio, text_markup(text, "<typed>"), plain=True)
+
+    def attach_recording_dialog(self) -> None:
+        audio = self._ask("Attach a recording of these annotations", AUDIO_FILTER)
+        if audio is not None:
+            files.attach_recording(self.session, audio)
+
+    def import_dialog(self) -> None:
+        path = self._ask("Import annotations", ANNOTATION_FILTER)
+        if path is not None:
+            self.import_file(path)
+
+    def import_file(self, path: Path) -> int | None:
+        try:
+            return files.import_annotation(self.session, path)
+        except (OSError, RuthError) as exc:
+            self._say(f"Cannot import {path}: {exc}")
+            return None
+
+    def export_dialog(self, suffix: str) -> None:
+        current = self.session.document.path
+        name = str(current.with_suffix(suffix)) if current is not None else f"untitled{suffix}"
+        path = self._ask(f"Export {EXPORTS[suffix][0].rstrip('…')}", EXPORTS[suffix][1], True, name)
+        if path is not None:
+            self.export_file(path if path.suffix else path.with_suffix(suffix))
+
+    def export_file(self, path: Path) -> bool:
+        try:
+            warnings = files.export(self.session, path)
+        except (OSError, RuthError) as exc:
+            self._say(f"Not exported: {exc}")
+            return False
+        self._say(f"Exported {path}" + "".join(f"; note: {w}" for w in warnings[:1]))
+        return True
