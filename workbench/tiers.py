@@ -1,35 +1,181 @@
-"""The read-only tiers shown under the waveform, taken from a schedule (Qt-free).
+"""The document's annotation: the engine's tier model (``ruth_engine.tiers``) laid out by a
+corpus template, the markup made from it, and the geometry the editor asks of it (Qt-free).
 
-Interval tiers hold ``Interval(start, end, label)``; point tiers ``Point(time, label)``;
-action tiers also keep the template's envelope (start, peak start, peak end, end).
+The coding tiers (words, tones, register, brow, brow_batons, ...) are the truth; markup is
+made from them with ``tiers_to_markup``; the schedule comes from speaking that markup.
+Two tiers only follow from the others and are not edited: ``phones`` (from the speech) and
+``breaks`` (from the tones). Attributes no shown tier holds (``pos``, or the brows when a
+template has no brow tier) are carried over from the markup the document was opened with.
 """
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
-from enum import Enum
 
-from ruth_engine.schedule.model import Action, Schedule, Word
+from ruth_engine.markup.model import Attribute, Markup, Word
+from ruth_engine.schedule.model import Action, Schedule
+from ruth_engine.tiers.convert import markup_of, schedule_to_tiers, tiers_to_markup
+from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
+from ruth_engine.tiers.template import Template, load_template
+
+DEFAULT_TEMPLATE = "ruth-coding"
+WORDS = "words"
+DERIVED = frozenset({"phones", "breaks"})  # made from the speech and the tones: read-only
+# Which tiers hold each markup attribute; an attribute none of them shows is carried over.
+ATTRIBUTE_TIERS: dict[str, tuple[str, ...]] = {
+    "accent": ("tones",), "tone": ("tones",), "register": ("register",),
+    "brow": ("brow", "brow_batons"), "smile": ("smile", "smile_batons"),
+    "jog": ("jog", "jog_batons"), "blink": ("blinks",),
+}
+# The schedule's actions drawn behind a row: tier -> (channel, kind).
+ACTION_ROWS: dict[str, tuple[str, str]] = {
+    "brow": ("brow", "underliner"), "brow_batons": ("brow", "baton"),
+    "smile": ("smile", "underliner"), "smile_batons": ("smile", "baton"),
+    "jog": ("jog", "underliner"), "jog_batons": ("jog", "baton"),
+    "blinks": ("blink", "blink"),
+}
 
 
-class TierKind(Enum):
-    INTERVAL = "interval"
-    POINT = "point"
-    ACTION = "action"
+def default_template() -> Template:
+    return load_template(DEFAULT_TEMPLATE)
 
 
-@dataclass(frozen=True)
-class Interval:
-    start: float
-    end: float
-    label: str
+def coding_tiers(schedule: Schedule, markup: Markup | None, template: Template) -> TierSet:
+    """The template's tiers, in its order, of ``schedule`` spoken from ``markup``."""
+    full = schedule_to_tiers(schedule, markup or markup_of(schedule))
+    return TierSet(full.xmin, full.xmax, tuple(full.get(s.name) or _empty(s.name, s.kind)
+                                                for s in template.tiers))
 
 
-@dataclass(frozen=True)
-class Point:
-    time: float
-    label: str
+def empty_coding_tiers(template: Template, duration: float = 1.0) -> TierSet:
+    return template.empty(0.0, duration)
 
+
+def _empty(name: str, kind: str) -> Tier:
+    return IntervalTier(name) if kind == "interval" else PointTier(name)
+
+
+def editable(tiers: TierSet, name: str) -> bool:
+    return name not in DERIVED and tiers.get(name) is not None
+
+
+# -- tiers -> markup ---------------------------------------------------------------------
+
+def markup_from_tiers(tiers: TierSet, base: Markup | None) -> Markup:
+    """``tiers_to_markup``, with the attributes no tier shows carried from ``base`` (word by
+    word, matched on their text), and positions that name the word: line = word number,
+    column 1 the word, column 2 + k its k-th attribute. TierError if the tiers cannot be
+    read as markup."""
+    made = tiers_to_markup(tiers)
+    if base is not None:
+        made = _carry(made, base, _carried_names(tiers, base))
+    return numbered(Markup(made.words, base.source if base is not None else "<tiers>"))
+
+
+def _carried_names(tiers: TierSet, base: Markup) -> set[str]:
+    names = {a.name for w in base.words for a in w.attributes}
+    return {n for n in names if not any(tiers.get(t) for t in ATTRIBUTE_TIERS.get(n, ()))}
+
+
+def _carry(made: Markup, base: Markup, names: set[str]) -> Markup:
+    if not names:
+        return made
+    words = list(made.words)
+    matcher = difflib.SequenceMatcher(a=[w.text for w in base.words],
+                                      b=[w.text for w in words], autojunk=False)
+    for tag, i0, i1, j0, j1 in matcher.get_opcodes():
+        if tag == "equal" or (tag == "replace" and i1 - i0 == j1 - j0):
+            for i, j in zip(range(i0, i1), range(j0, j1)):
+                extra = tuple(a for a in base.words[i].attributes if a.name in names)
+                words[j] = Word(words[j].text, words[j].attributes + extra)
+    return Markup(tuple(words), made.source)
+
+
+def numbered(markup: Markup) -> Markup:
+    return Markup(tuple(Word(w.text, tuple(Attribute(a.name, a.value, i + 1, k + 2)
+                                           for k, a in enumerate(w.attributes)), i + 1, 1)
+                        for i, w in enumerate(markup.words)), markup.source)
+
+
+# -- geometry for the editor -------------------------------------------------------------
+
+def item_span(item: Interval | Point) -> tuple[float, float]:
+    return (item.start, item.end) if isinstance(item, Interval) else (item.time, item.time)
+
+
+def word_index_at(tiers: TierSet, t: float) -> int | None:
+    words = tiers.interval_tier(WORDS)
+    for i, w in enumerate(words.items if words else ()):
+        if w.start <= t < w.end:
+            return i
+    return None
+
+
+def nearest_boundary(tier: IntervalTier, t: float, tolerance: float) -> float | None:
+    edges = sorted({e for i in tier.items for e in (i.start, i.end)})
+    best = min(edges, key=lambda e: abs(e - t), default=None)
+    return best if best is not None and abs(best - t) <= tolerance else None
+
+
+def nearest_point(tier: PointTier, t: float, tolerance: float) -> int | None:
+    if not tier.items:
+        return None
+    index = min(range(len(tier.items)), key=lambda k: abs(tier.items[k].time - t))
+    return index if abs(tier.items[index].time - t) <= tolerance else None
+
+
+def interval_index_at(tier: IntervalTier, t: float) -> int | None:
+    for k, item in enumerate(tier.items):
+        if item.start <= t < item.end:
+            return k
+    return None
+
+
+def gap_around(tier: IntervalTier, t: float, xmin: float, xmax: float) -> tuple[float, float]:
+    """The stretch without intervals that holds ``t`` (empty when ``t`` is inside one)."""
+    lo, hi = xmin, xmax
+    for item in tier.items:
+        if item.start <= t < item.end:
+            return t, t
+        if item.end <= t:
+            lo = max(lo, item.end)
+        elif item.start > t:
+            hi = min(hi, item.start)
+    return lo, hi
+
+
+def span_for_new_interval(tiers: TierSet, name: str, t: float,
+                          selection: tuple[float, float] | None) -> tuple[float, float] | None:
+    """Where a new interval on tier ``name`` goes for a gesture at ``t``: on the words tier,
+    the selection (or the gap around ``t``); elsewhere the words the selection covers (or
+    the word at ``t``), from the first one's start to the last one's end. Clipped to the
+    tier's gap at ``t``; None when there is no room."""
+    tier = tiers.interval_tier(name)
+    if tier is None:
+        return None
+    lo, hi = gap_around(tier, t, tiers.xmin, tiers.xmax)
+    if not hi > lo:
+        return None
+    if name == WORDS:
+        a, b = selection if selection is not None else (lo, hi)
+    else:
+        a, b = _word_span(tiers, t, selection)
+    a, b = max(a, lo), min(b, hi)
+    return (a, b) if b > a else None
+
+
+def _word_span(tiers: TierSet, t: float,
+               selection: tuple[float, float] | None) -> tuple[float, float]:
+    words = tiers.interval_tier(WORDS)
+    items = words.items if words else ()
+    a, b = selection if selection is not None else (t, t)
+    over = [w for w in items if w.start < b and a < w.end] or [w for w in items
+                                                              if w.start <= t < w.end]
+    return (over[0].start, over[-1].end) if over else (t, t)
+
+
+# -- the animation behind the rows ---------------------------------------------------------
 
 @dataclass(frozen=True)
 class Envelope:
@@ -43,45 +189,13 @@ class Envelope:
     label: str
 
 
-@dataclass(frozen=True)
-class Tier:
-    name: str
-    kind: TierKind
-    items: tuple[Interval | Point | Envelope, ...]
+def envelopes(schedule: Schedule, tier: str) -> tuple[Envelope, ...]:
+    """The schedule's actions that tier ``tier``'s labels made (none for other tiers)."""
+    if tier not in ACTION_ROWS:
+        return ()
+    channel, kind = ACTION_ROWS[tier]
+    return tuple(_envelope(a) for a in schedule.actions if a.channel == channel and a.kind == kind)
 
 
-ACTION_CHANNELS = ("brow", "smile", "jog", "blink")
-TIER_NAMES = ("words", "tones", "breaks", "register") + ACTION_CHANNELS
-
-
-def schedule_tiers(schedule: Schedule) -> tuple[Tier, ...]:
-    """Words, ToBI tones, break indices, register, then one tier per action channel."""
-    return (
-        Tier("words", TierKind.INTERVAL, tuple(Interval(w.start, w.end, w.text)
-                                               for w in schedule.words)),
-        Tier("tones", TierKind.POINT, tuple(Point(t.time, t.label) for t in schedule.tones)),
-        Tier("breaks", TierKind.POINT, tuple(Point(w.end, break_index(w))
-                                             for w in schedule.words)),
-        Tier("register", TierKind.INTERVAL, tuple(Interval(p.start, p.end, p.register)
-                                                  for p in schedule.phrases)),
-    ) + tuple(Tier(c, TierKind.ACTION, _envelopes(schedule.actions, c)) for c in ACTION_CHANNELS)
-
-
-def break_index(word: Word) -> str:
-    """ToBI break after a word: 4 after an intonational phrase (a ``%`` tone), 3 after an
-    intermediate phrase (a phrase accent alone), 1 otherwise (an initial ``%H`` closes
-    nothing)."""
-    tone = word.attr("tone") or ""
-    return "4" if tone.endswith("%") else "3" if tone.endswith("-") else "1"
-
-
-def _envelopes(actions: tuple[Action, ...], channel: str) -> tuple[Envelope, ...]:
-    return tuple(Envelope(a.start, a.peak_start, a.peak_end, a.end, a.intensity, a.label)
-                 for a in actions if a.channel == channel)
-
-
-def empty_tiers() -> tuple[Tier, ...]:
-    """The same rows with nothing on them, shown before anything is loaded."""
-    kinds = {"words": TierKind.INTERVAL, "register": TierKind.INTERVAL,
-             "tones": TierKind.POINT, "breaks": TierKind.POINT}
-    return tuple(Tier(n, kinds.get(n, TierKind.ACTION), ()) for n in TIER_NAMES)
+def _envelope(a: Action) -> Envelope:
+    return Envelope(a.start, a.peak_start, a.peak_end, a.end, a.intensity, a.label)

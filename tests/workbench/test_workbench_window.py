@@ -9,7 +9,6 @@ from PySide6.QtGui import QImage
 
 from workbench.qt.build import Workbench, build_workbench
 from workbench.qt.viewport import GLViewport
-from workbench.tiers import TIER_NAMES
 from workbench_fakes import EXAMPLE, close_workbench, FakeSynthesiser, figure6_markup
 
 pytestmark = pytest.mark.usefixtures("qapp")
@@ -42,7 +41,7 @@ def test_the_window_has_every_part(workbench: Workbench, qtbot) -> None:  # type
     assert len(w.timeline.wave_curve.getData()[0]) == len(workbench.document.loaded.samples)  # type: ignore[union-attr]
     assert np.isfinite(w.timeline.pitch_curve.getData()[1]).sum() > 50
     ticks = w.timeline.tiers.getAxis("left")._tickLevels[0]
-    assert [name for _, name in ticks] == list(TIER_NAMES)
+    assert [name for _, name in ticks] == [t.name for t in workbench.document.template.tiers]
     assert w.windowTitle() == "figure6.ruth — RUTH Workbench"
     assert "8 words, 3 phrases, 4 actions" in w.statusBar().currentMessage()
     assert "(kal)" not in w.statusBar().currentMessage()  # the fake voice said it

@@ -1,8 +1,11 @@
-"""Qt adapters: the document's events as Qt signals, and loader replies onto the GUI thread."""
+"""Qt adapters: the document's events as Qt signals, loader replies onto the GUI thread, and
+Festival mode's throttle on edits."""
 
 from __future__ import annotations
 
-from PySide6.QtCore import QObject, Signal
+from collections.abc import Callable
+
+from PySide6.QtCore import QObject, QTimer, Signal
 
 from workbench.document import Document, Reply
 
@@ -16,6 +19,10 @@ class QtDocument(QObject):
     selection = Signal(object)  # tuple[float, float] | None
     busy = Signal(bool)
     status = Signal(str)
+    tiers = Signal(object)  # TierSet | None
+    problems = Signal(object)  # tuple[TierProblem, ...]
+    history = Signal()  # the undo stack changed
+    markup_edited = Signal(object)  # Markup: valid, and not what the speech says
 
     def __init__(self, document: Document, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -26,6 +33,10 @@ class QtDocument(QObject):
         document.selection_changed.connect(self.selection.emit)
         document.busy_changed.connect(self.busy.emit)
         document.status_changed.connect(self.status.emit)
+        document.tiers_changed.connect(self.tiers.emit)
+        document.problems_changed.connect(self.problems.emit)
+        document.history.changed.connect(lambda _: self.history.emit())
+        document.markup_edited.connect(self.markup_edited.emit)
 
 
 class ReplyBridge(QObject):
@@ -45,3 +56,41 @@ class ReplyBridge(QObject):
     def _accept(self, reply: object) -> None:
         assert isinstance(reply, Reply)
         self._document.accept(reply)
+
+
+THROTTLE_MS = 150
+
+
+class SpeechAfterEdits(QObject):
+    """Festival mode: speech is asked for again after edits. The first edit asks at once;
+    edits within ``THROTTLE_MS`` of a request are gathered into one request when that time
+    is up, so a burst of edits (typing, undo held down) costs one synthesis, not many."""
+
+    requested = Signal()
+
+    def __init__(self, qdoc: QtDocument, ask: Callable[[], object],
+                 interval_ms: int = THROTTLE_MS, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._ask = ask
+        self._pending = False
+        self.timer = QTimer(self)
+        self.timer.setSingleShot(True)
+        self.timer.setInterval(interval_ms)
+        self.timer.timeout.connect(self._quiet)
+        qdoc.markup_edited.connect(self._edited)
+
+    def _edited(self, _: object) -> None:
+        if self.timer.isActive():
+            self._pending = True
+        else:
+            self._request()
+
+    def _quiet(self) -> None:
+        if self._pending:
+            self._request()
+
+    def _request(self) -> None:
+        self._pending = False
+        self.timer.start()
+        self._ask()
+        self.requested.emit()

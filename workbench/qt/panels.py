@@ -1,16 +1,20 @@
-"""Side panels: the face parameters at the cursor, and the document's markup as text."""
+"""Side panels: the face parameters at the cursor, the document's markup as text (live, as
+edits change it), the problems of the annotation, and the undo and redo actions."""
 
 from __future__ import annotations
 
 from dataclasses import fields
 
-from PySide6.QtGui import QFontDatabase
-from PySide6.QtWidgets import QPlainTextEdit, QTableWidget, QTableWidgetItem, QWidget
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QBrush, QColor, QFontDatabase, QKeySequence
+from PySide6.QtWidgets import (QDockWidget, QListWidget, QListWidgetItem, QMainWindow,
+                               QPlainTextEdit, QTableWidget, QTableWidgetItem, QWidget)
 
 from ruth_engine.face.params import FaceParams
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.writer import format_markup
 from workbench.qt.model import QtDocument
+from workbench.validation import TierProblem
 
 SHOWN = ("brow_inner", "brow_outer", "frown", "smile", "blink", "jaw", "stretch",
          "head_pitch", "head_yaw", "head_roll", "eye_yaw", "eye_pitch")
@@ -56,3 +60,71 @@ class MarkupText(QPlainTextEdit):
 
     def _show(self, markup: object) -> None:
         self.setPlainText(format_markup(markup) if isinstance(markup, Markup) else "")
+
+
+class ProblemList(QListWidget):
+    """Every problem of the annotation, where it is and what is wrong; never blocking.
+    Clicking one puts the cursor there."""
+
+    def __init__(self, qdoc: QtDocument, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.qdoc = qdoc
+        self.setWordWrap(True)
+        self.itemClicked.connect(self._go)
+        qdoc.problems.connect(self._show)
+        self._show(qdoc.document.problems)
+
+    def _show(self, problems: object) -> None:
+        self.clear()
+        for problem in problems if isinstance(problems, tuple) else ():
+            assert isinstance(problem, TierProblem)
+            item = QListWidgetItem(f"{problem.where()}: {problem.message}")
+            item.setData(Qt.ItemDataRole.UserRole, problem.start)
+            item.setForeground(QBrush(QColor(190, 0, 0)))
+            self.addItem(item)
+        if not self.count():
+            self.addItem(QListWidgetItem("No problems: the markup is valid."))
+
+    def _go(self, item: QListWidgetItem) -> None:
+        start = item.data(Qt.ItemDataRole.UserRole)
+        if isinstance(start, float):
+            self.qdoc.document.set_cursor(start)
+
+
+def problem_dock(window: QMainWindow, problems: ProblemList) -> QDockWidget:
+    """The problem list in a dock under the window, titled with how many there are."""
+    dock = QDockWidget("Problems", window)
+    dock.setObjectName("problems-dock")
+    dock.setWidget(problems)
+    dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                     | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+    window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, dock)
+
+    def retitle(found: object) -> None:
+        n = len(found) if isinstance(found, tuple) else 0
+        dock.setWindowTitle(f"Problems ({n})" if n else "Problems")
+    problems.qdoc.problems.connect(retitle)
+    window.resizeDocks([dock], [90], Qt.Orientation.Vertical)
+    return dock
+
+
+def undo_actions(window: QMainWindow, qdoc: QtDocument) -> tuple[QAction, QAction]:
+    """Undo (Ctrl+Z) and redo (Ctrl+Shift+Z, Ctrl+Y), named after the edit they act on."""
+    doc = qdoc.document
+    undo, redo = QAction("Undo", window), QAction("Redo", window)
+    undo.setShortcut(QKeySequence.StandardKey.Undo)
+    redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+    undo.triggered.connect(doc.undo)
+    redo.triggered.connect(doc.redo)
+
+    def refresh() -> None:
+        history = doc.history
+        undo.setEnabled(history.can_undo)
+        redo.setEnabled(history.can_redo)
+        undo.setToolTip(f"Undo {history.undo_text} (Ctrl+Z)" if history.can_undo else "Undo")
+        redo.setToolTip(f"Redo {history.redo_text} (Ctrl+Shift+Z)" if history.can_redo else "Redo")
+    qdoc.history.connect(refresh)
+    refresh()
+    for action in (undo, redo):
+        window.addAction(action)
+    return undo, redo

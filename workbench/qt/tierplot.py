@@ -1,23 +1,39 @@
-"""Drawing the read-only tiers (``workbench.tiers``) as rows of one pyqtgraph plot.
+"""Drawing the annotation's tiers as rows of one pyqtgraph plot, with the schedule's actions
+behind the rows that made them, the selected item, and every problem outlined in red on
+its tier (its message as the tooltip).
 
-Row i spans y = i .. i + 1 with y pointing down; the left axis names the rows.
+Row i spans y = i .. i + 1 with y pointing down; the left axis names the rows. What is
+drawn is kept, so that it can be taken away again without touching the cursor and the
+selection the timeline adds to the same plot.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtGui import QColor, QFont
+from PySide6.QtCore import QRectF
+from PySide6.QtGui import QBrush, QColor, QFont, QPen
+from PySide6.QtWidgets import QGraphicsRectItem
 
-from workbench.tiers import Envelope, Interval, Point, Tier, TierKind
+from ruth_engine.schedule.model import Schedule
+from ruth_engine.tiers.model import Interval, IntervalTier, Point, TierSet
+from workbench.tiers import DERIVED, Envelope, envelopes
+from workbench.validation import TierProblem
 
 INK = QColor(30, 30, 30)
+DERIVED_INK = QColor(125, 125, 125)
 ROW_LINE = QColor(170, 170, 170)
 BOUNDARY = QColor(40, 70, 160)
 POINT = QColor(170, 40, 40)
-ENVELOPE_FILL = {"brow": QColor(230, 160, 40, 110), "smile": QColor(60, 170, 90, 110),
-                 "jog": QColor(90, 110, 210, 110), "blink": QColor(140, 140, 140, 110)}
-ENVELOPE_EDGE = {k: QColor(c.red(), c.green(), c.blue()) for k, c in ENVELOPE_FILL.items()}
+PROBLEM = QColor(225, 20, 20)
+PROBLEM_FILL = QColor(255, 60, 60, 45)
+CHOSEN = QColor(90, 150, 255, 80)
+CURRENT_ROW = QColor(255, 240, 170, 90)
+ENVELOPE_FILL = {"brow": QColor(230, 160, 40, 90), "smile": QColor(60, 170, 90, 90),
+                 "jog": QColor(90, 110, 210, 90), "blink": QColor(140, 140, 140, 90)}
+POINT_HALF_WIDTH_PX = 6  # a point's outline and selection box, either side of it
 
 
 def label_font() -> QFont:
@@ -26,58 +42,124 @@ def label_font() -> QFont:
     return font
 
 
-def draw_tiers(plot: pg.PlotItem, tiers: tuple[Tier, ...], duration: float) -> None:
-    """Replace everything in ``plot`` with ``tiers`` (cursor and selection are re-added by
-    the caller)."""
-    plot.clear()
-    plot.getAxis("left").setTicks([[(i + 0.5, t.name) for i, t in enumerate(tiers)], []])
-    for i in range(len(tiers) + 1):
-        plot.addItem(pg.InfiniteLine(i, angle=0, pen=pg.mkPen(ROW_LINE), movable=False))
-    for row, tier in enumerate(tiers):
-        if tier.kind is TierKind.INTERVAL:
-            _intervals(plot, row, [it for it in tier.items if isinstance(it, Interval)])
-        elif tier.kind is TierKind.POINT:
-            _points(plot, row, [it for it in tier.items if isinstance(it, Point)])
-        else:
-            _envelopes(plot, row, tier.name, [it for it in tier.items if isinstance(it, Envelope)])
-    plot.setYRange(0, len(tiers), padding=0)
+def _channel(tier: str) -> str:
+    return "blink" if tier == "blinks" else tier.split("_")[0]
 
 
-def _text(plot: pg.PlotItem, x: float, y: float, label: str, color: QColor = INK) -> None:
-    item = pg.TextItem(label, color=color, anchor=(0.5, 0.5))
-    item.setFont(label_font())
-    item.setPos(x, y)
-    plot.addItem(item)
+class TierRows:
+    """The drawn rows of one tier set; ``problem_boxes`` holds (tier, box) for each
+    problem shown, for the tests and for the tooltips."""
 
+    def __init__(self, plot: pg.PlotItem) -> None:
+        self.plot = plot
+        self.names: tuple[str, ...] = ()
+        self._rows: list[Any] = []
+        self._problems: list[Any] = []
+        self._chosen: list[Any] = []
+        self.problem_boxes: list[tuple[str, QGraphicsRectItem]] = []
 
-def _segments(plot: pg.PlotItem, xs: list[float], y0: float, y1: float, color: QColor,
-              width: float) -> None:
-    if not xs:
-        return
-    x = np.repeat(np.asarray(xs, np.float64), 2)
-    y = np.tile(np.array([y0, y1], np.float64), len(xs))
-    plot.addItem(pg.PlotDataItem(x, y, connect="pairs", pen=pg.mkPen(color, width=width)))
+    def row_of(self, name: str) -> int | None:
+        return self.names.index(name) if name in self.names else None
 
+    # -- the rows -------------------------------------------------------------------------
 
-def _intervals(plot: pg.PlotItem, row: int, items: list[Interval]) -> None:
-    edges = sorted({e for it in items for e in (it.start, it.end)})
-    _segments(plot, edges, row, row + 1, BOUNDARY, 1.5)
-    for it in items:
-        _text(plot, (it.start + it.end) / 2, row + 0.5, it.label)
+    def draw(self, tiers: TierSet, schedule: Schedule | None) -> None:
+        self._clear(self._rows)
+        self.names = tiers.names
+        self.plot.getAxis("left").setTicks([[(i + 0.5, n) for i, n in enumerate(self.names)], []])
+        for i in range(len(self.names) + 1):
+            self._add(self._rows, pg.InfiniteLine(i, angle=0, pen=pg.mkPen(ROW_LINE), movable=False))
+        for row, tier in enumerate(tiers.tiers):
+            if schedule is not None:
+                for e in envelopes(schedule, tier.name):
+                    self._envelope(row, _channel(tier.name), e)
+            ink = DERIVED_INK if tier.name in DERIVED else INK
+            if isinstance(tier, IntervalTier):
+                self._intervals(row, tier.items, ink)
+            else:
+                self._points(row, tier.items, ink)
+        self.plot.setYRange(0, max(1, len(self.names)), padding=0)
 
+    def _add(self, into: list[Any], item: Any) -> None:
+        self.plot.addItem(item, ignoreBounds=True)
+        into.append(item)
 
-def _points(plot: pg.PlotItem, row: int, items: list[Point]) -> None:
-    _segments(plot, [p.time for p in items], row + 0.62, row + 1, POINT, 2.0)
-    for p in items:
-        _text(plot, p.time, row + 0.32, p.label, POINT)
+    def _clear(self, items: list[Any]) -> None:
+        for item in items:
+            self.plot.removeItem(item)
+        items.clear()
 
+    def _text(self, x: float, y: float, label: str, color: QColor) -> None:
+        item = pg.TextItem(label, color=color, anchor=(0.5, 0.5))
+        item.setFont(label_font())
+        item.setPos(x, y)
+        self._add(self._rows, item)
 
-def _envelopes(plot: pg.PlotItem, row: int, channel: str, items: list[Envelope]) -> None:
-    base = row + 0.94
-    for e in items:
-        top = base - 0.8 * max(0.15, min(1.0, e.intensity))
-        x = [e.start, e.peak_start, e.peak_end, e.end]
-        y = [base, top, top, base]
-        plot.addItem(pg.PlotDataItem(x, y, pen=pg.mkPen(ENVELOPE_EDGE.get(channel, INK), width=1.5),
-                                     fillLevel=base, brush=pg.mkBrush(ENVELOPE_FILL.get(channel, ROW_LINE))))
-        _text(plot, (e.peak_start + e.peak_end) / 2, row + 0.45, e.label)
+    def _segments(self, xs: list[float], y0: float, y1: float, color: QColor, width: float) -> None:
+        if not xs:
+            return
+        x = np.repeat(np.asarray(xs, np.float64), 2)  # (2 n,)
+        y = np.tile(np.array([y0, y1], np.float64), len(xs))  # (2 n,)
+        self._add(self._rows, pg.PlotDataItem(x, y, connect="pairs", pen=pg.mkPen(color, width=width)))
+
+    def _intervals(self, row: int, items: tuple[Interval, ...], ink: QColor) -> None:
+        edges = sorted({e for it in items for e in (it.start, it.end)})
+        self._segments(edges, row, row + 1, DERIVED_INK if ink == DERIVED_INK else BOUNDARY, 1.5)
+        for it in items:
+            self._text((it.start + it.end) / 2, row + 0.5, it.label, ink)
+
+    def _points(self, row: int, items: tuple[Point, ...], ink: QColor) -> None:
+        color = DERIVED_INK if ink == DERIVED_INK else POINT
+        self._segments([p.time for p in items], row + 0.62, row + 1, color, 2.0)
+        for p in items:
+            self._text(p.time, row + 0.32, p.label, color)
+
+    def _envelope(self, row: int, channel: str, e: Envelope) -> None:
+        base = row + 0.96
+        top = base - 0.85 * max(0.15, min(1.0, e.intensity))
+        fill = ENVELOPE_FILL.get(channel, ROW_LINE)
+        edge = QColor(fill.red(), fill.green(), fill.blue(), 150)
+        self._add(self._rows, pg.PlotDataItem(
+            [e.start, e.peak_start, e.peak_end, e.end], [base, top, top, base],
+            pen=pg.mkPen(edge, width=1), fillLevel=base, brush=pg.mkBrush(fill)))
+
+    # -- problems and the chosen item -------------------------------------------------------
+
+    def draw_problems(self, problems: tuple[TierProblem, ...], seconds_per_px: float) -> None:
+        self._clear(self._problems)
+        self.problem_boxes = []
+        for problem in problems:
+            row = self.row_of(problem.tier)
+            if row is None:
+                continue
+            box = self._box(row, problem.start, problem.end, seconds_per_px, PROBLEM, 2.0,
+                            PROBLEM_FILL, z=15)
+            box.setToolTip(f"{problem.where()}: {problem.message}")
+            self._add(self._problems, box)
+            self.problem_boxes.append((problem.tier, box))
+
+    def draw_chosen(self, row: int | None, span: tuple[float, float] | None,
+                    extent: tuple[float, float], seconds_per_px: float) -> None:
+        self._clear(self._chosen)
+        if row is None:
+            return
+        band = QGraphicsRectItem(QRectF(extent[0], row, extent[1] - extent[0], 1.0))
+        band.setPen(QPen(QColor(0, 0, 0, 0)))
+        band.setBrush(QBrush(CURRENT_ROW))
+        band.setZValue(-20)
+        self._add(self._chosen, band)
+        if span is not None:
+            self._add(self._chosen, self._box(row, span[0], span[1], seconds_per_px,
+                                              QColor(40, 100, 230), 1.5, CHOSEN, z=-5))
+
+    def _box(self, row: int, start: float, end: float, seconds_per_px: float, color: QColor,
+             width: float, fill: QColor, z: float) -> QGraphicsRectItem:
+        if end - start < 2 * POINT_HALF_WIDTH_PX * seconds_per_px:
+            half = POINT_HALF_WIDTH_PX * seconds_per_px
+            mid = (start + end) / 2
+            start, end = mid - half, mid + half
+        box = QGraphicsRectItem(QRectF(start, row + 0.06, end - start, 0.88))
+        box.setPen(pg.mkPen(color, width=width))
+        box.setBrush(QBrush(fill))
+        box.setZValue(z)
+        return box

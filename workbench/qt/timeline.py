@@ -1,4 +1,5 @@
-"""Waveform, pitch track and tiers on one time axis, with the cursor and the selection."""
+"""Waveform, pitch track and tiers on one time axis, with the cursor and the selection; the
+tiers are edited in place (``workbench.qt.tieredit``)."""
 
 from __future__ import annotations
 
@@ -7,14 +8,16 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QFont
 from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 
+from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.model import QtDocument
-from workbench.qt.tierplot import draw_tiers
+from workbench.qt.tieredit import TierEditor, TierViewBox
+from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
-from workbench.tiers import empty_tiers, schedule_tiers
+from workbench.tiers import empty_coding_tiers
 
 AXIS_WIDTH = 78  # px: the same for every plot, so their time axes line up
 CURSOR = QColor(220, 30, 30)
@@ -24,6 +27,12 @@ PITCH = QColor(30, 90, 220)
 SCROLL_STEPS_PER_S = 1000  # the scrollbar moves in milliseconds
 
 pg.setConfigOptions(foreground="k", antialias=True)
+
+
+def tier_font() -> QFont:
+    font = QFont()
+    font.setPointSizeF(7.5)
+    return font
 
 
 class TimelineView(QWidget):
@@ -37,13 +46,16 @@ class TimelineView(QWidget):
         self.graphics.ci.layout.setSpacing(0)
         self.wave = self._plot(0, "Sound")
         self.pitch = self._plot(1, "F0 (Hz)")
-        self.tiers = self._plot(2, "")
+        self.tiers = self._plot(2, "", TierViewBox())
         self.graphics.ci.layout.setRowStretchFactor(0, 3)
         self.graphics.ci.layout.setRowStretchFactor(1, 2)
-        self.graphics.ci.layout.setRowStretchFactor(2, 5)
+        self.graphics.ci.layout.setRowStretchFactor(2, 6)
         self.tiers.invertY(True)
+        tier_axis = self.tiers.getAxis("left")
+        tier_axis.setStyle(tickFont=tier_font(), textFillLimits=[(0, 1.0)])
         self.tiers.showAxis("bottom")
         self.tiers.setLabel("bottom", "time", units="s")
+        self._duration = 0.0
         self.scrollbar = QScrollBar(Qt.Orientation.Horizontal)
         self.scrollbar.valueChanged.connect(self._scrolled)
         layout = QVBoxLayout(self)
@@ -59,12 +71,16 @@ class TimelineView(QWidget):
         self.pitch.addItem(self.pitch_curve)
         self.cursors = [self._cursor_line(p) for p in self.plots]
         self.regions = [self._region(p) for p in self.plots]
-        draw_tiers(self.tiers, empty_tiers(), 1.0)
-        self._readd_overlays(self.tiers, 2)
+        self.tier_rows = TierRows(self.tiers)
+        self.tier_rows.draw(empty_coding_tiers(qdoc.document.template), None)
+        self.editor = TierEditor(qdoc, self.tiers, self.tier_rows, self)
+        self.editor.install_keys(self.graphics)
+        self.graphics.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.wave.setYRange(-1, 1, padding=0.05)
         self.pitch.setYRange(50, 300, padding=0)
         self.wave.vb.sigXRangeChanged.connect(self._range_changed)
         qdoc.loaded.connect(self._show)
+        qdoc.tiers.connect(self._show_tiers)
         qdoc.cursor.connect(self._move_cursor)
         qdoc.selection.connect(self._show_selection)
 
@@ -74,8 +90,8 @@ class TimelineView(QWidget):
 
     # -- building ---------------------------------------------------------------------
 
-    def _plot(self, row: int, label: str) -> pg.PlotItem:
-        vb = TimeViewBox()
+    def _plot(self, row: int, label: str, vb: TimeViewBox | None = None) -> pg.PlotItem:
+        vb = vb or TimeViewBox()
         plot = self.graphics.addPlot(row=row, col=0, viewBox=vb)
         plot.hideButtons()
         plot.hideAxis("bottom")
@@ -106,10 +122,6 @@ class TimelineView(QWidget):
         plot.addItem(region, ignoreBounds=True)
         return region
 
-    def _readd_overlays(self, plot: pg.PlotItem, index: int) -> None:
-        plot.addItem(self.regions[index], ignoreBounds=True)
-        plot.addItem(self.cursors[index], ignoreBounds=True)
-
     # -- the document's changes -------------------------------------------------------
 
     def _show(self, loaded: Loaded) -> None:
@@ -120,12 +132,23 @@ class TimelineView(QWidget):
         peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
         self.wave.setYRange(-peak, peak, padding=0.05)
         self._show_pitch(loaded)
-        draw_tiers(self.tiers, schedule_tiers(loaded.schedule), duration)
-        self._readd_overlays(self.tiers, 2)
+        old = self._duration
+        self._set_duration(duration)
+        lo, hi = self.visible_range()
+        if abs(duration - old) > 1e-9 and (old <= 0 or (lo <= 1e-6 and hi >= old - 1e-6)):
+            self.wave.setXRange(0.0, duration, padding=0)  # all was shown: all is shown again
+        self._update_scrollbar()
+
+    def _set_duration(self, duration: float) -> None:
+        self._duration = duration
         for plot in self.plots:
             plot.vb.setLimits(xMin=0.0, xMax=duration, minXRange=0.01)
-        self.wave.setXRange(0.0, duration, padding=0)
-        self._update_scrollbar()
+
+    def _show_tiers(self, tiers: object) -> None:
+        doc = self.qdoc.document
+        shown = tiers if isinstance(tiers, TierSet) else empty_coding_tiers(doc.template)
+        self.tier_rows.draw(shown, doc.loaded.schedule if doc.loaded is not None else None)
+        self.editor.redraw_marks()
 
     def _show_pitch(self, loaded: Loaded) -> None:
         f0 = loaded.pitch.values

@@ -10,8 +10,8 @@ from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QResizeEvent
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, QSizePolicy, QSplitter,
                                QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
-from workbench.qt.model import QtDocument
-from workbench.qt.panels import FaceTable, MarkupText
+from workbench.qt.model import QtDocument, SpeechAfterEdits
+from workbench.qt.panels import FaceTable, MarkupText, ProblemList, problem_dock, undo_actions
 from workbench.qt.playback import Playback
 from workbench.qt.timeline import TimelineView
 from workbench.qt.viewport import GLViewport, ImageViewport, make_viewport
@@ -63,6 +63,9 @@ class MainWindow(QMainWindow):
         self.actions_by_name: dict[str, QAction] = {}
         self._tool_bar()
         self._status_bar()
+        self.problem_list = ProblemList(qdoc)
+        self.problem_dock = problem_dock(self, self.problem_list)
+        self.speech_after_edits = SpeechAfterEdits(qdoc, session.resynthesise, parent=self)
         qdoc.cursor.connect(self._show_time)
         qdoc.selection.connect(self._show_time)
         qdoc.loaded.connect(self._show_time)
@@ -108,6 +111,10 @@ class MainWindow(QMainWindow):
         tl, pb = self.timeline, self.playback
         bar.addAction(self._action("open", "Open…", self._open_dialog, "Ctrl+O"))
         bar.addAction(self._action("resynthesise", "Resynthesise", self.session.resynthesise, "F5"))
+        bar.addSeparator()
+        undo, redo = undo_actions(self, self.qdoc)
+        self.actions_by_name.update(undo=undo, redo=redo)
+        bar.addActions([undo, redo])
         bar.addSeparator()
         bar.addAction(self._action("play", "▶ Play", pb.toggle, "Space"))
         bar.addAction(self._action("play_selection", "▶ Selection", pb.play_selection, "Shift+Space"))
