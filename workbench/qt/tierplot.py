@@ -56,6 +56,8 @@ class TierRows:
         self._rows: list[Any] = []
         self._problems: list[Any] = []
         self._chosen: list[Any] = []
+        self._texts: list[Any] = []  # pg.TextItem, kept in the plot and reused
+        self._used = 0
         self.problem_boxes: list[tuple[str, QGraphicsRectItem]] = []
 
     def row_of(self, name: str) -> int | None:
@@ -65,6 +67,7 @@ class TierRows:
 
     def draw(self, tiers: TierSet, schedule: Schedule | None) -> None:
         self._clear(self._rows)
+        self._used = 0
         self.names = tiers.names
         self.plot.getAxis("left").setTicks([[(i + 0.5, n) for i, n in enumerate(self.names)], []])
         for i in range(len(self.names) + 1):
@@ -78,6 +81,8 @@ class TierRows:
                 self._intervals(row, tier.items, ink)
             else:
                 self._points(row, tier.items, ink)
+        for item in self._texts[self._used:]:
+            item.setVisible(False)
         self.plot.setYRange(0, max(1, len(self.names)), padding=0)
 
     def _add(self, into: list[Any], item: Any) -> None:
@@ -90,10 +95,18 @@ class TierRows:
         items.clear()
 
     def _text(self, x: float, y: float, label: str, color: QColor) -> None:
-        item = pg.TextItem(label, color=color, anchor=(0.5, 0.5))
-        item.setFont(label_font())
+        """A label from the pool (making TextItems is most of a redraw's cost)."""
+        if self._used < len(self._texts):
+            item = self._texts[self._used]
+            item.setText(label, color)
+            item.setVisible(True)
+        else:
+            item = pg.TextItem(label, color=color, anchor=(0.5, 0.5))
+            item.setFont(label_font())
+            self.plot.addItem(item, ignoreBounds=True)
+            self._texts.append(item)
         item.setPos(x, y)
-        self._add(self._rows, item)
+        self._used += 1
 
     def _segments(self, xs: list[float], y0: float, y1: float, color: QColor, width: float) -> None:
         if not xs:
