@@ -23,9 +23,13 @@ from ruth_engine.animate.settings import Coarticulation, Jogs
 from ruth_engine.animate.track import FaceTrack, animate
 from ruth_engine.errors import RuthError
 from ruth_engine.render.offscreen import Offscreen
+from ruth_engine.render.renderer import HeadRenderer
 from ruth_engine.schedule.model import Schedule
 
 Progress = Callable[[int, int], None]  # (frames done, frames in all)
+# (frame index, the face (h, w, 3) uint8) -> the frame to encode (H, W, 3) uint8, W and H
+# even and the same for every frame: e.g. the face side by side with other footage.
+Compose = Callable[[int, npt.NDArray[np.uint8]], npt.NDArray[np.uint8]]
 AUDIO_CHUNK = 1024  # samples per AAC frame
 
 
@@ -46,9 +50,13 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
                  size: tuple[int, int] = (640, 480), fps: int = 30, view: str = "front",
                  supersample: int = 1, progress: Progress | None = None,
                  coarticulation: Coarticulation | None = None,
-                 jogs: Jogs | None = None) -> VideoInfo:
+                 jogs: Jogs | None = None, compose: Compose | None = None,
+                 renderer: HeadRenderer | None = None) -> VideoInfo:
     """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4);
-    ``coarticulation`` and ``jogs`` replace the default animation settings."""
+    ``coarticulation`` and ``jogs`` replace the default animation settings; ``compose``
+    turns each rendered face into the frame encoded; ``renderer`` replaces the shared
+    standalone one (a thread of its own needs a context of its own). An exception from
+    ``progress`` or ``compose`` (a cancel) stops the render and leaves no file."""
     if size[0] % 2 or size[1] % 2:
         raise VideoError(f"H.264 needs an even width and height, not {size[0]}x{size[1]}")
     out = Path(out_path)
@@ -62,7 +70,8 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
     part = out.with_name(f".{out.name}.part")
     try:
         try:
-            _encode(part, track, samples, rate, size, fps, view, supersample, progress)
+            _encode(part, track, samples, rate, size, fps, view, supersample, progress, compose,
+                    renderer)
         except av.error.FFmpegError as exc:
             raise VideoError(f"{out}: the video encoder failed ({exc})") from exc
         os.replace(part, out)
@@ -89,9 +98,10 @@ def _fit(samples: npt.NDArray[np.float32], n: int) -> npt.NDArray[np.float32]:
 
 def _encode(path: Path, track: FaceTrack, samples: npt.NDArray[np.float32], rate: int,
             size: tuple[int, int], fps: int, view: str, supersample: int,
-            progress: Progress | None) -> None:
+            progress: Progress | None, compose: Compose | None = None,
+            renderer: HeadRenderer | None = None) -> None:
     n_frames = track.values.shape[0]
-    offscreen = Offscreen(size, supersample)
+    offscreen = Offscreen(size, supersample, renderer)
     try:
         with av.open(str(path), mode="w", format="mp4") as container:
             video = container.add_stream("libx264", rate=fps)
@@ -102,6 +112,10 @@ def _encode(path: Path, track: FaceTrack, samples: npt.NDArray[np.float32], rate
             audio.layout = "mono"
             for i in range(n_frames):
                 image = offscreen.image(track.frame(i), view)
+                if compose is not None:
+                    image = compose(i, image)
+                    if i == 0:
+                        video.height, video.width = image.shape[:2]
                 frame = av.VideoFrame.from_ndarray(image, format="rgb24")
                 container.mux(video.encode(frame))
                 if progress is not None:

@@ -8,8 +8,10 @@ from pathlib import Path
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QResizeEvent
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, QSizePolicy, QSplitter,
-                               QTabWidget, QToolBar, QVBoxLayout, QWidget)
+                               QHBoxLayout, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
+from workbench.qt.export import VideoExport, export_document
+from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.model import QtDocument, SpeechAfterEdits
 from workbench.qt.panels import FaceTable, MarkupText, ProblemList, problem_dock, undo_actions
 from workbench.qt.playback import Playback
@@ -55,6 +57,9 @@ class MainWindow(QMainWindow):
         self.playback = playback
         self.timeline = TimelineView(qdoc)
         self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
+        self.footage = Footage(qdoc, playback, self)
+        self.footage_panel = FootagePanel(self.footage)
+        self.footage_panel.setVisible(False)
         self.face_table = FaceTable(qdoc)
         self.markup_text = MarkupText(qdoc)
         self.time_label = QLabel()
@@ -80,7 +85,10 @@ class MainWindow(QMainWindow):
         right = QWidget()
         column = QVBoxLayout(right)
         column.setContentsMargins(4, 4, 4, 4)
-        column.addWidget(AspectBox(self.viewport), 0)
+        faces = QHBoxLayout()  # the viewport and the footage side by side
+        faces.addWidget(AspectBox(self.viewport), 1)
+        faces.addWidget(self.footage_panel, 1)
+        column.addLayout(faces, 0)
         tabs = QTabWidget()
         tabs.addTab(self.face_table, "Face at cursor")
         tabs.addTab(self.markup_text, "Markup")
@@ -136,6 +144,23 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.busy_bar)
         self.statusBar().addPermanentWidget(QLabel(f"viewport: {type(self.viewport).__name__}"))
 
+    def set_footage(self, path: Path | None, offset: float = 0.0) -> None:
+        """Show the recording's video beside the viewport (None: none), ``offset`` seconds
+        into it at document time 0; it follows the cursor and the playback clock."""
+        self.footage.open(path, offset)
+
+    def export_video(self, path: Path, side_by_side: bool | None = None) -> VideoExport | None:
+        """Export the animation with its speech to ``path`` (.mp4) with a progress dialog
+        that can be cancelled, off the GUI thread; beside the footage when there is footage
+        (or as ``side_by_side`` says). The status bar says how it ended."""
+        beside = self.footage.path is not None if side_by_side is None else side_by_side
+        export = export_document(self, self.qdoc.document.loaded, Path(path),
+                                 self.footage.path if beside else None, self.footage.offset)
+        if export is not None:
+            export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
+        self.video_export = export
+        return export
+
     def _set_loop(self, on: bool) -> None:
         self.playback.loop = on
 
@@ -161,4 +186,5 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.playback.stop()
+        self.footage.player.stop()
         super().closeEvent(event)
