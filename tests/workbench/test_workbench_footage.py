@@ -108,6 +108,7 @@ def test_playing_the_footage_follows_the_clock(workbench: Workbench, qtbot,  # t
             off_by.append(shown - int(wanted * FPS))
     window.footage.frame_shown.connect(check)
     workbench.document.set_cursor(0.0)
+    seeks = window.footage.seeks
     playback.play()
     qtbot.waitUntil(lambda: workbench.document.cursor > 2.5, timeout=8000)
     playback.stop()
@@ -120,4 +121,4 @@ def test_playing_the_footage_follows_the_clock(workbench: Workbench, qtbot,  # t
     within = np.mean([abs(n) <= 1 for n in off_by])
     assert within >= 0.9 and max(abs(n) for n in off_by) <= 4, off_by
     assert np.median(np.abs(strays)) < 1 / FPS
-    assert window.footage.seeks < 10  # it played, not seeked frame by frame
+    assert window.footage.seeks - seeks < 10  # it played, not seeked frame by frame

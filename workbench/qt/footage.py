@@ -60,6 +60,7 @@ class Footage(QObject):
         self._since_seek = 0  # frames
         self._play_from: float | None = None
         self.sink.videoFrameChanged.connect(self._frame)
+        self.player.mediaStatusChanged.connect(self._status)
         qdoc.cursor.connect(self._follow)
         playback.state.connect(self._playing_changed)
 
@@ -81,6 +82,10 @@ class Footage(QObject):
     @property
     def duration(self) -> float:
         return self.player.duration() / 1000
+
+    def _status(self, status: QMediaPlayer.MediaStatus) -> None:
+        if status == QMediaPlayer.MediaStatus.LoadedMedia and not self.playback.playing:
+            self._seek(self.qdoc.document.cursor + self.offset)  # a seek while loading is lost
 
     def _frame(self, frame: QVideoFrame) -> None:
         if not frame.isValid():

@@ -1,0 +1,257 @@
+"""The workbench's three targets (issue 5), each against a baseline measured in the same run.
+
+(a) Edit -> viewport updated: recording mode (the markup's prosody laid on the aligned
+    utterance, ``with_prosody`` + ``derive_schedule`` + ``params_at`` + one 640x480 frame,
+    no re-alignment), target <= 100 ms; Festival mode with kal for a sentence (Figure 6:
+    ``synthesize`` + ``derive_schedule`` + ``params_at`` + one frame), target <= 300 ms.
+    Baseline: one bare frame.
+(b) Viewport frames per second during playback at 640x480, in the real window under Xvfb
+    (the GL viewport), target >= 30. Baseline: the bare renderer (draw + read back).
+(c) Animation clock against the audio clock during playback: at each frame painted, the
+    media time it shows less the sound heard by then, target within one frame (33 ms).
+    On a PulseAudio null sink started here (plain process) when pulseaudio is installed,
+    else on the system clock (then said so).
+
+    .venv/bin/python benchmarks/workbench.py [--repeat N] [--seconds S] [--json FILE]
+
+(b) and (c) run in a child process under ``xvfb-run`` when there is no display. Exit 0
+whether the targets are met or not; 1 only when something fails to run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parent.parent
+# This file is called workbench.py: keep its folder off the path, so that ``import
+# workbench`` finds the package.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+EXAMPLE = ROOT / "examples" / "figure6.ruth"
+SIZE = (640, 480)
+FRAME_S = 1 / 30
+TARGETS = {"recording_ms": 100.0, "festival_ms": 300.0, "fps": 30.0, "agreement_ms": 1000 * FRAME_S}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=15)
+    parser.add_argument("--seconds", type=float, default=4.0, help="of playback for (b), (c)")
+    parser.add_argument("--json", metavar="FILE")
+    parser.add_argument("--window-probe", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.window_probe:
+        print(json.dumps(_window_probe(args.seconds)))
+        return 0
+    results: dict[str, Any] = {"edits": _edit_latency(args.repeat)}
+    results["window"] = _window(args.seconds)
+    _report(results)
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=2) + "\n", "utf-8")
+    return 0
+
+
+def _median_ms(step: Callable[[], object], repeat: int) -> float:
+    step()  # warm
+    times = []
+    for _ in range(repeat):
+        started = time.perf_counter()
+        step()
+        times.append(time.perf_counter() - started)
+    return 1000 * statistics.median(times)
+
+
+def _edit_latency(repeat: int) -> dict[str, float]:
+    from ruth_engine.align.prosody import with_prosody
+    from ruth_engine.animate.track import params_at
+    from ruth_engine.markup.reader import read_markup
+    from ruth_engine.render.offscreen import Offscreen
+    from ruth_engine.schedule.derive import derive_schedule
+    from ruth_engine.speech.synthesize import synthesize
+
+    markup = read_markup(EXAMPLE)
+    offscreen = Offscreen(SIZE)
+    utterance = synthesize(markup, "kal").utterance  # stands for the aligned recording
+    t = 1.9
+
+    def frame() -> object:
+        return offscreen.image(None)
+
+    def recording() -> object:
+        schedule = derive_schedule(markup, with_prosody(markup, utterance), "speech.wav")
+        return offscreen.image(params_at(schedule, t))
+
+    def festival() -> object:
+        speech = synthesize(markup, "kal")
+        schedule = derive_schedule(markup, speech.utterance, "speech.wav", voice="kal")
+        return offscreen.image(params_at(schedule, t))
+    try:
+        return {"frame_ms": _median_ms(frame, repeat), "recording_ms": _median_ms(recording, repeat),
+                "festival_ms": _median_ms(festival, max(5, repeat // 2))}
+    finally:
+        offscreen.release()
+
+
+def _bare_fps(seconds: float = 2.0) -> float:
+    from ruth_engine.render.offscreen import Offscreen
+
+    offscreen = Offscreen(SIZE)
+    offscreen.image(None)
+    n, started = 0, time.perf_counter()
+    while time.perf_counter() - started < seconds:
+        offscreen.image(None)
+        n += 1
+    offscreen.release()
+    return n / (time.perf_counter() - started)
+
+
+def _window(seconds: float) -> dict[str, Any]:
+    baseline = _bare_fps()
+    with _pulse_server() as pulse_env:
+        env = dict(os.environ, **pulse_env)
+        command = [sys.executable, __file__, "--window-probe", "--seconds", str(seconds)]
+        if not env.get("DISPLAY"):
+            if shutil.which("xvfb-run") is None:
+                raise SystemExit("benchmark failed: no display and no xvfb-run (make setup)")
+            command = ["xvfb-run", "-a", "-s", "-screen 0 1920x1080x24", *command]
+        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
+    if done.returncode != 0:
+        raise SystemExit(f"benchmark failed: the window probe exited {done.returncode}\n{done.stderr}")
+    result: dict[str, Any] = json.loads(done.stdout.strip().splitlines()[-1])
+    result["bare_fps"] = baseline
+    result["audio"] = "PulseAudio null sink" if pulse_env else "none: system clock"
+    return result
+
+
+@contextmanager
+def _pulse_server() -> Iterator[dict[str, str]]:
+    """A PulseAudio null sink as a plain process, or {} where pulseaudio is missing."""
+    if shutil.which("pulseaudio") is None:
+        yield {}
+        return
+    folder = Path(tempfile.mkdtemp(prefix="ruth-pa-"))
+    socket = folder / "native"
+    env = {"HOME": str(folder), "PULSE_RUNTIME_PATH": str(folder / "run"),
+           "PULSE_STATE_PATH": str(folder / "state"), "PULSE_SERVER": f"unix:{socket}"}
+    server = subprocess.Popen(
+        ["pulseaudio", "-n", "--daemonize=no", "--exit-idle-time=-1", "--use-pid-file=no",
+         "-L", f"module-native-protocol-unix socket={socket} auth-anonymous=1",
+         "-L", "module-null-sink sink_name=ruth_bench"],
+        env=dict(os.environ, **env), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 15
+        while subprocess.run(["pactl", "info"], env=dict(os.environ, **env),
+                             capture_output=True).returncode != 0:
+            if server.poll() is not None or time.monotonic() > deadline:
+                raise SystemExit("benchmark failed: pulseaudio did not start")
+            time.sleep(0.1)
+        yield env
+    finally:
+        server.terminate()
+        server.wait(10)
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _window_probe(seconds: float) -> dict[str, Any]:
+    """In the child: the real window, 640x480 GL viewport, playing the example in a loop."""
+    sys.path.insert(0, str(ROOT / "tests" / "workbench"))
+    from workbench.qt.viewport import request_gl_format
+
+    request_gl_format()
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication
+
+    from workbench.qt.build import build_workbench
+    from workbench_fakes import FakeSynthesiser  # Figure 6's golden timing, no Festival
+
+    app = QApplication([])
+    wb = build_workbench(synthesiser=FakeSynthesiser())
+    wb.window.resize(1900, 1050)
+    wb.window.show()
+    viewport = wb.window.viewport
+    viewport.setFixedSize(*SIZE)
+    samples: list[tuple[float, float]] = []  # (media time painted, sound heard by then)
+    sound = wb.playback.sound
+    state: dict[str, Any] = {}
+
+    def painted() -> None:
+        if wb.playback.playing and sound is not None and state.get("moving"):
+            heard = state["start"] + (sound.played() - state["origin"])
+            samples.append((wb.document.cursor, heard))
+
+    def loaded(_: object) -> None:
+        QTimer.singleShot(200, start)  # after the document has placed its cursor
+
+    def start() -> None:
+        wb.playback.loop = True
+        state["start"] = 0.0
+        state["origin"] = sound.played() if sound is not None else 0.0
+        wb.document.set_cursor(0.0)
+        wb.playback.play()
+        QTimer.singleShot(0, wait_for_motion)
+
+    def wait_for_motion() -> None:
+        if wb.document.cursor <= 0.0:  # the sound has not started flowing yet
+            QTimer.singleShot(5, wait_for_motion)
+            return
+        state["moving"] = True
+        state["frames0"], state["t0"] = viewport.frames_painted, time.perf_counter()
+        QTimer.singleShot(int(seconds * 1000), finish)
+
+    def finish() -> None:
+        state["fps"] = (viewport.frames_painted - state["frames0"]) / (time.perf_counter() - state["t0"])
+        wb.playback.stop()
+        app.quit()
+
+    viewport.painted.connect(painted)
+    wb.qdoc.loaded.connect(loaded)
+    wb.session.open(EXAMPLE)
+    app.exec()
+    size = (viewport.width(), viewport.height())
+    wb.close()
+    duration = 4.26  # Figure 6; a loop wraps media time, so compare modulo it
+    lags = [((heard - shown + duration / 2) % duration) - duration / 2 for shown, heard in samples]
+    return {"fps": state.get("fps", 0.0), "viewport": list(size), "viewport_kind": type(viewport).__name__,
+            "agreement_ms": {"median": 1000 * statistics.median(map(abs, lags)) if lags else None,
+                             "p95": 1000 * sorted(map(abs, lags))[int(0.95 * len(lags))] if lags else None,
+                             "max": 1000 * max(map(abs, lags)) if lags else None,
+                             "frames": len(lags)}}
+
+
+def _report(r: dict[str, Any]) -> None:
+    e, w = r["edits"], r["window"]
+
+    def verdict(ok: bool) -> str:
+        return "PASS" if ok else "FAIL"
+    print("RUTH workbench benchmark (issue 5)")
+    print(f"  baseline: one bare 640x480 frame {e['frame_ms']:.1f} ms; bare renderer {w['bare_fps']:.0f} frames/s")
+    print(f"  (a) edit -> viewport, recording mode: {e['recording_ms']:.1f} ms "
+          f"(target <= {TARGETS['recording_ms']:.0f}; {e['recording_ms'] / e['frame_ms']:.1f} x a frame) "
+          f"{verdict(e['recording_ms'] <= TARGETS['recording_ms'])}")
+    print(f"  (a) edit -> viewport, Festival kal, Figure 6: {e['festival_ms']:.1f} ms "
+          f"(target <= {TARGETS['festival_ms']:.0f}) {verdict(e['festival_ms'] <= TARGETS['festival_ms'])}")
+    print(f"  (b) viewport during playback, {w['viewport'][0]}x{w['viewport'][1]} {w['viewport_kind']}: "
+          f"{w['fps']:.1f} frames/s (target >= {TARGETS['fps']:.0f}; {w['fps'] / w['bare_fps']:.2f} x the bare "
+          f"renderer) {verdict(w['fps'] >= TARGETS['fps'])}")
+    a = w["agreement_ms"]
+    if a["median"] is None:
+        print(f"  (c) animation against audio clock: not measured (audio: {w['audio']})")
+    else:
+        print(f"  (c) animation against audio clock ({w['audio']}, {a['frames']} frames): median "
+              f"{a['median']:.1f} ms, 95% {a['p95']:.1f} ms, max {a['max']:.1f} ms "
+              f"(target within {TARGETS['agreement_ms']:.1f}) {verdict(a['p95'] <= TARGETS['agreement_ms'])}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
