@@ -82,5 +82,6 @@ def test_changing_the_brow_label_re_synthesises_and_the_face_frowns_at_the_peak(
     print(f"edit -> new speech on screen: {took * 1000:.0f} ms")
 
     QTest.keyClick(wb.window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
-    qtbot.waitUntil(lambda: not doc.busy, timeout=60000)
-    assert [a.label for a in doc.loaded.schedule.actions if a.channel == "brow"] == ["1+2"]  # type: ignore[union-attr]
+    # The undo is spoken again in the background (perhaps after the gathering delay).
+    qtbot.waitUntil(lambda: [a.label for a in doc.loaded.schedule.actions  # type: ignore[union-attr]
+                             if a.channel == "brow"] == ["1+2"], timeout=60000)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import fields
 
+import shiboken6
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QBrush, QColor, QFontDatabase, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QListWidget, QListWidgetItem, QMainWindow,
@@ -101,6 +102,8 @@ def problem_dock(window: QMainWindow, problems: ProblemList) -> QDockWidget:
     window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, dock)
 
     def retitle(found: object) -> None:
+        if not shiboken6.isValid(dock):  # the document may outlive its window
+            return
         n = len(found) if isinstance(found, tuple) else 0
         dock.setWindowTitle(f"Problems ({n})" if n else "Problems")
     problems.qdoc.problems.connect(retitle)
