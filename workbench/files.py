@@ -224,3 +224,24 @@ def with_attribute(markup: Markup, index: int, name: str, value: str | None) -> 
 __all__ = ["FESTIVAL", "RECORDING", "open_path", "open_recording", "attach_recording",
            "set_mode", "open_document", "snapshot", "save", "import_annotation", "export",
            "with_attribute", "ANNOTATION_KINDS", "EXPORT_KINDS", "OPENABLE"]
+
+
+VIDEO_SUFFIXES = frozenset({".mp4", ".mov", ".mkv", ".webm", ".avi", ".m4v"})
+
+
+def set_footage(session: Session, footage: Path | None, offset: float | None = None) -> None:
+    """Show ``footage`` (the video of the recording being coded) beside the viewport,
+    ``offset`` seconds into it at document time 0 (kept when None); saved with the document."""
+    media = session.media
+    session.set_media(replace(media, footage=None if footage is None else footage.resolve(),
+                              footage_offset_s=media.footage_offset_s if offset is None
+                              else offset), session.recording)
+
+
+def shown_footage(media: Media) -> Path | None:
+    """The footage to show: the one set, else the recording itself when it is a video."""
+    if media.footage is not None:
+        return media.footage
+    recording = media.recording
+    return recording if recording is not None and recording.suffix.lower() in VIDEO_SUFFIXES \
+        else None

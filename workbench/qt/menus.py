@@ -31,6 +31,7 @@ OPEN_FILTER = ("Everything the workbench opens (*.ruthwb *.ruth *.json *.TextGri
 AUDIO_FILTER = ("Recordings (*.wav *.flac *.ogg *.aif *.aiff *.mp3 *.m4a *.mp4 *.mov *.mkv "
                 "*.webm);;All files (*)")
 ANNOTATION_FILTER = ("Annotations (*.ruth *.TextGrid *.textgrid *.eaf *.txt);;All files (*)")
+FOOTAGE_FILTER = "Video (*.mp4 *.mov *.mkv *.webm *.avi *.m4v);;All files (*)"
 EXPORTS = {".ruth": ("Markup…", "RUTH markup (*.ruth)"),
            ".textgrid": ("TextGrid…", "Praat TextGrid (*.TextGrid)"),
            ".eaf": ("EAF…", "ELAN annotation (*.eaf)"),
@@ -62,6 +63,7 @@ class FileActions(QObject):
         self.window, self.session, self.qdoc = window, session, qdoc
         self.actions: dict[str, QAction] = {}
         self.autosaver = Autosaver(self._snapshot, recovery_path(None))
+        self._offset_wired = False
         self.offer: tuple[Path, WorkbenchFile] | None = None
         self.banner = RecoveryBanner()
         self._menu()
@@ -105,6 +107,7 @@ class FileActions(QObject):
                       "Ctrl+O")
         self._add(menu, "open_recording", "Open recording…", self.open_recording_dialog)
         self._add(menu, "attach_recording", "Attach recording…", self.attach_recording_dialog)
+        self._add(menu, "open_footage", "Open footage…", self.open_footage_dialog)
         menu.addSeparator()
         self._add(menu, "save", "Save", self.save, "Ctrl+S")
         self._add(menu, "save_as", "Save as…", self.save_as_dialog, "Ctrl+Shift+S")
@@ -114,6 +117,7 @@ class FileActions(QObject):
         for suffix, (text, _) in EXPORTS.items():
             self._add(export, f"export{suffix}", text,
                       lambda s=suffix: self.export_dialog(s))  # type: ignore[misc]
+        self._add(export, "export_video", "Video…", self.export_video_dialog, "Ctrl+E")
         menu.addSeparator()
         self._add(menu, "quit", "Quit", self.window.close, "Ctrl+Q")
 
@@ -145,6 +149,45 @@ class FileActions(QObject):
     def _show_media(self, media: Media) -> None:
         self.actions[f"mode_{media.mode}"].setChecked(True)
         self.actions[f"mode_{RECORDING}"].setEnabled(self.session.recording is not None)
+        self._show_footage(media)
+
+    def _show_footage(self, media: Media) -> None:
+        """The document's footage beside the viewport, its offset in the spin box."""
+        footage = getattr(self.window, "footage", None)
+        panel = getattr(self.window, "footage_panel", None)
+        if footage is None or panel is None:
+            return
+        if not self._offset_wired:
+            panel.offset.valueChanged.connect(self._offset_edited)
+            self._offset_wired = True
+        shown = files.shown_footage(media)
+        if shown != footage.path:
+            self.window.set_footage(shown, media.footage_offset_s)  # type: ignore[attr-defined]
+        if abs(panel.offset.value() - media.footage_offset_s) > 1e-9:
+            panel.offset.blockSignals(True)
+            panel.offset.setValue(media.footage_offset_s)
+            panel.offset.blockSignals(False)
+            footage.set_offset(media.footage_offset_s)
+
+    def _offset_edited(self, value: float) -> None:
+        if abs(value - self.session.media.footage_offset_s) > 1e-9:
+            files.set_footage(self.session, self.session.media.footage, value)
+
+    def open_footage_dialog(self) -> None:
+        """File ▸ Open footage…: the video of the recording being coded, beside the face."""
+        name, _ = QFileDialog.getOpenFileName(self.window, "Open footage", "", FOOTAGE_FILTER)
+        if name:
+            files.set_footage(self.session, Path(name))
+
+    def export_video_dialog(self) -> None:
+        """File ▸ Export ▸ Video…: the face with its speech (beside the footage, if any)."""
+        if self.session.document.loaded is None:
+            self.window.statusBar().showMessage("Nothing to export yet: no speech is loaded")
+            return
+        name, _ = QFileDialog.getSaveFileName(self.window, "Export video", "", "Video (*.mp4)")
+        if name:
+            path = Path(name) if name.lower().endswith(".mp4") else Path(name + ".mp4")
+            self.window.export_video(path)  # type: ignore[attr-defined]
 
     # -- autosave and recovery ----------------------------------------------------------
 
