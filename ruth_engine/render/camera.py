@@ -13,9 +13,9 @@ M4 = NDArray[np.float32]
 
 # Azimuth of the camera around the head, degrees; positive moves it to the model's left.
 VIEWS: dict[str, float] = {"front": 0.0, "three-quarter": 35.0, "profile": 90.0}
-TARGET = (0.0, -0.36, 0.1)  # the point the camera looks at: mid-face, a little low
+TARGET = (0.0, -0.24, 0.1)  # the point the camera looks at: mid-face, a little low
 DISTANCE = 10.0
-FOV_Y_DEG = 17.0
+FOV_Y_DEG = 19.0
 
 
 class ViewError(RuthError):
