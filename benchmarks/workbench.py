@@ -5,6 +5,13 @@
     no re-alignment), target <= 100 ms; Festival mode with kal for a sentence (Figure 6:
     ``synthesize`` + ``derive_schedule`` + ``params_at`` + one frame), target <= 300 ms.
     Baseline: one bare frame.
+(a') The same edits through the real window (``build_workbench``, as the app builds it),
+    under Xvfb: the brow underliner relabelled 1+2 <-> 4 with ``Document.edit(Relabel)``
+    (what a user's relabel does), timed from the edit call until the viewport has painted a
+    frame whose parameters show the new brow (frown > 0.5 for 4, brow_inner > 0.5 for
+    1+2) at the brow peak, where the cursor stands: Festival kal on Figure 6, and the
+    recording bobby.wav ("Bobby ripped the ledger", brow 1+2 underliner; aligned once,
+    never again). Each edit waits for the last to settle (no gathering of edits).
 (b) Viewport frames per second during playback at 640x480, in the real window under Xvfb
     (the GL viewport), target >= 30. Baseline: the bare renderer (draw + read back).
 (c) Animation clock against the audio clock during playback: at each frame painted, the
@@ -49,13 +56,14 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=15)
     parser.add_argument("--seconds", type=float, default=4.0, help="of playback for (b), (c)")
     parser.add_argument("--json", metavar="FILE")
+    parser.add_argument("--gui-repeat", type=int, default=10, help="edits in the window, per mode")
     parser.add_argument("--window-probe", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.window_probe:
-        print(json.dumps(_window_probe(args.seconds)))
+        print(json.dumps(_window_probe(args.seconds, args.gui_repeat)))
         return 0
     results: dict[str, Any] = {"edits": _edit_latency(args.repeat)}
-    results["window"] = _window(args.seconds)
+    results["window"] = _window(args.seconds, args.gui_repeat)
     _report(results)
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2) + "\n", "utf-8")
@@ -116,11 +124,12 @@ def _bare_fps(seconds: float = 2.0) -> float:
     return n / (time.perf_counter() - started)
 
 
-def _window(seconds: float) -> dict[str, Any]:
+def _window(seconds: float, gui_repeat: int) -> dict[str, Any]:
     baseline = _bare_fps()
     with _pulse_server() as pulse_env:
         env = dict(os.environ, **pulse_env)
-        command = [sys.executable, __file__, "--window-probe", "--seconds", str(seconds)]
+        command = [sys.executable, __file__, "--window-probe", "--seconds", str(seconds),
+                   "--gui-repeat", str(gui_repeat)]
         if not env.get("DISPLAY"):
             if shutil.which("xvfb-run") is None:
                 raise SystemExit("benchmark failed: no display and no xvfb-run (make setup)")
@@ -163,7 +172,7 @@ def _pulse_server() -> Iterator[dict[str, str]]:
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def _window_probe(seconds: float) -> dict[str, Any]:
+def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
     """In the child: the real window, 640x480 GL viewport, playing the example in a loop."""
     sys.path.insert(0, str(ROOT / "tests" / "workbench"))
     from workbench.qt.viewport import request_gl_format
@@ -176,6 +185,7 @@ def _window_probe(seconds: float) -> dict[str, Any]:
     from workbench_fakes import FakeSynthesiser  # Figure 6's golden timing, no Festival
 
     app = QApplication([])
+    gui = _gui_edits(gui_repeat)  # first: app.quit() below would end every later event loop
     wb = build_workbench(synthesiser=FakeSynthesiser())
     wb.window.resize(1900, 1050)
     wb.window.show()
@@ -226,7 +236,121 @@ def _window_probe(seconds: float) -> dict[str, Any]:
             "agreement_ms": {"median": 1000 * statistics.median(map(abs, lags)) if lags else None,
                              "p95": 1000 * sorted(map(abs, lags))[int(0.95 * len(lags))] if lags else None,
                              "max": 1000 * max(map(abs, lags)) if lags else None,
-                             "frames": len(lags)}}
+                             "frames": len(lags)},
+            "gui_edits": gui}
+
+
+RECORDING = ROOT / "tests" / "fixtures" / "recordings" / "bobby.wav"
+
+
+def _bobby_markup() -> Any:
+    """"Bobby ripped the ledger" with accents, a final tone and a brow 1+2 underliner."""
+    from ruth_engine.markup.model import Attribute as A, Markup, Word
+
+    return Markup((Word("bobby", (A("accent", "H*"), A("brow", "1+2"))), Word("ripped", (A("accent", "H*"),)),
+                   Word("the"), Word("ledger", (A("accent", "H*"), A("tone", "L-L%"), A("brow", None)))),
+                  "<benchmark>")
+
+
+def _gui_edits(repeat: int) -> dict[str, Any]:
+    """In the child, a QApplication running: edit -> painted frame in the real window."""
+    from PySide6.QtCore import QEventLoop, QTimer
+
+    from workbench import files
+    from workbench.edits import Relabel
+    from workbench.qt.build import build_workbench
+
+    wb = build_workbench("kal")
+    wb.window.resize(1900, 1050)
+    wb.window.show()
+    viewport = wb.window.viewport
+    viewport.setFixedSize(*SIZE)
+    doc = wb.document
+
+    def until(signal: Any, done: Callable[[], bool], start: Callable[[], object] = lambda: None,
+              timeout_s: float = 60.0) -> float | None:
+        """Call ``start``; seconds until ``done()`` holds when ``signal`` fires (None: timed out)."""
+        loop, got = QEventLoop(), {}
+
+        def check(*_: object) -> None:
+            if "t" not in got and done():
+                got["t"] = time.perf_counter()
+                loop.quit()
+        timer = QTimer()
+        timer.setSingleShot(True)
+        timer.timeout.connect(loop.quit)
+        signal.connect(check)
+        started = time.perf_counter()
+        start()
+        if "t" not in got:
+            timer.start(int(timeout_s * 1000))
+            loop.exec()
+        timer.stop()
+        signal.disconnect(check)
+        return got["t"] - started if "t" in got else None
+
+    def settle(ms: int = 300) -> None:
+        loop = QEventLoop()
+        QTimer.singleShot(ms, loop.quit)
+        loop.exec()
+        if doc.busy:
+            until(wb.qdoc.busy, lambda: not doc.busy)
+
+    def shows(label: str) -> Callable[[], bool]:
+        return (lambda: viewport.params.frown > 0.5) if label == "4" else \
+            (lambda: viewport.params.brow_inner > 0.5 and viewport.params.frown < 0.1)
+
+    def brow_peak() -> float:
+        assert doc.loaded is not None
+        action = next(a for a in doc.loaded.schedule.actions if a.channel == "brow")
+        return (action.peak_start + action.peak_end) / 2
+
+    def measure(mode: str) -> dict[str, Any]:
+        doc.set_cursor(brow_peak())
+        settle()
+        assert viewport.params.brow_inner > 0.5, f"{mode}: no brow raise at the peak"
+        times, loaded_at, returned = [], [], []
+        for k in range(repeat + 1):  # the first is a warm-up
+            label = "4" if k % 2 == 0 else "1+2"
+            assert doc.tiers is not None
+            brow = doc.tiers.interval_tier("brow")
+            assert brow is not None
+            index = next(i for i, item in enumerate(brow.items) if item.label in ("1+2", "4"))
+            marks: dict[str, float] = {}
+
+            def edit() -> None:
+                doc.edit(Relabel("brow", index, label))
+                marks["returned"] = time.perf_counter()
+            loaded = lambda _: marks.setdefault("loaded", time.perf_counter())  # noqa: E731
+            wb.qdoc.loaded.connect(loaded)
+            started = time.perf_counter()
+            took = until(viewport.painted, shows(label), edit, timeout_s=30.0)
+            wb.qdoc.loaded.disconnect(loaded)
+            if took is None:
+                raise SystemExit(f"{mode}: relabel to {label} never reached the viewport")
+            if k:
+                times.append(1000 * took)
+                returned.append(1000 * (marks["returned"] - started))
+                loaded_at.append(1000 * (marks.get("loaded", started) - started))
+            settle()
+        return {"median": statistics.median(times), "max": max(times), "n": len(times),
+                "edit_call_median": statistics.median(returned),
+                "loaded_median": statistics.median(loaded_at)}
+
+    try:
+        opened = until(wb.qdoc.loaded, lambda: doc.loaded is not None, lambda: wb.session.open(EXAMPLE))
+        if opened is None:
+            raise SystemExit("Festival kal: Figure 6 never loaded")
+        festival = measure("Festival kal")
+        aligned = until(wb.qdoc.busy, lambda: not doc.busy and doc.loaded is not None
+                        and doc.loaded.schedule.audio == RECORDING.name,
+                        lambda: files.open_recording(wb.session, RECORDING, _bobby_markup()))
+        if aligned is None or doc.problems:
+            raise SystemExit(f"bobby.wav did not load: {doc.problems}")
+        recording = measure("recording")
+    finally:
+        wb.close()
+    return {"festival": festival, "recording": recording, "align_s": aligned}
 
 
 def _report(r: dict[str, Any]) -> None:
@@ -244,6 +368,13 @@ def _report(r: dict[str, Any]) -> None:
     print(f"  (b) viewport during playback, {w['viewport'][0]}x{w['viewport'][1]} {w['viewport_kind']}: "
           f"{w['fps']:.1f} frames/s (target >= {TARGETS['fps']:.0f}; {w['fps'] / w['bare_fps']:.2f} x the bare "
           f"renderer) {verdict(w['fps'] >= TARGETS['fps'])}")
+    for mode, name, target in (("festival", "Festival kal, Figure 6", "festival_ms"),
+                               ("recording", "recording bobby.wav", "recording_ms")):
+        g = w["gui_edits"][mode]
+        print(f"  (a') edit -> painted frame in the window, {name}: median {g['median']:.1f} ms, "
+              f"max {g['max']:.1f} ms over {g['n']} relabels (target <= {TARGETS[target]:.0f}; "
+              f"edit call {g['edit_call_median']:.1f} ms, loaded at {g['loaded_median']:.1f} ms) "
+              f"{verdict(g['max'] <= TARGETS[target])}")
     a = w["agreement_ms"]
     if a["median"] is None:
         print(f"  (c) animation against audio clock: not measured (audio: {w['audio']})")
