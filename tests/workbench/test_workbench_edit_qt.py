@@ -197,3 +197,33 @@ def test_while_speech_is_made_edits_make_it_stale_and_only_the_newest_is_shown(
     spoken = blocker.args[0].markup
     assert spoken.words[2].value("brow") == "4" and spoken.words[0].value("jog") == "D"
     assert interval(workbench, "brow").label == "4" and interval(workbench, "jog").label == "D"
+
+
+def test_a_relabel_redraws_its_own_row_only(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    open_example(workbench, qtbot)
+    rows = workbench.window.timeline.tier_rows
+    words, brow = rows.row_of("words"), rows.row_of("brow")
+    assert words is not None and brow is not None
+    words_items = list(rows._rows[words])
+    with qtbot.waitSignal(workbench.qdoc.loaded, timeout=10000):
+        assert workbench.document.edit(Relabel("brow", 0, "4"))
+    assert rows._rows[words] == words_items  # the same items: the words row was not redrawn
+    shown = [t.textItem.toPlainText() for t in rows._texts[brow] if t.isVisible()]
+    assert shown == ["4"]
+    assert any(a.label == "4" for a in workbench.document.loaded.schedule.actions)  # type: ignore[union-attr]
+
+
+def test_in_recording_mode_every_edit_asks_at_once(qtbot) -> None:  # type: ignore[no-untyped-def]
+    from ruth_engine.markup.model import Markup, Word
+    from workbench.document import Document
+    from workbench.qt.model import QtDocument, SpeechAfterEdits
+
+    for at_once, expected in ((False, 1), (True, 3)):
+        document = Document()
+        asked: list[int] = []
+        gather = SpeechAfterEdits(QtDocument(document), lambda: asked.append(1),
+                                  at_once=lambda: at_once)
+        for _ in range(3):
+            document.markup_edited.emit(Markup((Word("far"),)))
+        assert len(asked) == expected  # gathered: the later two wait for the throttle
+        gather.timer.stop()

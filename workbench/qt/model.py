@@ -64,14 +64,18 @@ THROTTLE_MS = 150
 class SpeechAfterEdits(QObject):
     """Festival mode: speech is asked for again after edits. The first edit asks at once;
     edits within ``THROTTLE_MS`` of a request are gathered into one request when that time
-    is up, so a burst of edits (typing, undo held down) costs one synthesis, not many."""
+    is up, so a burst of edits (typing, undo held down) costs one synthesis, not many.
+    While ``at_once()`` holds (recording mode: a request costs milliseconds), every edit
+    asks at once; the loader runs only the newest of those queued."""
 
     requested = Signal()
 
     def __init__(self, qdoc: QtDocument, ask: Callable[[], object],
-                 interval_ms: int = THROTTLE_MS, parent: QObject | None = None) -> None:
+                 interval_ms: int = THROTTLE_MS, parent: QObject | None = None,
+                 at_once: Callable[[], bool] = lambda: False) -> None:
         super().__init__(parent)
         self._ask = ask
+        self._at_once = at_once
         self._pending = False
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
@@ -80,7 +84,12 @@ class SpeechAfterEdits(QObject):
         qdoc.markup_edited.connect(self._edited)
 
     def _edited(self, _: object) -> None:
-        if self.timer.isActive():
+        if self._at_once():
+            self.timer.stop()
+            self._pending = False
+            self._ask()
+            self.requested.emit()
+        elif self.timer.isActive():
             self._pending = True
         else:
             self._request()

@@ -53,10 +53,12 @@ class TierRows:
     def __init__(self, plot: pg.PlotItem) -> None:
         self.plot = plot
         self.names: tuple[str, ...] = ()
-        self._rows: list[Any] = []
+        self._lines: list[Any] = []  # the lines between rows (redrawn when the names change)
+        self._rows: dict[int, list[Any]] = {}  # row -> its boundaries, points and envelopes
+        self._drawn: dict[int, Any] = {}  # row -> what it was drawn from (tier, envelopes)
         self._problems: list[Any] = []
         self._chosen: list[Any] = []
-        self._texts: list[Any] = []  # pg.TextItem, kept in the plot and reused
+        self._texts: dict[int, list[Any]] = {}  # row -> its pg.TextItems, kept and reused
         self._used = 0
         self.problem_boxes: list[tuple[str, QGraphicsRectItem]] = []
 
@@ -66,24 +68,41 @@ class TierRows:
     # -- the rows -------------------------------------------------------------------------
 
     def draw(self, tiers: TierSet, schedule: Schedule | None) -> None:
-        self._clear(self._rows)
-        self._used = 0
-        self.names = tiers.names
-        self.plot.getAxis("left").setTicks([[(i + 0.5, n) for i, n in enumerate(self.names)], []])
-        for i in range(len(self.names) + 1):
-            self._add(self._rows, pg.InfiniteLine(i, angle=0, pen=pg.mkPen(ROW_LINE), movable=False))
+        """Draw ``tiers`` with ``schedule``'s actions behind them. Only the rows whose tier
+        or actions changed since the last draw are drawn again (an edit touches one or two:
+        a relabel redraws its row, not every row's items)."""
+        if tiers.names != self.names:
+            self.names = tiers.names
+            self._clear(self._lines)
+            for row in list(self._rows):
+                self._clear_row(row)
+            self.plot.getAxis("left").setTicks([[(i + 0.5, n) for i, n in enumerate(self.names)], []])
+            for i in range(len(self.names) + 1):
+                self._add(self._lines, pg.InfiniteLine(i, angle=0, pen=pg.mkPen(ROW_LINE), movable=False))
         for row, tier in enumerate(tiers.tiers):
-            if schedule is not None:
-                for e in envelopes(schedule, tier.name):
-                    self._envelope(row, _channel(tier.name), e)
+            shapes = envelopes(schedule, tier.name) if schedule is not None else ()
+            drawn = (tier, shapes)
+            if self._drawn.get(row) == drawn:
+                continue
+            self._clear_row(row)
+            self._drawn[row] = drawn
+            self._used = 0
+            for e in shapes:
+                self._envelope(row, _channel(tier.name), e)
             ink = DERIVED_INK if tier.name in DERIVED else INK
             if isinstance(tier, IntervalTier):
                 self._intervals(row, tier.items, ink)
             else:
                 self._points(row, tier.items, ink)
-        for item in self._texts[self._used:]:
-            item.setVisible(False)
+            for item in self._texts.get(row, [])[self._used:]:
+                item.setVisible(False)
         self.plot.setYRange(0, max(1, len(self.names)), padding=0)
+
+    def _clear_row(self, row: int) -> None:
+        self._clear(self._rows.setdefault(row, []))
+        self._drawn.pop(row, None)
+        for item in self._texts.get(row, []):
+            item.setVisible(False)
 
     def _add(self, into: list[Any], item: Any) -> None:
         self.plot.addItem(item, ignoreBounds=True)
@@ -94,45 +113,47 @@ class TierRows:
             self.plot.removeItem(item)
         items.clear()
 
-    def _text(self, x: float, y: float, label: str, color: QColor) -> None:
-        """A label from the pool (making TextItems is most of a redraw's cost)."""
-        if self._used < len(self._texts):
-            item = self._texts[self._used]
+    def _text(self, row: int, x: float, y: float, label: str, color: QColor) -> None:
+        """A label from the row's pool (making TextItems is most of a redraw's cost)."""
+        pool = self._texts.setdefault(row, [])
+        if self._used < len(pool):
+            item = pool[self._used]
             item.setText(label, color)
             item.setVisible(True)
         else:
             item = pg.TextItem(label, color=color, anchor=(0.5, 0.5))
             item.setFont(label_font())
             self.plot.addItem(item, ignoreBounds=True)
-            self._texts.append(item)
+            pool.append(item)
         item.setPos(x, y)
         self._used += 1
 
-    def _segments(self, xs: list[float], y0: float, y1: float, color: QColor, width: float) -> None:
+    def _segments(self, row: int, xs: list[float], y0: float, y1: float, color: QColor,
+                  width: float) -> None:
         if not xs:
             return
         x = np.repeat(np.asarray(xs, np.float64), 2)  # (2 n,)
         y = np.tile(np.array([y0, y1], np.float64), len(xs))  # (2 n,)
-        self._add(self._rows, pg.PlotDataItem(x, y, connect="pairs", pen=pg.mkPen(color, width=width)))
+        self._add(self._rows[row], pg.PlotDataItem(x, y, connect="pairs", pen=pg.mkPen(color, width=width)))
 
     def _intervals(self, row: int, items: tuple[Interval, ...], ink: QColor) -> None:
         edges = sorted({e for it in items for e in (it.start, it.end)})
-        self._segments(edges, row, row + 1, DERIVED_INK if ink == DERIVED_INK else BOUNDARY, 1.5)
+        self._segments(row, edges, row, row + 1, DERIVED_INK if ink == DERIVED_INK else BOUNDARY, 1.5)
         for it in items:
-            self._text((it.start + it.end) / 2, row + 0.5, it.label, ink)
+            self._text(row, (it.start + it.end) / 2, row + 0.5, it.label, ink)
 
     def _points(self, row: int, items: tuple[Point, ...], ink: QColor) -> None:
         color = DERIVED_INK if ink == DERIVED_INK else POINT
-        self._segments([p.time for p in items], row + 0.62, row + 1, color, 2.0)
+        self._segments(row, [p.time for p in items], row + 0.62, row + 1, color, 2.0)
         for p in items:
-            self._text(p.time, row + 0.32, p.label, color)
+            self._text(row, p.time, row + 0.32, p.label, color)
 
     def _envelope(self, row: int, channel: str, e: Envelope) -> None:
         base = row + 0.96
         top = base - 0.85 * max(0.15, min(1.0, e.intensity))
         fill = ENVELOPE_FILL.get(channel, ROW_LINE)
         edge = QColor(fill.red(), fill.green(), fill.blue(), 150)
-        self._add(self._rows, pg.PlotDataItem(
+        self._add(self._rows[row], pg.PlotDataItem(
             [e.start, e.peak_start, e.peak_end, e.end], [base, top, top, base],
             pen=pg.mkPen(edge, width=1), fillLevel=base, brush=pg.mkBrush(fill)))
 

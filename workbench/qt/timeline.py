@@ -56,6 +56,7 @@ class TimelineView(QWidget):
         self.tiers.showAxis("bottom")
         self.tiers.setLabel("bottom", "time", units="s")
         self._duration = 0.0
+        self._shown_sound: tuple[object, int, object] | None = None  # samples, rate, pitch drawn
         self.scrollbar = QScrollBar(Qt.Orientation.Horizontal)
         self.scrollbar.valueChanged.connect(self._scrolled)
         layout = QVBoxLayout(self)
@@ -127,11 +128,16 @@ class TimelineView(QWidget):
     def _show(self, loaded: Loaded) -> None:
         duration = loaded.duration
         n = len(loaded.samples)
-        self.wave_curve.setData(np.arange(n, dtype=np.float64) / loaded.sample_rate_hz,
-                                loaded.samples.astype(np.float64))
-        peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
-        self.wave.setYRange(-peak, peak, padding=0.05)
-        self._show_pitch(loaded)
+        shown = self._shown_sound
+        # A recording's edits keep its audio and its pitch (the same arrays): not drawn again.
+        if shown is None or shown[0] is not loaded.samples or shown[1] != loaded.sample_rate_hz:
+            self.wave_curve.setData(np.arange(n, dtype=np.float64) / loaded.sample_rate_hz,
+                                    loaded.samples.astype(np.float64))
+            peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
+            self.wave.setYRange(-peak, peak, padding=0.05)
+        if shown is None or shown[2] is not loaded.pitch:
+            self._show_pitch(loaded)
+        self._shown_sound = (loaded.samples, loaded.sample_rate_hz, loaded.pitch)
         old = self._duration
         self._set_duration(duration)
         lo, hi = self.visible_range()

@@ -10,6 +10,7 @@ from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QResizeEvent
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, QSizePolicy, QSplitter,
                                QHBoxLayout, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
+from workbench.docfile import RECORDING
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.model import QtDocument, SpeechAfterEdits
@@ -70,7 +71,9 @@ class MainWindow(QMainWindow):
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
-        self.speech_after_edits = SpeechAfterEdits(qdoc, session.resynthesise, parent=self)
+        self.speech_after_edits = SpeechAfterEdits(
+            qdoc, session.resynthesise, parent=self,
+            at_once=lambda: session.media.mode == RECORDING and session.recording is not None)
         qdoc.cursor.connect(self._show_time)
         qdoc.selection.connect(self._show_time)
         qdoc.loaded.connect(self._show_time)
