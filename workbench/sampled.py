@@ -28,14 +28,14 @@ class Sampled:
 
 
 def pitch_track(samples: npt.NDArray[np.float32], sample_rate_hz: int) -> Sampled:
-    """F0 in Hz from Praat's autocorrelation method (``to_pitch_ac``), NaN when unvoiced."""
-    import parselmouth
+    """F0 in Hz from Praat's autocorrelation method (the engine's ``pitch_track``), NaN when
+    unvoiced, as the plot wants it."""
+    from ruth_engine.pitch import pitch_track as engine_pitch_track
 
     if len(samples) < sample_rate_hz * 3 / PITCH_FLOOR_HZ:  # shorter than Praat's window
         return Sampled(0.0, PITCH_STEP_S, np.zeros(0))
-    sound = parselmouth.Sound(np.asarray(samples, np.float64), sampling_frequency=sample_rate_hz)
-    pitch = sound.to_pitch_ac(time_step=PITCH_STEP_S, pitch_floor=PITCH_FLOOR_HZ,
-                              pitch_ceiling=PITCH_CEILING_HZ)
-    f0 = np.array(pitch.selected_array["frequency"], dtype=np.float64)
+    track = engine_pitch_track(samples, sample_rate_hz, PITCH_STEP_S, PITCH_FLOOR_HZ,
+                               PITCH_CEILING_HZ)
+    f0 = np.array(track.values, dtype=np.float64)
     f0[f0 <= 0.0] = math.nan
-    return Sampled(float(pitch.xs()[0]) if len(f0) else 0.0, float(pitch.time_step), f0)
+    return Sampled(track.t0, track.dt, f0)

@@ -10,9 +10,8 @@ import threading
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-import soundfile
 
+from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup
 from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.io import load_schedule
@@ -69,8 +68,6 @@ def schedule_file_job(path: Path) -> Job:
     """A schedule.json and the audio it names (relative to the schedule's folder)."""
     def job() -> Loaded:
         schedule = load_schedule(path)
-        samples, rate = soundfile.read(str(path.parent / schedule.audio), dtype="float32",
-                                       always_2d=True)
-        mono = np.ascontiguousarray(samples.mean(axis=1), dtype=np.float32)
-        return Loaded(schedule, mono, int(rate), pitch_track(mono, int(rate)))
+        mono, rate = read_audio(path.parent / schedule.audio)
+        return Loaded(schedule, mono, rate, pitch_track(mono, rate))
     return job

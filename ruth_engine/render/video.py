@@ -17,10 +17,10 @@ from pathlib import Path
 import av
 import numpy as np
 import numpy.typing as npt
-import soundfile
 
 from ruth_engine.animate.settings import Coarticulation, Jogs
 from ruth_engine.animate.track import FaceTrack, animate
+from ruth_engine.audio import read_audio
 from ruth_engine.errors import RuthError
 from ruth_engine.render.offscreen import Offscreen
 from ruth_engine.render.renderer import HeadRenderer
@@ -34,7 +34,8 @@ AUDIO_CHUNK = 1024  # samples per AAC frame
 
 
 class VideoError(RuthError):
-    """The video could not be made: unreadable audio, or the encoder failed."""
+    """The video could not be made: a missing output folder, or the encoder failed
+    (unreadable audio is the AudioError of ruth_engine.audio)."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
     out = Path(out_path)
     if not out.parent.is_dir():
         raise VideoError(f"{out}: the folder {out.parent} does not exist")
-    samples, rate = _read_audio(Path(audio_path))
+    samples, rate = read_audio(audio_path)
     track = animate(schedule, fps, coarticulation=coarticulation, jogs=jogs)
     n_frames = track.values.shape[0]
     video_seconds = n_frames / fps
@@ -79,14 +80,6 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
         part.unlink(missing_ok=True)
         raise
     return VideoInfo(out, n_frames, fps, video_seconds, len(samples) / rate)
-
-
-def _read_audio(path: Path) -> tuple[npt.NDArray[np.float32], int]:
-    try:
-        samples, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
-    except (OSError, RuntimeError) as exc:
-        raise VideoError(f"{path}: cannot read the schedule's audio ({exc})") from exc
-    return np.ascontiguousarray(samples.mean(axis=1), dtype=np.float32), int(rate)
 
 
 def _fit(samples: npt.NDArray[np.float32], n: int) -> npt.NDArray[np.float32]:

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import numpy.typing as npt
 
+from ruth_engine.audio import read_audio
 from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import read_markup
@@ -185,23 +185,11 @@ def make_template(name: str, audio: Path | None, out: Path, text: str | None,
     if audio is None:
         raise TierFormatError(str(out), "a .TextGrid or .eaf annotation spans a recording: "
                               "give the AUDIO file")
-    samples, rate = _read_audio(audio)
+    samples32, rate = read_audio(audio)
+    samples = samples32.astype(np.float64)
     tierset = new_annotation(template, len(samples) / rate, text, spread, samples, rate)
     if suffix == ".textgrid":
         save_textgrid(tierset, out)
     else:
         save_eaf(tierset, out, media=audio, vocabularies=template.vocabularies())
     return tierset
-
-
-def _read_audio(path: Path) -> tuple[npt.NDArray[np.float64], int]:
-    import soundfile
-
-    try:
-        samples, rate = soundfile.read(str(path), dtype="float64", always_2d=True)
-    except (OSError, RuntimeError, soundfile.LibsndfileError) as exc:
-        raise TierFormatError(str(path), f"cannot read the audio ({exc}); expected WAV, FLAC "
-                              "or OGG") from exc
-    if len(samples) == 0:
-        raise TierFormatError(str(path), "the audio has no samples")
-    return np.asarray(samples.mean(axis=1)), int(rate)
