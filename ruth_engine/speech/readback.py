@@ -8,7 +8,7 @@ One markup word may have been said as several Festival words ("five hundred"): t
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ruth_engine.errors import FestivalError
 from ruth_engine.timed import F0Target, TimedPhone, TimedSyllable, TimedUtterance, TimedWord, ToneEvent
@@ -63,8 +63,7 @@ def parse_reply(reply: Sequence[Sequence[str]]) -> RawReply:
             raise FestivalError(f"unexpected reply line from Festival: {fields!r} ({exc})") from exc
     if not ok:
         raise FestivalError("Festival could not synthesise the utterance")
-    return RawReply(raw.words, raw.syllables, raw.segments, raw.events, raw.targets,
-                    raw.dropped, sample_rate, num_samples)
+    return replace(raw, sample_rate_hz=sample_rate, num_samples=num_samples)
 
 
 def timed_utterance(raw: RawReply, texts: Sequence[str], owner: Sequence[int]) -> TimedUtterance:
