@@ -8,6 +8,8 @@ after it, so undo and redo restore exactly what was there.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from typing import Protocol
 
@@ -50,11 +52,18 @@ def _label(label: str) -> str:
     return label.strip()
 
 
-def _with(tiers: TierSet, tier: IntervalTier | PointTier) -> TierSet:
+@contextmanager
+def _fits() -> Iterator[None]:
+    """The tier model's refusal (overlap, out of range, ...) as this edit's EditError."""
     try:
-        return tiers.with_tier(tier)
+        yield
     except TierError as exc:
         raise EditError(str(exc)) from exc
+
+
+def _with(tiers: TierSet, tier: IntervalTier | PointTier) -> TierSet:
+    with _fits():
+        return tiers.with_tier(tier)
 
 
 def _item(tier: IntervalTier | PointTier, index: int) -> Interval | Point:
@@ -75,11 +84,9 @@ class AddInterval:
         return f"add {self.label!r} to {self.tier}"
 
     def apply(self, tiers: TierSet) -> TierSet:
-        try:
+        with _fits():
             new = _interval_tier(tiers, self.tier).with_interval(
                 Interval(self.start, self.end, _label(self.label)))
-        except TierError as exc:
-            raise EditError(str(exc)) from exc
         return _with(tiers, new)
 
 
@@ -94,10 +101,8 @@ class AddPoint:
         return f"add {self.label!r} to {self.tier}"
 
     def apply(self, tiers: TierSet) -> TierSet:
-        try:
+        with _fits():
             new = _point_tier(tiers, self.tier).with_point(Point(self.time, _label(self.label)))
-        except TierError as exc:
-            raise EditError(str(exc)) from exc
         return _with(tiers, new)
 
 
@@ -152,10 +157,8 @@ class MovePoint:
         tier = _point_tier(tiers, self.tier)
         point = _item(tier, self.index)
         assert isinstance(point, Point)
-        try:
+        with _fits():
             new = tier.without(self.index).with_point(replace(point, time=self.time))
-        except TierError as exc:
-            raise EditError(str(exc)) from exc
         return _with(tiers, new)
 
 
