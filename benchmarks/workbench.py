@@ -34,7 +34,6 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -149,27 +148,14 @@ def _pulse_server() -> Iterator[dict[str, str]]:
     if shutil.which("pulseaudio") is None:
         yield {}
         return
-    folder = Path(tempfile.mkdtemp(prefix="ruth-pa-"))
-    socket = folder / "native"
-    env = {"HOME": str(folder), "PULSE_RUNTIME_PATH": str(folder / "run"),
-           "PULSE_STATE_PATH": str(folder / "state"), "PULSE_SERVER": f"unix:{socket}"}
-    server = subprocess.Popen(
-        ["pulseaudio", "-n", "--daemonize=no", "--exit-idle-time=-1", "--use-pid-file=no",
-         "-L", f"module-native-protocol-unix socket={socket} auth-anonymous=1",
-         "-L", "module-null-sink sink_name=ruth_bench"],
-        env=dict(os.environ, **env), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    sys.path.insert(0, str(ROOT / "tests" / "workbench"))
+    from null_sink import NullSinkError, null_sink
+
     try:
-        deadline = time.monotonic() + 15
-        while subprocess.run(["pactl", "info"], env=dict(os.environ, **env),
-                             capture_output=True).returncode != 0:
-            if server.poll() is not None or time.monotonic() > deadline:
-                raise SystemExit("benchmark failed: pulseaudio did not start")
-            time.sleep(0.1)
-        yield env
-    finally:
-        server.terminate()
-        server.wait(10)
-        shutil.rmtree(folder, ignore_errors=True)
+        with null_sink("ruth_bench") as env:
+            yield env
+    except NullSinkError as exc:
+        raise SystemExit(f"benchmark failed: {exc}") from exc
 
 
 def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:

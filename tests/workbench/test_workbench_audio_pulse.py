@@ -7,18 +7,17 @@ takes 0.3-2 s to start flowing."""
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import threading
-import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from null_sink import NullSinkError, null_sink
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -33,26 +32,11 @@ def pulse_server() -> Iterator[dict[str, str]]:
         reason = "pulseaudio or parec is not installed (Debian: pulseaudio pulseaudio-utils; make setup installs them)"
         print(reason)
         pytest.skip(reason)
-    folder = Path(tempfile.mkdtemp(prefix="ruth-pa-"))  # short: a socket path has 108 bytes
-    socket = folder / "native"
-    env = dict(os.environ, HOME=str(folder), PULSE_RUNTIME_PATH=str(folder / "run"),
-               PULSE_STATE_PATH=str(folder / "state"), PULSE_SERVER=f"unix:{socket}")
-    server = subprocess.Popen(
-        ["pulseaudio", "-n", "--daemonize=no", "--exit-idle-time=-1", "--use-pid-file=no",
-         "--disable-shm=yes", "-L", f"module-native-protocol-unix socket={socket} auth-anonymous=1",
-         "-L", f"module-null-sink sink_name={SINK}"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        deadline = time.monotonic() + 15
-        while subprocess.run(["pactl", "info"], env=env, capture_output=True).returncode != 0:
-            if server.poll() is not None or time.monotonic() > deadline:
-                pytest.fail(f"pulseaudio did not start (exit status {server.poll()})")
-            time.sleep(0.1)
-        yield env
-    finally:
-        server.terminate()
-        server.wait(10)
-        shutil.rmtree(folder, ignore_errors=True)
+        with null_sink(SINK) as env:
+            yield env
+    except NullSinkError as exc:
+        pytest.fail(str(exc))
 
 
 def play_and_record(env: dict[str, str], *args: str) -> tuple[np.ndarray, np.ndarray]:
