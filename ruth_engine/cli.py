@@ -28,6 +28,7 @@ from ruth_engine.tiers.errors import TierError
 
 if TYPE_CHECKING:
     from ruth_engine.animate.settings import Coarticulation, Jogs
+    from ruth_engine.schedule.model import Schedule
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
@@ -240,9 +241,8 @@ def _add_still(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def _still(args: argparse.Namespace) -> int:
     from ruth_engine.animate.track import params_at
     from ruth_engine.render.offscreen import render_png
-    from ruth_engine.schedule.io import load_schedule
 
-    schedule = load_schedule(args.schedule)
+    schedule = _animated_schedule(args)
     if not 0.0 <= args.at <= schedule.duration:
         raise ScheduleError(f"--at {args.at} lies outside the schedule's audio "
                             f"(0 to {schedule.duration:.3f} s)")
@@ -270,11 +270,10 @@ def _render(args: argparse.Namespace) -> int:
     import time
 
     from ruth_engine.render.video import render_video
-    from ruth_engine.schedule.io import load_schedule
 
     if not 1 <= args.fps <= 120:
         raise ScheduleError(f"--fps {args.fps}: expected 1 to 120 frames per second")
-    schedule = load_schedule(args.schedule)
+    schedule = _animated_schedule(args)
     audio = Path(args.schedule).parent / schedule.audio
     started = time.monotonic()
     coarticulation, jogs = _animation_settings(args)
@@ -292,6 +291,17 @@ def _add_animation_options(p: argparse.ArgumentParser) -> None:
                    "laid over ruth_engine/data/coarticulation.toml")
     p.add_argument("--jogs", metavar="FILE", help="head-movement settings (TOML) laid over "
                    "ruth_engine/data/jogs.toml")
+    p.add_argument("--animate", choices=("rule", "coded"), default="rule",
+                   help="drive the face by RUTH's timing rules (default) or as coded: copy "
+                   "synthesis from the coder's actions a schedule made from a coding carries")
+
+
+def _animated_schedule(args: argparse.Namespace) -> Schedule:
+    """The schedule file of ``args.schedule``, its actions as ``--animate`` chooses."""
+    from ruth_engine.schedule.coded import animated
+    from ruth_engine.schedule.io import load_schedule
+
+    return animated(load_schedule(args.schedule), args.animate)
 
 
 def _animation_settings(args: argparse.Namespace) -> tuple[Coarticulation, Jogs]:

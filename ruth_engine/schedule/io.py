@@ -10,13 +10,15 @@ from typing import Any
 
 from ruth_engine.errors import ScheduleError
 from ruth_engine.fileio import atomic_write_text
-from ruth_engine.schedule.model import (FORMAT, VERSION, Action, Phone, Phrase, Schedule,
-                                        Syllable, Tone, Viseme, Word)
+from ruth_engine.schedule.model import (FORMAT, VERSION, Action, CodedAction, Phone, Phrase,
+                                        Schedule, Syllable, Tone, Viseme, Word)
 
 _LISTS: dict[str, type[Any]] = {
     "words": Word, "syllables": Syllable, "phones": Phone, "tones": Tone,
     "phrases": Phrase, "visemes": Viseme, "actions": Action,
 }
+# Optional lists: written only when not empty, read as empty when absent.
+CODED = "coded_actions"
 
 
 def schedule_to_json(schedule: Schedule) -> str:
@@ -28,6 +30,9 @@ def schedule_to_json(schedule: Schedule) -> str:
         items = [_item_json(item) for item in getattr(schedule, name)]
         body = ",\n".join(f"    {i}" for i in items)
         parts.append(f"  {json.dumps(name)}: [\n{body}\n  ]" if items else f'  "{name}": []')
+    if schedule.coded:
+        body = ",\n".join(f"    {_item_json(item)}" for item in schedule.coded)
+        parts.append(f"  {json.dumps(CODED)}: [\n{body}\n  ]")
     return "{\n" + ",\n".join(parts) + "\n}\n"
 
 
@@ -64,10 +69,13 @@ def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
         lists = {name: tuple(_item(cls, raw, name, i, source)
                              for i, raw in enumerate(_typed(data[name], (list,), name, source)))
                  for name, cls in _LISTS.items()}
+        coded = tuple(_item(CodedAction, raw, CODED, i, source)
+                      for i, raw in enumerate(_typed(data.get(CODED, []), (list,), CODED,
+                                                     source)))
         schedule = Schedule(audio=_typed(data["audio"], (str,), "audio", source),
                             duration=_finite(data["duration"], "duration", source),
                             voice=_typed(data.get("voice"), (str, type(None)), "voice", source),
-                            **lists)
+                            coded=coded, **lists)
     except KeyError as exc:
         raise ScheduleError(f"{source}: the schedule has no {exc.args[0]!r}") from exc
     _check_word_indices(schedule, source)
@@ -93,7 +101,14 @@ def _check_word_indices(schedule: Schedule, source: str) -> None:
 _TYPES: dict[str, tuple[type, ...]] = {
     "float": (int, float), "int": (int,), "str": (str,),
     "str | None": (str, type(None)), "int | None": (int, type(None)),
+    "float | None": (int, float, type(None)),
 }
+
+
+def _field(value: Any, kind: str, field: str, source: str) -> Any:
+    if kind == "float" or (kind == "float | None" and value is not None):
+        return _finite(value, field, source)
+    return _typed(value, _TYPES[kind], field, source)
 
 
 def _item(cls: type[Any], raw: Any, name: str, index: int, source: str) -> Any:
@@ -110,8 +125,7 @@ def _item(cls: type[Any], raw: Any, name: str, index: int, source: str) -> Any:
     for f in fields(cls):
         if f.name in values and str(f.type) in _TYPES:
             field = f"{name}[{index}].{f.name}"
-            values[f.name] = (_finite(values[f.name], field, source) if f.type == "float"
-                              else _typed(values[f.name], _TYPES[str(f.type)], field, source))
+            values[f.name] = _field(values[f.name], str(f.type), field, source)
     if cls is Word:
         values["attrs"] = _attrs(values["attrs"], where)
     return cls(**values)

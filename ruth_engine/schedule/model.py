@@ -83,6 +83,24 @@ class Action:
 
 
 @dataclass(frozen=True)
+class CodedAction:
+    """A facial action as the coder set it on a tier: the record, never retimed.
+
+    An underliner is its interval (``start``, ``end``; ``peak`` None); a baton or a blink
+    is its point (``peak``; ``start`` and ``end`` None). ``label`` is the tier's label as
+    written (a baton's keeps its ``*``).
+    """
+
+    channel: str  # brow | smile | jog | blink
+    label: str
+    kind: str  # underliner | baton | blink
+    tier: str  # the tier it was read from
+    start: float | None
+    peak: float | None
+    end: float | None
+
+
+@dataclass(frozen=True)
 class Schedule:
     audio: str  # the audio file, relative to the schedule file
     duration: float
@@ -94,3 +112,4 @@ class Schedule:
     visemes: tuple[Viseme, ...]
     actions: tuple[Action, ...]
     voice: str | None = None  # the Festival voice, or None for recorded speech
+    coded: tuple[CodedAction, ...] = ()  # the coder's actions, where it came from a coding
