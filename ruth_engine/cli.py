@@ -15,6 +15,8 @@ from ruth_engine.animate.errors import AnimationConfigError
 from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.export.command import add_interchange_parsers
+from ruth_engine.export.errors import ExportError, ImportRefused
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
@@ -32,7 +34,7 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError)
+             TierError, CorpusError, AnimationConfigError, ParamError, ExportError, ImportRefused)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -71,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_pose_parser(commands)
     _add_convert(commands)
     _add_template(commands)
+    add_interchange_parsers(commands)
     return parser
 
 
