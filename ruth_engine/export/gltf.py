@@ -70,37 +70,56 @@ def _linear(c: F64) -> F64:
     return out
 
 
+def _edge_width(model: HeadModel, f: F64) -> float:
+    """The typical change of a field across a triangle edge that crosses its zero set."""
+    e = np.concatenate([model.triangles[:, [0, 1]], model.triangles[:, [1, 2]], model.triangles[:, [2, 0]]])
+    a, b = f[e[:, 0]], f[e[:, 1]]
+    crossing = (a > 0) != (b > 0)
+    return float(np.median(np.abs(a - b)[crossing])) if crossing.any() else 1.0
+
+
+def _soft(model: HeadModel, f: F64) -> F64:
+    """A region's share of a vertex, 0..1: a ramp one edge wide about the field's zero, so the
+    interpolated colour changes where the renderer's per-pixel threshold does, not at vertices."""
+    out: F64 = np.clip(0.5 + f / _edge_width(model, f), 0.0, 1.0)
+    return out
+
+
 def vertex_colours(model: HeadModel) -> F32:
     """Each vertex's albedo (n_vertices, 4), linear RGBA: the shader's regions, held per vertex
-    (the renderer thresholds its fields per pixel, so region edges here follow the triangles)."""
+    (the renderer thresholds its fields per pixel; here each region edge is a one-edge ramp)."""
     pal = palette()
     f = {name: model.fields[:, i].astype(np.float64) for i, name in enumerate(FIELD_NAMES)}
     n = model.n_vertices
+    part = model.part
+    skin = part == Part.SKIN
     rgb = np.tile(pal["SKIN"], (n, 1))
     rgb += (pal["BLUSH"] - pal["SKIN"]) * (np.clip(f["blush"], 0, 1) * 0.35)[:, None]
 
-    def paint(mask: npt.NDArray[np.bool_], colour: F64 | npt.NDArray[np.float64]) -> None:
-        rgb[mask] = colour if colour.ndim == 1 else colour[mask]
+    def mix(mask: npt.NDArray[np.bool_], colour: F64, share: F64) -> None:
+        c = colour if colour.ndim == 2 else np.broadcast_to(colour, (n, 3))
+        w = share[mask][:, None]
+        rgb[mask] = rgb[mask] * (1.0 - w) + c[mask] * w
 
-    part = model.part
-    skin = part == Part.SKIN
-    paint(skin & (f["lip"] > 0), pal["LIP"])
+    mix(skin, pal["LIP"], _soft(model, f["lip"]))
     depth = np.maximum(f["inner"], 0.0)
-    paint(skin & (f["inner"] > 0), pal["MOUTH"][None, :] * np.exp(-depth * 12.0)[:, None])
-    paint(skin & (f["hair"] > 0), pal["HAIR"])
-    paint(skin & (f["cloth"] > 0), pal["CLOTH"])
+    mix(skin, pal["MOUTH"][None, :] * np.exp(-depth * 12.0)[:, None], _soft(model, f["inner"]))
+    mix(skin, pal["HAIR"], _soft(model, f["hair"]))
+    mix(skin, pal["CLOTH"], _soft(model, f["cloth"]))
     eye = part == Part.EYE
     t = np.clip(f["iris"] / 22.0, 0.0, 1.0)
     s = np.clip((t - 0.1) / 0.8, 0.0, 1.0)
     iris = pal["IRIS_OUT"][None, :] + (pal["IRIS_IN"] - pal["IRIS_OUT"])[None, :] * (s * s * (3 - 2 * s))[:, None]
-    paint(eye, pal["SCLERA"])
-    paint(eye & (f["iris"] > 0), iris)
-    paint(eye & (f["iris"] > 22.0), pal["PUPIL"])
-    paint(part == Part.LID, pal["SKIN"])
-    paint((part == Part.LID) & (f["lash"] > 0), pal["LASH"])
-    paint(part == Part.TEETH, pal["TEETH"])
-    paint(part == Part.TONGUE, pal["TONGUE"])
-    paint(part == Part.BROW, pal["HAIR"] * 0.9)
+    hard = np.ones(n)
+    rgb[eye] = pal["SCLERA"]
+    mix(eye & (f["iris"] > 0), iris, hard)
+    mix(eye & (f["iris"] > 22.0), pal["PUPIL"], hard)
+    lid = part == Part.LID
+    rgb[lid] = pal["SKIN"]
+    mix(lid & (f["lash"] > 0), pal["LASH"], hard)
+    rgb[part == Part.TEETH] = pal["TEETH"]
+    rgb[part == Part.TONGUE] = pal["TONGUE"]
+    rgb[part == Part.BROW] = pal["HAIR"] * 0.9
     out = np.ones((n, 4), np.float32)
     out[:, :3] = _linear(np.clip(rgb, 0.0, 1.0))
     return out

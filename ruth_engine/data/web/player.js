@@ -108,7 +108,7 @@ window.addEventListener("resize", () => draw(audio.paused ? Number(seekBar.value
 
 window.ruth = { seek, play, pause, time: () => Number(seekBar.value), stimulus };
 const params = new URLSearchParams(location.search);
-if (params.get("controls") === "0") document.getElementById("controls").classList.add("hidden");
+if (params.get("controls") === "0") document.body.classList.add("bare");
 const start = params.has("frame") ? Number(params.get("frame")) / fps : Number(params.get("t") || 0);
 seek(start);
 document.title = `RUTH stimulus (${duration.toFixed(2)} s)`;
