@@ -14,13 +14,26 @@ APT_PACKAGES := festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts f
                 libx11-6 libdbus-1-3 libfontconfig1 libfreetype6 libglib2.0-0 libxkbcommon0 \
                 xvfb xauth libxcb-cursor0 libxcb-icccm4 libxcb-image0 libxcb-keysyms1 \
                 libxcb-render-util0 libxcb-render0 libxcb-shape0 libxcb-util1 libxcb-xkb1 \
-                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils
+                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils \
+                chromium
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup apt-packages run test check-types lint-layers bench clean
+.PHONY: setup apt-packages node-tools run test check-types lint-layers bench clean
 
-setup: apt-packages $(STAMP)
+setup: apt-packages $(STAMP) node-tools
+
+# npm packages (tools/node: Khronos' glTF validator for the tests, three.js for `ruth export
+# web`), pinned by package-lock.json; Node.js and npm from Debian where the machine has none.
+NODE_STAMP := tools/node/node_modules/.setup-stamp
+node-tools: $(NODE_STAMP)
+
+$(NODE_STAMP): tools/node/package.json tools/node/package-lock.json
+	@command -v npm >/dev/null 2>&1 || { echo "Installing Debian packages: nodejs npm"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends nodejs npm; }
+	cd tools/node && npm ci --no-audit --no-fund
+	@touch $(NODE_STAMP)
 
 apt-packages:
 	@missing=""; for p in $(APT_PACKAGES); do \
