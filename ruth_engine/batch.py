@@ -186,3 +186,28 @@ def _tiers_markup(path: Path) -> Markup:
 
     tierset = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
     return tiers_to_markup(tierset)
+
+
+def export_finished(out: Path, outcomes: list[Outcome], formats: list[str],
+                    fps: float = 30.0) -> list[Outcome]:
+    """``ruth batch --export``: each done or skipped item's schedule written in each format
+    (OUT/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/); the failures, as outcomes
+    named ``<name> (<format>)``. Exports are quick next to alignment, so they run here, after
+    the items, whatever executor aligned them."""
+    from ruth_engine.export.command import ExportRequest, default_output, write_export
+
+    failures = []
+    for outcome in outcomes:
+        if outcome.status == "failed":
+            continue
+        folder = out / outcome.name
+        for fmt in formats:
+            request = ExportRequest(fmt, folder / "schedule.json", default_output(fmt, folder), fps)
+            try:
+                write_export(request)
+            except (RuthError, OSError) as exc:
+                failures.append(Outcome(f"{outcome.name} ({fmt})", "failed", str(exc)))
+    if failures:
+        report = sorted([*outcomes, *failures], key=lambda o: o.name)
+        atomic_write_text(out / REPORT, json.dumps([asdict(o) for o in report], indent=1) + "\n")
+    return failures

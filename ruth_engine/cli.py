@@ -401,6 +401,10 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--export", action="append", default=[], metavar="FORMAT",
+                   choices=("gltf", "arkit", "mouth-cues", "bml", "web"),
+                   help="also export each item (gltf, arkit, mouth-cues, bml, web; repeatable): "
+                   "OUT_DIR/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/")
     p.set_defaults(run=_batch)
 
 
@@ -411,6 +415,10 @@ def _batch(args: argparse.Namespace) -> int:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
                          Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+    if args.export:
+        from ruth_engine.batch import export_finished
+
+        outcomes = outcomes + export_finished(Path(args.out), outcomes, args.export)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)

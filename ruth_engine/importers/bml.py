@@ -68,7 +68,7 @@ class _Builder(ContentHandler):
 
     def startElementNS(self, name: tuple[str | None, str], qname: str | None,  # noqa: N802
                        attrs: AttributesNSImpl) -> None:
-        line = self.locator.getLineNumber() if self.locator else 0
+        line = (self.locator.getLineNumber() or 0) if self.locator else 0
         e = Element(name[0] or "", name[1], {k: v for k, v in attrs.items()}, line)
         if self.stack:
             self.stack[-1].children.append(e)
