@@ -9,10 +9,14 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ruth_engine.export import FORMATS
 from ruth_engine.export.errors import ExportError
+
+if TYPE_CHECKING:
+    from ruth_engine.animate.settings import Coarticulation, Jogs
+    from ruth_engine.schedule.model import Schedule
 
 ANIMATE_MODES = ("rule", "coded", "measured")
 DEFAULT_FPS = 30.0
@@ -40,35 +44,55 @@ def default_output(fmt: str, folder: Path, stem: str = "ruth") -> Path:
 def export_outputs(req: ExportRequest) -> dict[str, bytes]:
     """The export's files by name (a single file's name is ``req.out.name``)."""
     from ruth_engine.animate.settings import load_coarticulation, load_jogs
-    from ruth_engine.export import arkit, bml, gltf, mouth_cues, web
-    from ruth_engine.export.frames import sample, with_measured
     from ruth_engine.schedule.coded import animated
     from ruth_engine.schedule.io import load_schedule
 
-    if req.fmt not in FORMATS:
-        raise ExportError(f"unknown export format {req.fmt!r}; expected one of {', '.join(FORMATS)}")
-    if req.animate not in ANIMATE_MODES:
-        raise ExportError(f"--animate {req.animate!r}: expected one of {', '.join(ANIMATE_MODES)}")
+    check_request(req.fmt, req.animate)
     base = load_schedule(req.schedule)
     schedule = animated(base, "rule" if req.animate == "measured" else req.animate)
     settings: dict[str, Any] = {"fps": req.fps, "animate": req.animate,
                                 "coarticulation": req.coarticulation, "jogs": req.jogs,
                                 "schedule": req.schedule.name}
-    if req.fmt == "mouth-cues":
-        data = mouth_cues.export_tsv(schedule) if req.tsv else mouth_cues.export_json(schedule)
-        return {req.out.name: data}
-    if req.fmt == "bml":
-        return {req.out.name: bml.export_bml(schedule)}
-    frames = sample(schedule, req.fps, coarticulation=load_coarticulation(req.coarticulation),
-                    jogs=load_jogs(req.jogs), through_end=req.fmt != "arkit")
-    if req.animate == "measured":
-        frames = with_measured(frames, _measured(req))
-    if req.fmt == "arkit":
-        return {req.out.name: arkit.export_arkit(frames)}
+    return export_schedule(schedule, req.fmt, req.out.name, req.schedule.parent / schedule.audio,
+                           fps=req.fps, tsv=req.tsv,
+                           measured=_measured(req) if req.animate == "measured" else None,
+                           coarticulation=load_coarticulation(req.coarticulation),
+                           jogs=load_jogs(req.jogs), settings=settings)
+
+
+def check_request(fmt: str, animate: str) -> None:
+    if fmt not in FORMATS:
+        raise ExportError(f"unknown export format {fmt!r}; expected one of {', '.join(FORMATS)}")
+    if animate not in ANIMATE_MODES:
+        raise ExportError(f"--animate {animate!r}: expected one of {', '.join(ANIMATE_MODES)}")
+
+
+def export_schedule(schedule: Schedule, fmt: str, name: str, audio: Path | None, *,
+                    fps: float = DEFAULT_FPS, tsv: bool = False, measured: object = None,
+                    coarticulation: Coarticulation | None = None, jogs: Jogs | None = None,
+                    settings: dict[str, Any] | None = None) -> dict[str, bytes]:
+    """A schedule (its actions already the ones that drive the face) in format ``fmt``: the
+    file ``name``, or the web folder's files. ``audio`` is needed by ``web`` only."""
+    from ruth_engine.export import arkit, bml, gltf, mouth_cues, web
+    from ruth_engine.export.frames import sample, with_measured
+
+    check_request(fmt, "rule")
+    if fmt == "mouth-cues":
+        return {name: mouth_cues.export_tsv(schedule) if tsv else mouth_cues.export_json(schedule)}
+    if fmt == "bml":
+        return {name: bml.export_bml(schedule)}
+    frames = sample(schedule, fps, coarticulation=coarticulation, jogs=jogs,
+                    through_end=fmt != "arkit")
+    if measured is not None:
+        frames = with_measured(frames, measured)
+    if fmt == "arkit":
+        return {name: arkit.export_arkit(frames)}
     glb = gltf.export_gltf(schedule, frames)
-    if req.fmt == "gltf":
-        return {req.out.name: glb}
-    return web.web_files(schedule, frames, glb, req.schedule.parent / schedule.audio, settings)
+    if fmt == "gltf":
+        return {name: glb}
+    if audio is None:
+        raise ExportError("a web export needs the speech's audio file")
+    return web.web_files(schedule, frames, glb, audio, settings or {"fps": fps})
 
 
 def _measured(req: ExportRequest) -> object:
@@ -96,9 +120,6 @@ def write_export(req: ExportRequest) -> list[str]:
 
 
 # -- the parsers --------------------------------------------------------------------------
-
-Commands = "argparse._SubParsersAction[argparse.ArgumentParser]"
-
 
 def add_interchange_parsers(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = commands.add_parser("export", help="export a schedule's animation to glTF, ARKit CSV, "
