@@ -16,6 +16,7 @@ from ruth_engine.errors import RuthError
 from workbench import files
 from workbench.autosave import Autosaver, pending_recovery, read_recovery, recovery_path
 from workbench.docfile import FESTIVAL, RECORDING, SUFFIX, Media, WorkbenchFile
+from workbench.interchange import INTERCHANGE, export_interchange
 from workbench.qt.model import QtDocument
 from workbench.qt.recovery import RecoveryBanner
 from workbench.recording import is_recording, transcript_beside
@@ -118,6 +119,10 @@ class FileActions(QObject):
             self._add(export, f"export{suffix}", text,
                       lambda s=suffix: self.export_dialog(s))  # type: ignore[misc]
         self._add(export, "export_video", "Video…", self.export_video_dialog, "Ctrl+E")
+        export.addSeparator()  # the face to other tools (docs/interchange.md)
+        for fmt, (text, _f, _s) in INTERCHANGE.items():
+            self._add(export, f"export_{fmt}", text,
+                      lambda f=fmt: self.export_interchange_dialog(f))  # type: ignore[misc]
         menu.addSeparator()
         self._add(menu, "quit", "Quit", self.window.close, "Ctrl+Q")
 
@@ -188,6 +193,28 @@ class FileActions(QObject):
         if name:
             path = Path(name) if name.lower().endswith(".mp4") else Path(name + ".mp4")
             self.window.export_video(path)  # type: ignore[attr-defined]
+
+    def export_interchange_dialog(self, fmt: str) -> None:
+        """File ▸ Export ▸ glTF, ARKit CSV, mouth cues, BML or web page."""
+        text, filter_, suffix = INTERCHANGE[fmt]
+        current = self.session.document.path
+        name = str(current.with_suffix(suffix)) if current is not None else f"ruth{suffix}"
+        path = self._ask(f"Export {text.rstrip('…')}", filter_, True, name)
+        if path is not None:
+            self.export_interchange(fmt, path)
+
+    def export_interchange(self, fmt: str, path: Path) -> Path | None:
+        loaded = self.session.document.loaded
+        if loaded is None:
+            self._say("Nothing to export yet: no speech is loaded")
+            return None
+        try:
+            written = export_interchange(loaded, fmt, path)
+        except (OSError, RuthError) as exc:
+            self._say(f"Not exported: {exc}")
+            return None
+        self._say(f"Exported {written}")
+        return written
 
     # -- autosave and recovery ----------------------------------------------------------
 
