@@ -1,11 +1,13 @@
 """The web page, in a real browser: headless Chromium (Debian's chromium) loads it from a
-local server, seeks to the brow raise baton's peak, and its screenshot shows the brows raised,
+local server, plays it with its sound to the brow raise baton's peak (driven through the
+DevTools protocol), and its screenshot shows the brows raised,
 where `ruth still` at the same time shows them (and lower at rest)."""
 
 from __future__ import annotations
 
 import functools
 import json
+import re
 import shutil
 import subprocess
 import threading
@@ -17,6 +19,7 @@ import av
 import numpy as np
 import pytest
 
+from chromium_cdp import Page
 from ruth_engine.export.command import ExportRequest, write_export
 from ruth_engine.schedule.model import Schedule
 
@@ -54,13 +57,18 @@ def server(page: Path) -> Iterator[str]:
     httpd.server_close()
 
 
-def screenshot(url: str, out: Path, profile: Path) -> np.ndarray:
+def browser(profile: Path, *extra: str) -> subprocess.CompletedProcess[str]:
     args = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--use-gl=angle",
             "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-            "--no-first-run", f"--user-data-dir={profile}", f"--window-size={SIZE[0]},{SIZE[1]}",
-            "--virtual-time-budget=20000", f"--screenshot={out}", url]
-    subprocess.run(args, capture_output=True, timeout=180, check=True)
+            "--no-first-run", "--autoplay-policy=no-user-gesture-required",
+            f"--user-data-dir={profile}", f"--window-size={SIZE[0]},{SIZE[1]}",
+            "--virtual-time-budget=20000", *extra]
+    return subprocess.run(args, capture_output=True, text=True, timeout=180, check=True)
+
+
+def screenshot(url: str, out: Path, profile: Path) -> np.ndarray:
+    browser(profile, f"--screenshot={out}", url)
     return read_png(out)
 
 
@@ -113,15 +121,22 @@ def test_the_folder_is_self_contained(page: Path, schedule: Schedule) -> None:
     assert len(stim["actions"]) == len(schedule.actions)
 
 
-def test_chromium_shows_the_brows_raised_at_the_peak(server: str, schedule: Schedule,
-                                                     tmp_path: Path) -> None:
+def test_chromium_plays_to_the_brow_peak_and_shows_the_brows_raised(
+        server: str, schedule: Schedule, tmp_path: Path) -> None:
     brow = next(a for a in schedule.actions if a.label == "1+2*")
     peak = round((brow.peak_start + brow.peak_end) / 2 * 30) / 30  # a frame at the peak
-    web_peak = screenshot(f"{server}/index.html?t={peak}&controls=0", tmp_path / "peak.png",
-                          tmp_path / "profile1")
-    web_rest = screenshot(f"{server}/index.html?t={REST}&controls=0", tmp_path / "rest.png",
-                          tmp_path / "profile2")
-    assert web_peak.std() > 20, "the page drew nothing"
+    page = Page(chromium(), f"{server}/index.html?controls=0", tmp_path / "profile", SIZE)
+    try:
+        page.wait_for("document.body && document.body.dataset.drawn !== undefined && !!window.ruth")
+        reached = page.evaluate(f"window.ruth.playTo({peak})")  # plays the sound, stops there
+        assert reached["played"] >= peak and reached["drawn"] == pytest.approx(peak, abs=1e-9)
+        web_peak = read_png(page.screenshot(tmp_path / "peak.png"))
+        assert page.evaluate(f"window.ruth.seek({REST})") == pytest.approx(REST)
+        page.evaluate("new Promise(r => requestAnimationFrame(() => r(1)))")
+        web_rest = read_png(page.screenshot(tmp_path / "rest.png"))
+    finally:
+        page.close()
+    assert web_peak.shape[:2] == (SIZE[1], SIZE[0]) and web_peak.std() > 20, "the page drew nothing"
     ruth_peak = still(SCHEDULE, peak, tmp_path / "still-peak.png")
     ruth_rest = still(SCHEDULE, REST, tmp_path / "still-rest.png")
     raised = brow_top(web_rest) - brow_top(web_peak)

@@ -1,8 +1,10 @@
 // RUTH's face and speech in the browser: three.js plays the .glb's animation, the audio
 // element is the clock. Seeking is frame-accurate: the face is set to exactly t = frame / fps.
-// URL parameters: ?t=SECONDS or ?frame=N seeks there on load; ?controls=0 hides the controls.
+// URL parameters: ?t=SECONDS or ?frame=N seeks there on load; ?play_to=SECONDS plays from there
+// with the sound and stops on that instant's frame; ?controls=0 hides the controls.
 // The page tells a test (or an experiment's script) it has drawn a seek by setting
-// document.body.dataset.drawn to the time drawn; window.ruth = {seek, play, pause, time, stimulus}.
+// document.body.dataset.drawn to the time drawn;
+// window.ruth = {seek, play, pause, playTo, time, stimulus}.
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 
@@ -79,10 +81,29 @@ function seek(t) {
   return time;
 }
 
+let stopAt = null;  // {time, done}: playTo's target and its promise's resolver
+
 function tick() {
   if (audio.paused) return;
+  if (stopAt !== null && audio.currentTime >= stopAt.time) {
+    const { time, done } = stopAt;
+    stopAt = null;
+    const played = audio.currentTime;
+    done({ played, drawn: seek(Math.round(time * fps) / fps) });
+    return;
+  }
   draw(audio.currentTime);
   requestAnimationFrame(tick);
+}
+
+// Play with the sound from `from` until `time`, then stop on that instant's frame; resolves
+// to {played: how far the sound got, drawn: the frame's time}.
+function playTo(time, from = 0) {
+  seek(from);
+  return new Promise((done, fail) => {
+    stopAt = { time, done };
+    play().catch(fail);
+  });
 }
 
 async function play() {
@@ -99,16 +120,25 @@ function pause() {
 }
 
 playButton.addEventListener("click", () => (audio.paused ? play() : pause()));
-audio.addEventListener("ended", () => { playButton.textContent = "Play"; draw(duration); });
+audio.addEventListener("ended", () => {
+  playButton.textContent = "Play";
+  const drawn = draw(duration);
+  if (stopAt !== null) { stopAt.done({ played: duration, drawn }); stopAt = null; }
+});
 seekBar.addEventListener("input", () => seek(Number(seekBar.value)));
 frameBox.addEventListener("change", () => seek(Number(frameBox.value) / fps));
 document.getElementById("prev").addEventListener("click", () => seek((Number(frameBox.value) - 1) / fps));
 document.getElementById("next").addEventListener("click", () => seek((Number(frameBox.value) + 1) / fps));
 window.addEventListener("resize", () => draw(audio.paused ? Number(seekBar.value) : audio.currentTime));
 
-window.ruth = { seek, play, pause, time: () => Number(seekBar.value), stimulus };
+window.ruth = { seek, play, pause, playTo, time: () => Number(seekBar.value), stimulus };
 const params = new URLSearchParams(location.search);
 if (params.get("controls") === "0") document.body.classList.add("bare");
 const start = params.has("frame") ? Number(params.get("frame")) / fps : Number(params.get("t") || 0);
 seek(start);
+if (params.has("play_to")) {
+  playTo(Number(params.get("play_to")), start).then(
+    ({ played }) => { document.body.dataset.played = String(played); },
+    (error) => { document.body.dataset.error = String(error); });
+}
 document.title = `RUTH stimulus (${duration.toFixed(2)} s)`;
