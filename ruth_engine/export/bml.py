@@ -10,6 +10,7 @@ Tables: ``BROW_LEXEMES``, ``JOG_LEXEMES``, the sync attributes in ``SYNC_ATTRIBU
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from types import MappingProxyType
 from xml.sax.saxutils import quoteattr, escape
@@ -20,6 +21,7 @@ from ruth_engine.vocab import BATON_MARK
 BML_NS = "http://www.bml-initiative.org/bml/bml-1.0"
 RUTH_NS = "urn:ruth-workbench:bml:1"
 SPEECH_ID = "s1"
+XML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]*")
 
 # RUTH (channel, code without "*") -> BML behaviour element and its attributes.
 FACE_BEHAVIOURS: Mapping[tuple[str, str], tuple[str, tuple[tuple[str, str], ...]]] = MappingProxyType({
@@ -77,7 +79,8 @@ def _attrs(pairs: list[tuple[str, str]]) -> str:
 def _speech(schedule: Schedule) -> str:
     parts = []
     for i, w in enumerate(schedule.words):
-        extra = [(f"ruth:{k}", v if v is not None else "") for k, v in w.attrs]
+        extra = [(f"ruth:{k}", v if v is not None else "") for k, v in w.attrs
+                 if XML_NAME.fullmatch(k)]  # a name XML cannot hold is left out
         parts.append(f"<sync id=\"w{i}\"{_attrs(extra)}/>{escape(w.text)} ")
     text = "".join(parts).rstrip()
     return (f'  <speech id="{SPEECH_ID}" ruth:voice={quoteattr(schedule.voice or "")}>\n'

@@ -15,7 +15,7 @@ import csv
 import io
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -24,6 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ruth_engine.export.errors import ImportRefused
+from ruth_engine.schedule.model import Action
 
 Array = npt.NDArray[np.float64]
 
@@ -173,4 +174,40 @@ def at_times(m: Measured, name: str, t: Array, *, centre: bool = False) -> Array
     if centre:
         vv = vv - float(np.median(vv))
     out: Array = np.interp(t, vt, vv, left=0.0, right=0.0)
+    return out
+
+
+# Which measured track shows an action, by (channel, code without "*"); a jog by its main axis.
+ACTION_TRACKS: Mapping[tuple[str, str], str] = MappingProxyType({
+    ("brow", "1+2"): "brow_raise", ("brow", "4"): "frown", ("smile", "S"): "smile",
+    ("blink", "blink"): "blink",
+    **{("jog", c): "head_pitch" for c in ("D", "U", "DR", "UR", "DL", "UL")},
+    **{("jog", c): "head_yaw" for c in ("R", "L")},
+    **{("jog", c): "head_roll" for c in ("J", "C", "TL", "TR")},
+})
+PEAK_MARGIN = 0.25  # seconds searched either side of an action's own span
+
+
+def measured_peak(m: Measured, track: str, start: float, end: float) -> float | None:
+    """When ``track`` is furthest from rest within [start - margin, end + margin]: its maximum
+    for an AU, its largest deviation from the median for head pose; None if not measured there."""
+    if track not in m.tracks:
+        return None
+    v = m.tracks[track]
+    sel = (m.times >= start - PEAK_MARGIN) & (m.times <= end + PEAK_MARGIN) & ~np.isnan(v)
+    if not sel.any():
+        return None
+    values = v[sel]
+    if track.startswith("head_"):
+        values = np.abs(values - float(np.nanmedian(v)))
+    return float(m.times[sel][int(np.argmax(values))])
+
+
+def measured_peaks(m: Measured, actions: Sequence[Action]) -> list[float | None]:
+    """For each action (coded or predicted), the measured peak time of its track near it:
+    the third column of ``ruth compare`` (None where the face was not measured)."""
+    out: list[float | None] = []
+    for a in actions:
+        track = ACTION_TRACKS.get((a.channel, a.label.removesuffix("*")))
+        out.append(None if track is None else measured_peak(m, track, a.start, a.end))
     return out

@@ -124,3 +124,21 @@ def test_cli_saves_beside_the_schedule_and_drives_the_face(tmp_path: Path) -> No
     assert down[24] == pytest.approx(0.0, abs=0.01)  # 0.8 s: the rules' frown baton is gone
     jaw = [float(r[col["JawOpen"]]) for r in rows[1:]]
     assert max(jaw) > 0.3  # the lips stay RUTH's
+
+
+def test_measured_peaks_per_action() -> None:
+    from ruth_engine.importers.openface import measured_peaks
+    from ruth_engine.schedule.model import Action
+
+    m = parse_openface(openface_csv(), "of.csv")
+    actions = [Action("brow", "1+2*", "baton", 0.4, 0.6, 0.6, 0.9, 0.9, 0, 0),
+               Action("brow", "4", "underliner", 1.4, 1.6, 1.9, 2.1, 0.9, 0, 1),
+               Action("jog", "D*", "baton", 1.0, 1.2, 1.2, 1.4, 1.0, 0, 0),
+               Action("blink", "blink", "blink", 1.1, 1.2, 1.25, 1.35, 1.0, 0, 0),
+               Action("smile", "S", "underliner", 5.0, 5.1, 5.2, 5.3, 0.7, 0, 0)]
+    peaks = measured_peaks(m, actions)
+    assert 0.5 <= peaks[0] < 1.0  # AU 1+2 raised from 0.5 s
+    assert 1.5 <= peaks[1] < 2.0
+    assert 1.0 <= peaks[2] < 1.5  # the measured nod
+    assert 1.2 <= peaks[3] < 1.3
+    assert peaks[4] is None  # nothing measured there
