@@ -87,4 +87,4 @@ bench: setup
 	$(BIN)/python benchmarks/workbench.py
 
 clean:
-	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis tools/node/node_modules

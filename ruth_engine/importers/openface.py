@@ -78,6 +78,8 @@ def _number(text: str, where: str) -> float:
         value = float(text)
     except ValueError:
         raise ImportRefused(f"{where}: {text.strip()!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ImportRefused(f"{where}: {text.strip()!r} is not a finite number")
     return value
 
 
@@ -106,7 +108,12 @@ def parse_openface(text: str, source: str, *, offset: float = 0.0,
         def cell(name: str) -> float:
             return _number(row[col[name]], f"{source}:{line}:{col[name] + 1} ({name})")
 
-        times.append(cell("timestamp") + offset)
+        t = cell("timestamp") + offset
+        if times and t <= times[-1]:
+            raise ImportRefused(f"{source}:{line}:{col['timestamp'] + 1} (timestamp): "
+                                f"{t - offset:g} does not follow {times[-1] - offset:g}; "
+                                "expected increasing times (one face per file: face_id)")
+        times.append(t)
         valid.append(cell("success") >= 0.5 and cell("confidence") >= min_confidence)
         for name in values:
             cols, scale = TRACKS[name]

@@ -97,6 +97,14 @@ def test_bad_files_are_refused_with_the_place() -> None:
     text[2] = text[2].replace("0.98", "high", 1)
     with pytest.raises(ImportRefused, match=r"of.csv:3:4 \(confidence\): 'high' is not a number"):
         parse_openface("\n".join(text), "of.csv")
+    text = openface_csv(3).splitlines()
+    text[3] = text[3].replace("0.98", "inf", 1)
+    with pytest.raises(ImportRefused, match=r"of.csv:4:4 \(confidence\): 'inf' is not a finite number"):
+        parse_openface("\n".join(text), "of.csv")
+    text = openface_csv(3).splitlines()
+    text[3] = text[2]  # the same frame twice (or a second face's rows)
+    with pytest.raises(ImportRefused, match=r"of.csv:4:3 \(timestamp\): 0.033 does not follow 0.033"):
+        parse_openface("\n".join(text), "of.csv")
 
 
 def test_cli_saves_beside_the_schedule_and_drives_the_face(tmp_path: Path) -> None:
