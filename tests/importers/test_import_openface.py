@@ -33,9 +33,10 @@ def header() -> list[str]:
     return cols
 
 
-def openface_csv(n: int = 90, fps: float = 30.0) -> str:
+def openface_csv(n: int = 90, fps: float = 30.0, sep: str = ", ") -> str:
+    """OpenFace 2.0 wrote ", " between columns, 2.2 writes ","; both are read."""
     cols = header()
-    lines = [", ".join(cols)]
+    lines = [sep.join(cols)]
     for i in range(n):
         t = i / fps
         row = dict.fromkeys(cols, 0.0)
@@ -49,12 +50,13 @@ def openface_csv(n: int = 90, fps: float = 30.0) -> str:
             row["confidence"] = 0.3  # a poor frame
         if i == 60:
             row["success"] = 0
-        lines.append(", ".join(f"{row[c]:g}" if isinstance(row[c], float) else str(row[c]) for c in cols))
+        lines.append(sep.join(f"{row[c]:g}" if isinstance(row[c], float) else str(row[c]) for c in cols))
     return "\n".join(lines) + "\n"
 
 
-def test_real_layout_is_read_and_scaled() -> None:
-    m = parse_openface(openface_csv(), "of.csv")
+@pytest.mark.parametrize("sep", [", ", ","])
+def test_real_layout_is_read_and_scaled(sep: str) -> None:
+    m = parse_openface(openface_csv(sep=sep), "of.csv")
     assert len(m.times) == 90 and m.times[1] == pytest.approx(1 / 30, abs=1e-3)
     brow = m.tracks["brow_raise"]
     assert brow[int(0.7 * 30)] == pytest.approx(0.8)
