@@ -95,7 +95,8 @@ def parse_openface(text: str, source: str, *, offset: float = 0.0,
         raise ImportRefused(f"{source}:1: not an OpenFace FeatureExtraction CSV: missing "
                             f"column(s) {', '.join(missing)}")
     col = {name: i for i, name in enumerate(header)}
-    times, valid = [], []
+    times: list[float] = []
+    valid: list[bool] = []
     values: dict[str, list[float]] = {name: [] for name, (cols, _) in TRACKS.items()
                                       if all(c in col for c in cols)}
     for line, row in enumerate(rows[1:], start=2):
