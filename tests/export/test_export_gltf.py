@@ -108,3 +108,18 @@ def test_animation_lasts_the_speech_and_moves_face_and_head(glb: bytes, schedule
     angle = 2 * np.degrees(np.arccos(min(1.0, abs(float(rotation[i, 3])))))
     assert angle > 5.0  # the D underliner's 8 degree nod
     assert np.allclose(np.linalg.norm(rotation, axis=1), 1.0, atol=1e-5)
+
+
+def test_colours_come_from_the_renderers_palette() -> None:
+    from ruth_engine.export.gltf import palette, vertex_colours
+    from ruth_engine.face.model import Part
+
+    pal = palette()
+    needed = {"SKIN", "LIP", "BLUSH", "HAIR", "CLOTH", "MOUTH", "SCLERA", "IRIS_OUT", "IRIS_IN",
+              "PUPIL", "LASH", "TEETH", "TONGUE"}
+    assert needed <= set(pal), "the renderer's shader no longer names a colour the export uses"
+    model = load_head()
+    colours = vertex_colours(model)
+    assert colours.shape == (model.n_vertices, 4) and ((colours >= 0) & (colours <= 1)).all()
+    teeth = colours[model.part == Part.TEETH][0, :3]
+    assert teeth == pytest.approx(((pal["TEETH"] + 0.055) / 1.055) ** 2.4, abs=1e-6)  # linear
