@@ -15,6 +15,8 @@ from ruth_engine.animate.errors import AnimationConfigError
 from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.export.command import add_interchange_parsers
+from ruth_engine.export.errors import ExportError, ImportRefused
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
@@ -32,7 +34,7 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError)
+             TierError, CorpusError, AnimationConfigError, ParamError, ExportError, ImportRefused)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -71,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_pose_parser(commands)
     _add_convert(commands)
     _add_template(commands)
+    add_interchange_parsers(commands)
     return parser
 
 
@@ -398,6 +401,10 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--export", action="append", default=[], metavar="FORMAT",
+                   choices=("gltf", "arkit", "mouth-cues", "bml", "web"),
+                   help="also export each item (gltf, arkit, mouth-cues, bml, web; repeatable): "
+                   "OUT_DIR/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/")
     p.set_defaults(run=_batch)
 
 
@@ -408,6 +415,10 @@ def _batch(args: argparse.Namespace) -> int:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
                          Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+    if args.export:
+        from ruth_engine.batch import export_finished
+
+        outcomes = outcomes + export_finished(Path(args.out), outcomes, args.export)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
