@@ -46,11 +46,25 @@ class Offscreen:
         big = (size[0] * supersample, size[1] * supersample)
         self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(big)],
                                    depth_attachment=ctx.depth_renderbuffer(big))
+        self._raw = bytearray(big[0] * big[1] * 3)  # read back into, frame after frame
+        self._pixels = np.frombuffer(self._raw, np.uint8).reshape(big[1], big[0], 3)
 
     def image(self, params: FaceParams | None = None, view: str = "front") -> NDArray[np.uint8]:
         """The rendered frame, (height, width, 3) uint8, top row first."""
         self.renderer.draw(self.fbo, params, view)
         return self.read()
+
+    def image_into(self, out: NDArray[np.uint8], params: FaceParams | None = None,
+                   view: str = "front") -> NDArray[np.uint8]:
+        """The rendered frame written into ``out`` ((height, width, 3) uint8, C-contiguous)
+        and returned: no allocation per frame (video)."""
+        self.renderer.draw(self.fbo, params, view)
+        if self.ss > 1:
+            out[...] = self.read()
+            return out
+        self.fbo.read_into(self._raw, components=3)
+        np.copyto(out, self._pixels[::-1])  # GL's rows run bottom up
+        return out
 
     def read(self) -> NDArray[np.uint8]:
         w, h = self.fbo.size

@@ -4,11 +4,18 @@ The video has one frame per 1/fps of audio (frame i shows time i/fps) and the au
 padded with silence to the video's length, so both streams last equally long. The file
 is written beside its destination and renamed into place: an error or an interrupt
 leaves nothing half-written behind.
+
+Rendering and encoding overlap: the calling thread (which owns the GL context) draws each
+frame and reads it back into one of a few reused buffers; an encoder thread turns the
+buffers into H.264 (PyAV's encoder releases the GIL), through a bounded queue, so neither
+waits for the other beyond the queue's depth.
 """
 
 from __future__ import annotations
 
 import os
+import queue
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
@@ -31,6 +38,11 @@ Progress = Callable[[int, int], None]  # (frames done, frames in all)
 # even and the same for every frame: e.g. the face side by side with other footage.
 Compose = Callable[[int, npt.NDArray[np.uint8]], npt.NDArray[np.uint8]]
 AUDIO_CHUNK = 1024  # samples per AAC frame
+# Frames in flight between the renderer and the encoder: enough to ride out the encoder's
+# uneven pace (x264 look-ahead), few enough to bound memory (each frame w*h*3 bytes).
+QUEUE_FRAMES = 4
+# Visually lossless for faces (crf <= 20; lower is better).
+X264_OPTIONS = {"preset": "veryfast", "crf": "18"}
 
 
 class VideoError(RuthError):
@@ -100,23 +112,110 @@ def _encode(path: Path, track: FaceTrack, samples: npt.NDArray[np.float32], rate
             video = container.add_stream("libx264", rate=fps)
             video.width, video.height = size
             video.pix_fmt = "yuv420p"
-            video.options = {"preset": "veryfast", "crf": "20"}
+            video.options = dict(X264_OPTIONS)
             audio = container.add_stream("aac", rate=rate)
             audio.layout = "mono"
-            for i in range(n_frames):
-                image = offscreen.image(track.frame(i), view)
-                if compose is not None:
-                    image = compose(i, image)
-                    if i == 0:
-                        video.height, video.width = image.shape[:2]
-                frame = av.VideoFrame.from_ndarray(image, format="rgb24")
-                container.mux(video.encode(frame))
-                if progress is not None:
-                    progress(i + 1, n_frames)
-            container.mux(video.encode(None))
+            encoder = _Encoder(container, video)
+            try:
+                for i in range(n_frames):
+                    buffer = encoder.free_buffer(offscreen.size)
+                    image = offscreen.image_into(buffer, track.frame(i), view)
+                    if compose is not None:
+                        image = compose(i, image)
+                        if i == 0:
+                            video.height, video.width = image.shape[:2]
+                    encoder.put(image, buffer)
+                    if progress is not None:
+                        progress(i + 1, n_frames)
+                encoder.finish()
+            finally:
+                encoder.stop()
             _encode_audio(container, audio, samples, rate)
     finally:
         offscreen.release()
+
+
+class _Encoder:
+    """A thread that encodes and muxes the video frames put to it, in order.
+
+    Buffers circulate: the renderer takes a free one, fills it and puts it; the encoder
+    gives it back once its pixels are copied into the encoder's frame. An error on the
+    thread is raised again in the renderer's thread at its next call.
+    """
+
+    def __init__(self, container: av.container.OutputContainer,
+                 stream: av.video.stream.VideoStream) -> None:
+        self.container, self.stream = container, stream
+        # (the frame to encode, the buffer to give back once it is copied), None: the end
+        self.todo: queue.Queue[tuple[npt.NDArray[np.uint8], npt.NDArray[np.uint8]] | None] = \
+            queue.Queue(QUEUE_FRAMES)
+        self.free: queue.Queue[npt.NDArray[np.uint8]] = queue.Queue()
+        self.made = 0
+        self.error: BaseException | None = None
+        self.stopping = threading.Event()
+        self.thread = threading.Thread(target=self._run, name="ruth-video-encoder", daemon=True)
+        self.thread.start()
+
+    def free_buffer(self, size: tuple[int, int]) -> npt.NDArray[np.uint8]:
+        """A (h, w, 3) buffer the encoder is done with, or a new one (at most the queue's
+        depth + 2 are ever made)."""
+        self._check()
+        try:
+            return self.free.get_nowait()
+        except queue.Empty:
+            self.made += 1
+            return np.empty((size[1], size[0], 3), np.uint8)
+
+    def put(self, image: npt.NDArray[np.uint8], buffer: npt.NDArray[np.uint8]) -> None:
+        """Encode ``image``; ``buffer`` (from :meth:`free_buffer`; ``image`` or what it was
+        made from) is reused once ``image`` is copied."""
+        while True:
+            self._check()
+            try:
+                self.todo.put((image, buffer), timeout=0.1)
+                return
+            except queue.Full:
+                continue
+
+    def finish(self) -> None:
+        """Flush the encoder and wait for the last packet to be muxed."""
+        self.put_end()
+        self.thread.join()
+        self._check()
+
+    def put_end(self) -> None:
+        while self.thread.is_alive():
+            try:
+                self.todo.put(None, timeout=0.1)
+                return
+            except queue.Full:
+                continue
+
+    def stop(self) -> None:
+        """End the thread whatever happened (a cancel, an error): drop what is queued."""
+        if not self.thread.is_alive():
+            return
+        self.stopping.set()
+        self.put_end()
+        self.thread.join()
+
+    def _check(self) -> None:
+        if self.error is not None:
+            raise self.error
+
+    def _run(self) -> None:
+        try:
+            while (item := self.todo.get()) is not None:
+                if self.stopping.is_set():
+                    continue
+                image, buffer = item
+                frame = av.VideoFrame.from_ndarray(image, format="rgb24")
+                self.free.put(buffer)
+                self.container.mux(self.stream.encode(frame))
+            if not self.stopping.is_set():
+                self.container.mux(self.stream.encode(None))
+        except BaseException as exc:  # raised again on the renderer's thread
+            self.error = exc
 
 
 def _encode_audio(container: av.container.OutputContainer, stream: av.audio.AudioStream,

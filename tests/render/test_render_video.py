@@ -94,6 +94,7 @@ def test_an_interrupted_render_leaves_nothing(schedule: Schedule, synthesized: P
         render_video(schedule, synthesized.parent / schedule.audio, video, size=SIZE, fps=10,
                      progress=interrupt)
     assert list(tmp_path.iterdir()) == []
+    assert _encoder_threads() == []  # the encoder thread ended with the render
 
 
 def test_render_into_a_missing_folder_is_a_clear_error(synthesized: Path, tmp_path: Path) -> None:
@@ -161,3 +162,67 @@ def test_animation_settings_files_change_the_still(synthesized: Path, schedule: 
                   str(tmp_path / "x.png"), "--jogs", str(bad))
     assert result.returncode == 2
     assert "bad.toml" in result.stderr and "codes.D.baton" in result.stderr
+
+
+def _encoder_threads() -> list[str]:
+    import threading
+
+    return [t.name for t in threading.enumerate() if t.name == "ruth-video-encoder"]
+
+
+def test_the_frames_encoded_are_the_frames_rendered(schedule: Schedule, synthesized: Path,
+                                                    tmp_path: Path) -> None:
+    """Render and encode overlap on two threads; every frame still shows its own time."""
+    from ruth_engine.animate.track import animate
+
+    video = tmp_path / "v.mp4"
+    info = render_video(schedule, synthesized.parent / schedule.audio, video, size=SIZE, fps=10)
+    track = animate(schedule, 10)
+    off = Offscreen(SIZE)
+    with av.open(str(video)) as container:
+        decoded = [f.to_ndarray(format="rgb24") for f in container.decode(video=0)]
+    assert len(decoded) == info.frames == track.values.shape[0]
+    for i in (0, info.frames // 3, info.frames // 2, info.frames - 1):
+        expected = off.image(track.frame(i)).astype(np.int16)
+        error = np.abs(decoded[i].astype(np.int16) - expected)
+        assert error.mean() < 3.0, f"frame {i}"  # H.264 at crf 18: small, even error
+        if i > 0:  # and not the previous frame's picture (the buffers are reused)
+            other = off.image(track.frame(i - 1)).astype(np.int16)
+            if np.abs(other - expected).mean() > 1.0:
+                assert error.mean() < np.abs(decoded[i].astype(np.int16) - other).mean()
+    off.release()
+    assert _encoder_threads() == []
+
+
+def test_composed_frames_are_encoded_at_their_own_size(schedule: Schedule, synthesized: Path,
+                                                       tmp_path: Path) -> None:
+    video = tmp_path / "wide.mp4"
+    seen: list[int] = []
+
+    def beside(i: int, face: np.ndarray) -> np.ndarray:
+        seen.append(i)
+        return np.concatenate([face, np.full_like(face, 200)], axis=1)
+
+    render_video(schedule, synthesized.parent / schedule.audio, video, size=SIZE, fps=10,
+                 compose=beside)
+    with av.open(str(video)) as container:
+        frames = [f.to_ndarray(format="rgb24") for f in container.decode(video=0)]
+    assert frames[0].shape == (SIZE[1], 2 * SIZE[0], 3)
+    assert seen == list(range(len(frames)))
+    assert abs(frames[len(frames) // 2][:, SIZE[0]:].astype(int) - 200).mean() < 4
+
+
+def test_an_encoder_failure_is_raised_and_leaves_nothing(schedule: Schedule, synthesized: Path,
+                                                         tmp_path: Path) -> None:
+    """A frame the encoder cannot take (four channels) fails the render on its thread;
+    the error reaches the caller, no file is left and the thread is gone."""
+    video = tmp_path / "v.mp4"
+
+    def bad(i: int, face: np.ndarray) -> np.ndarray:
+        return face if i < 5 else np.dstack([face, face[..., :1]])
+
+    with pytest.raises(ValueError):
+        render_video(schedule, synthesized.parent / schedule.audio, video, size=SIZE, fps=10,
+                     compose=bad)
+    assert list(tmp_path.iterdir()) == []
+    assert _encoder_threads() == []
