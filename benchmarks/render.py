@@ -1,10 +1,14 @@
-"""How fast `ruth render` makes video (issue 3): render time over audio duration.
+"""How fast `ruth render` makes video: render time over audio duration, and against the bare
+renderer.
 
-Target: a 640x480, 30 fps video of a schedule takes at most half its audio's duration on
-a 2-core machine without a GPU. Measured in one run: the whole `ruth render` command
-(start-up, animation, rendering, H.264/AAC encoding), and as the baseline the bare
-renderer (draw + read back the neutral head, no animation, no encoding) on the same
-machine, so the cost of everything around the renderer shows as a ratio.
+Targets (issue 14), for a 640x480, 30 fps video on a 2-core machine without a GPU: the whole
+command within 1.2 x (frames / the bare renderer's rate), and at most 0.25 x the audio's
+duration wherever the bare renderer allows it (when frames / bare rate is itself above
+0.25 x audio / 1.2, only the first target applies). Measured in one run: the whole
+`ruth render` command (start-up, animation, rendering, H.264/AAC encoding, render and encode
+overlapping), and as the baseline the bare renderer (draw + read back the neutral head, no
+animation, no encoding) on the same machine, so the cost of everything around the renderer
+shows as a ratio.
 
     .venv/bin/python benchmarks/render.py [--repeat N] [--size WxH] [--fps N] [--json FILE]
 
@@ -27,7 +31,8 @@ ROOT = Path(__file__).resolve().parent.parent
 RUTH = Path(sys.executable).parent / "ruth"
 MARKUPS = {"figure6": ROOT / "examples" / "figure6.ruth",
            "paragraph40": ROOT / "benchmarks" / "data" / "paragraph40.ruth"}
-TARGET = 0.5
+TARGET_OF_AUDIO = 0.25  # whole command / audio duration
+TARGET_OF_BARE = 1.2  # whole command / (frames / bare renderer's frames per second)
 
 
 def main() -> int:
@@ -87,16 +92,27 @@ def _bare_renderer_fps(size: tuple[int, int], frames: int = 120) -> float:
     return frames / took
 
 
+def verdict(r: dict[str, Any], base_fps: float) -> tuple[float, bool, bool, bool]:
+    """(time / (frames / bare rate), that target met, the audio target applies, met)."""
+    bare_s = r["frames"] / base_fps
+    of_bare = r["median_s"] / bare_s
+    applies = bare_s * TARGET_OF_BARE <= TARGET_OF_AUDIO * r["audio_s"]
+    return of_bare, of_bare <= TARGET_OF_BARE, applies, r["ratio"] <= TARGET_OF_AUDIO
+
+
 def _report(results: dict[str, Any]) -> None:
     base = results["baseline_fps"]
-    print(f"ruth render at {results['size']}, {results['fps']} fps "
-          f"(target: render time <= {TARGET} x audio duration)")
+    print(f"ruth render at {results['size']}, {results['fps']} fps (targets: whole command "
+          f"<= {TARGET_OF_BARE} x frames / bare renderer rate; <= {TARGET_OF_AUDIO} x audio "
+          "duration where the bare renderer allows it)")
     print(f"baseline, bare renderer (draw + read back, neutral head): {base:.0f} frames/s")
     for name, r in results["items"].items():
-        verdict = "PASS" if r["ratio"] <= TARGET else "FAIL"
+        of_bare, bare_ok, applies, audio_ok = verdict(r, base)
+        audio_verdict = ("PASS" if audio_ok else "FAIL") if applies else "n/a (renderer too slow)"
         print(f"{name:12s} audio {r['audio_s']:5.2f} s, {r['frames']:4d} frames: "
-              f"median {r['median_s']:.2f} s (min {r['min_s']:.2f}) = {r['ratio']:.3f} x audio, "
-              f"{r['fps']:.0f} frames/s = {r['fps'] / base:.2f} x bare renderer  {verdict}")
+              f"median {r['median_s']:.2f} s (min {r['min_s']:.2f}), {r['fps']:.0f} frames/s")
+        print(f"{'':12s} {of_bare:.2f} x frames/bare rate  {'PASS' if bare_ok else 'FAIL'};  "
+              f"{r['ratio']:.3f} x audio  {audio_verdict}")
 
 
 if __name__ == "__main__":
