@@ -6,4 +6,9 @@ imports OpenGL. Pipeline (each arrow a pure function in its own module):
     markup -> timed utterance -> animation schedule -> face parameters(t) -> frame
 """
 
-__version__ = "0.1.0"
+from importlib import metadata
+
+try:
+    __version__ = metadata.version("ruth-workbench")  # written once, in pyproject.toml
+except metadata.PackageNotFoundError:  # run from a source tree that was never installed
+    __version__ = "0+unknown"

@@ -9,13 +9,21 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ruth_engine import __version__
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 if TYPE_CHECKING:
     from workbench.qt.build import Workbench
     from workbench.qt.menus import FileActions
 
-EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT = 0, 1, 2, 3
+EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT, EXIT_NO_GUI = 0, 1, 2, 3, 4
+# Where QSettings keeps the workbench's settings (~/.config/RUTH/RUTH Workbench.conf), and
+# the name of its .desktop file (share/ruth-workbench.desktop).
+ORGANISATION, DOMAIN, APPLICATION = "RUTH", "ruth-workbench.org", "RUTH Workbench"
+DESKTOP_ID = "ruth-workbench"
+NO_GUI = """ruth-workbench: the workbench's Qt packages are not installed ({}).
+The engine (`ruth`) works without them; for the workbench install the gui extra:
+    pip install 'ruth-workbench[gui]'"""
 SCREENSHOT_TIMEOUT_S = 120.0
 NO_DISPLAY = """ruth-workbench: there is no display (DISPLAY and WAYLAND_DISPLAY are not set).
 On a machine without one, run it inside a virtual X server:
@@ -40,6 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="select this span once loaded")
     p.add_argument("--size", default=(1440, 900), type=window_size, metavar="WxH",
                    help="window size in pixels (default 1440x900)")
+    p.add_argument("--install-desktop", action="store_true",
+                   help="install the .desktop file, the icon and the .ruthwb MIME type for "
+                   "this user (under $XDG_DATA_HOME, default ~/.local/share) and exit")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -79,16 +90,31 @@ def has_display() -> bool:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.install_desktop:
+        from workbench.desktop import install_desktop
+
+        for path in install_desktop():
+            print(f"installed {path}")
+        return EXIT_OK
     if not has_display():
         print(NO_DISPLAY, file=sys.stderr)
         return EXIT_NO_DISPLAY
-    from PySide6.QtWidgets import QApplication
+    try:
+        from PySide6.QtGui import QGuiApplication
+        from PySide6.QtWidgets import QApplication
+    except ImportError as exc:
+        print(NO_GUI.format(exc), file=sys.stderr)
+        return EXIT_NO_GUI
 
     from workbench.qt.viewport import request_gl_format
 
     request_gl_format()
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    app.setApplicationName("RUTH Workbench")
+    app.setOrganizationName(ORGANISATION)
+    app.setOrganizationDomain(DOMAIN)
+    app.setApplicationName(APPLICATION)
+    app.setApplicationVersion(__version__)
+    QGuiApplication.setDesktopFileName(DESKTOP_ID)
     return run(args)
 
 

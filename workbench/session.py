@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from importlib import resources
 from pathlib import Path
 
 from ruth_engine.errors import RuthError
@@ -20,8 +21,8 @@ Submit = Callable[[Request], None]
 
 
 def bundled_example() -> Path:
-    """examples/figure6.ruth of the source tree (the workbench is installed editable)."""
-    return Path(__file__).resolve().parent.parent / "examples" / "figure6.ruth"
+    """examples/figure6.ruth, shipped in the package as ruth_engine/data/examples."""
+    return Path(str(resources.files("ruth_engine").joinpath("data", "examples", "figure6.ruth")))
 
 
 class Session:

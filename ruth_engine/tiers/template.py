@@ -7,6 +7,7 @@ from __future__ import annotations
 import re
 import tomllib
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +18,9 @@ from ruth_engine.tiers.errors import TierError, TierFormatError
 from ruth_engine.tiers.model import Interval, IntervalTier, PointTier, Tier, TierSet
 from ruth_engine.tiers.vocabulary import Vocabulary
 
-TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "corpora_templates"
+# corpora_templates/ of the source tree, shipped in the package as ruth_engine/data/templates
+# (a link in the source tree, real files in a wheel).
+TEMPLATE_DIR = Path(str(resources.files("ruth_engine").joinpath("data", "templates")))
 KINDS = ("interval", "point")
 SPREADS = ("even", "one")
 TEMPLATE_DATE = "2004-01-01T00:00:00+00:00"  # fixed, so generated .etf files are stable
