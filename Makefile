@@ -33,10 +33,10 @@ apt-packages:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	@[ -x $(BIN)/python ] || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[gui,test]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[gui,test]'
 	$(BIN)/ruth-workbench --install-desktop >/dev/null
 	@touch $(STAMP)
 
