@@ -14,6 +14,7 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.model import QtDocument
+from workbench.qt.spectrogram import SpectrogramRow
 from workbench.qt.tieredit import TierEditor, TierViewBox
 from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
@@ -45,11 +46,12 @@ class TimelineView(QWidget):
         self.graphics.setBackground("w")
         self.graphics.ci.layout.setSpacing(0)
         self.wave = self._plot(0, "Sound")
-        self.pitch = self._plot(1, "F0 (Hz)")
-        self.tiers = self._plot(2, "", TierViewBox())
-        self.graphics.ci.layout.setRowStretchFactor(0, 3)
-        self.graphics.ci.layout.setRowStretchFactor(1, 2)
-        self.graphics.ci.layout.setRowStretchFactor(2, 6)
+        self.spectrum = self._plot(1, "Hz")
+        self.pitch = self._plot(2, "F0 (Hz)")
+        self.tiers = self._plot(3, "", TierViewBox())
+        for row, stretch in enumerate((3, 3, 2, 6)):
+            self.graphics.ci.layout.setRowStretchFactor(row, stretch)
+        self.spectrogram = SpectrogramRow(self.spectrum, parent=self)
         self.tiers.invertY(True)
         tier_axis = self.tiers.getAxis("left")
         tier_axis.setStyle(tickFont=tier_font(), textFillLimits=[(0, 1.0)])
@@ -87,7 +89,13 @@ class TimelineView(QWidget):
 
     @property
     def plots(self) -> list[pg.PlotItem]:
-        return [self.wave, self.pitch, self.tiers]
+        return [self.wave, self.spectrum, self.pitch, self.tiers]
+
+    def show_spectrogram(self, on: bool) -> None:
+        """Show or hide the spectrogram row (View menu)."""
+        self.spectrum.setVisible(on)
+        self.graphics.ci.layout.setRowStretchFactor(1, 3 if on else 0)
+        self.graphics.ci.layout.setRowMaximumHeight(1, 1e6 if on else 0)
 
     # -- building ---------------------------------------------------------------------
 
@@ -135,6 +143,7 @@ class TimelineView(QWidget):
                                     loaded.samples.astype(np.float64))
             peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
             self.wave.setYRange(-peak, peak, padding=0.05)
+            self.spectrogram.show(loaded.samples, loaded.sample_rate_hz)
         if shown is None or shown[2] is not loaded.pitch:
             self._show_pitch(loaded)
         self._shown_sound = (loaded.samples, loaded.sample_rate_hz, loaded.pitch)

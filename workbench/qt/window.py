@@ -190,4 +190,5 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event: QCloseEvent) -> None:
         self.playback.stop()
         self.footage.player.stop()
+        self.timeline.spectrogram.close()
         super().closeEvent(event)
