@@ -38,14 +38,15 @@ class Spectrogram:
 
     @property
     def duration(self) -> float:
-        return self.dt * self.db.shape[1]
+        return float(self.dt * self.db.shape[1])
 
     def shown(self) -> npt.NDArray[np.float32]:
         """0..1 grey values as Praat paints them: 1 at the loudest cell, 0 from the
         dynamic range below it down."""
         top = float(np.max(self.db)) if self.db.size else 0.0
         scaled = (self.db - (top - self.dynamic_range_db)) / self.dynamic_range_db
-        return np.clip(scaled, 0.0, 1.0).astype(np.float32)
+        shown: npt.NDArray[np.float32] = np.clip(scaled, 0.0, 1.0).astype(np.float32)
+        return shown
 
 
 @dataclass(frozen=True)
