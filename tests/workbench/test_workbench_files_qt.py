@@ -34,8 +34,8 @@ def test_the_file_menu_has_its_commands_and_shortcuts(workbench, file_actions) -
     menu = workbench.window.menuBar().actions()[0]
     assert menu.text() == "&File"
     shortcuts = {n: a.shortcut().toString() for n, a in file_actions.actions.items()}
-    assert shortcuts["open"] == "Ctrl+O" and shortcuts["save"] == "Ctrl+S"
-    assert shortcuts["save_as"] == "Ctrl+Shift+S" and shortcuts["import"] == "Ctrl+I"
+    assert shortcuts["open"] == "Ctrl+Shift+O" and shortcuts["save"] == "Ctrl+S"  # Ctrl+O: zoom out
+    assert shortcuts["save_as"] == "Ctrl+Shift+S" and shortcuts["import"] == "Ctrl+Shift+I"
     assert {"export.ruth", "export.textgrid", "export.eaf", "export.json",
             "open_recording", "attach_recording", "mode_festival", "mode_recording"} <= set(shortcuts)
     assert file_actions.actions["mode_festival"].isChecked()

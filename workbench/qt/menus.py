@@ -95,7 +95,10 @@ class FileActions(QObject):
         return action
 
     def _menu(self) -> None:
-        menu = self.window.menuBar().addMenu("&File")
+        bar = self.window.menuBar()
+        menu = QMenu("&File", bar)
+        first = bar.actions()[0] if bar.actions() else None
+        bar.insertMenu(first, menu) if first is not None else bar.addMenu(menu)
         opener = getattr(self.window, "actions_by_name", {}).get("open")
         if opener is not None:  # the tool bar's Open… (Ctrl+O), one action for both, which
             opener.triggered.disconnect()  # now opens every kind, recordings included
@@ -104,7 +107,7 @@ class FileActions(QObject):
             self.actions["open"] = opener
         else:
             self._add(menu, "open", "Open…", lambda: open_with_dialog(self.window, self.session),
-                      "Ctrl+O")
+                      "Ctrl+Shift+O")
         self._add(menu, "open_recording", "Open recording…", self.open_recording_dialog)
         self._add(menu, "attach_recording", "Attach recording…", self.attach_recording_dialog)
         self._add(menu, "open_footage", "Open footage…", self.open_footage_dialog)
@@ -112,7 +115,7 @@ class FileActions(QObject):
         self._add(menu, "save", "Save", self.save, "Ctrl+S")
         self._add(menu, "save_as", "Save as…", self.save_as_dialog, "Ctrl+Shift+S")
         menu.addSeparator()
-        self._add(menu, "import", "Import annotations…", self.import_dialog, "Ctrl+I")
+        self._add(menu, "import", "Import annotations…", self.import_dialog, "Ctrl+Shift+I")
         export = menu.addMenu("Export")
         for suffix, (text, _) in EXPORTS.items():
             self._add(export, f"export{suffix}", text,

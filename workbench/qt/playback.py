@@ -50,6 +50,11 @@ class Playback(QObject):
         start, end = doc.selection or (0.0, doc.duration)
         self._start(start, end)
 
+    def play_span(self, start: float, end: float) -> None:
+        """From ``start`` to ``end`` seconds (clipped to the sound)."""
+        doc = self.qdoc.document
+        self._start(max(0.0, start), min(end, doc.duration))
+
     def toggle(self) -> None:
         if self.playing:
             self.stop()

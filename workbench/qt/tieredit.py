@@ -3,10 +3,10 @@ document as a command (``workbench.edits``), so undo can take it back.
 
 | gesture | effect |
 | --- | --- |
-| click | chooses the tier and the item under the mouse (and moves the cursor) |
-| double-click an item, Enter, F2 | edits its label in place, the tier's vocabulary offered |
+| click | chooses the tier and the item under the mouse; an item's span becomes the selection, the cursor at its start (a click on nothing moves the cursor, and says so) |
+| double-click an item, F2 | edits its label in place, the tier's vocabulary offered |
 | double-click an empty place | adds an item there: a point, or an interval over the word |
-| Enter with no item chosen | adds at the cursor (intervals: over the selection's words) |
+| Enter | a boundary (or a point) at the cursor, then its label; at an edge, edits the label or adds (workbench.qt.keys) |
 | Delete, Backspace | deletes the chosen item |
 | drag a boundary / a point | moves it; intervals sharing the boundary move with it; with Shift, the boundaries at that time on every tier |
 """
@@ -33,7 +33,8 @@ from workbench.qt.timeview import TimeViewBox
 from workbench.tiers import (DERIVED, editable, interval_index_at, item_span, nearest_boundary,
                              nearest_point, span_for_new_interval)
 
-GRAB_PX = 5  # how near a boundary or a point the mouse must be to take it
+GRAB_PX = 6  # how near a boundary or a point the mouse must be to take it, at least ...
+GRAB_S = 0.012  # ... and at least this near in time, however far the view is zoomed in
 VALUE_ROLE = Qt.ItemDataRole.UserRole + 1
 DRAG_PEN = QColor(230, 30, 30)
 
@@ -192,6 +193,10 @@ class TierEditor(QObject):
     def seconds_per_px(self) -> float:
         return float(self.plot.vb.viewPixelSize()[0]) or 1e-3
 
+    def grab_tolerance(self) -> float:
+        """Seconds: GRAB_PX on screen, and never less than GRAB_S."""
+        return max(GRAB_PX * self.seconds_per_px(), GRAB_S)
+
     def _locate(self, scene_pos: QPointF) -> tuple[str | None, float]:
         p = self.plot.vb.mapSceneToView(scene_pos)
         row = int(p.y()) if p.y() >= 0 else -1
@@ -201,9 +206,8 @@ class TierEditor(QObject):
     def _item_at(self, name: str, t: float) -> int | None:
         tiers = self.tiers
         tier = tiers.get(name) if tiers is not None else None
-        tolerance = GRAB_PX * self.seconds_per_px()
         if isinstance(tier, PointTier):
-            return nearest_point(tier, t, tolerance)
+            return nearest_point(tier, t, self.grab_tolerance())
         if isinstance(tier, IntervalTier):
             return interval_index_at(tier, t)
         return None
@@ -249,11 +253,25 @@ class TierEditor(QObject):
         index = self._item_at(name, t)
         self.choose(name, index)
         if not ev.double():
-            return False
+            return self._select_clicked(name, index, t)
         if index is not None:
             self.edit_label()
         else:
             self.add_at(name, t, None)
+        return True
+
+    def _select_clicked(self, name: str, index: int | None, t: float) -> bool:
+        """As in Praat: a click in an interval selects its span (the cursor at its start);
+        a click that chooses nothing says so. True when the click was taken here."""
+        item = self.chosen_item()
+        doc = self.qdoc.document
+        if item is None:
+            doc.status_changed.emit(f"Nothing on {name} at {t:.3f} s: double-click or press "
+                                    "Enter to add there")
+            return False
+        start, end = item_span(item)
+        doc.set_selection((start, end) if end > start else None)
+        doc.set_cursor(start)
         return True
 
     def drag(self, ev: Any) -> bool:
@@ -279,7 +297,7 @@ class TierEditor(QObject):
         if tiers is None or name is None or not editable(tiers, name):
             return None
         tier = tiers.get(name)
-        tolerance = GRAB_PX * self.seconds_per_px()
+        tolerance = self.grab_tolerance()
         margin = 1e-3
         if isinstance(tier, PointTier):
             index = nearest_point(tier, t, tolerance)
@@ -313,12 +331,11 @@ class TierEditor(QObject):
     # -- the keys ------------------------------------------------------------------------
 
     def install_keys(self, widget: QWidget) -> None:
-        """Enter/F2 and Delete while ``widget`` (the timeline) has the focus."""
+        """Delete while ``widget`` (the timeline) has the focus; Enter, F2, the arrows and
+        the label hotkeys are the window's (``workbench.qt.keys``)."""
         self._keys_widget = widget
-        for keys, slot in (((QKeySequence(Qt.Key.Key_Return), QKeySequence(Qt.Key.Key_Enter),
-                             QKeySequence(Qt.Key.Key_F2)), self.enter),
-                           ((QKeySequence(QKeySequence.StandardKey.Delete),
-                             QKeySequence(Qt.Key.Key_Backspace)), self.delete)):
+        for keys, slot in (((QKeySequence(QKeySequence.StandardKey.Delete),
+                             QKeySequence(Qt.Key.Key_Backspace)), self.delete),):
             action = QAction(widget)
             action.setShortcuts(list(keys))
             action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
@@ -347,6 +364,22 @@ class TierEditor(QObject):
             self.choose(self.tier, None)
 
     # -- adding and labelling --------------------------------------------------------------
+
+    def editable(self, name: str) -> bool:
+        """Whether ``name`` takes edits (derived tiers say why not, in the status bar)."""
+        return not self._refuse_derived(name)
+
+    def apply(self, edit: Edit) -> bool:
+        """The document makes ``edit``; the item it made or changed stays chosen."""
+        if not self.qdoc.document.edit(edit):
+            return False
+        if isinstance(edit, Relabel):
+            self.redraw_marks()
+        elif isinstance(edit, (AddInterval, AddPoint)):
+            span = ((edit.start, edit.end) if isinstance(edit, AddInterval)
+                    else (edit.time, edit.time))
+            self._choose_after(edit.tier, span[0], span[1], False)
+        return True
 
     def _refuse_derived(self, name: str) -> bool:
         if name in DERIVED:
@@ -377,6 +410,12 @@ class TierEditor(QObject):
             return
         start, end = item_span(item)
         self._ask_label(name, start, end, item.label, lambda label: Relabel(name, index, label))
+
+    def ask_label(self, name: str, start: float, end: float, text: str,
+                  make: Callable[[str], Edit]) -> None:
+        """The label editor over ``start``..``end`` of tier ``name``; ``make`` turns the
+        label typed into the edit."""
+        self._ask_label(name, start, end, text, make)
 
     def _ask_label(self, name: str, start: float, end: float, text: str,
                    make: Callable[[str], Edit]) -> None:

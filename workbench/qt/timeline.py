@@ -216,6 +216,23 @@ class TimelineView(QWidget):
         half = (hi - lo) * factor / 2
         self.wave.setXRange(centre - half, centre + half, padding=0)
 
+    def reveal(self, start: float, end: float | None = None) -> None:
+        """Scroll (not zoom) so that ``start`` (..``end`` where it fits) is in view."""
+        lo, hi = self.visible_range()
+        end = start if end is None else end
+        if lo <= start and end <= hi:
+            return
+        width = hi - lo
+        left = start if end - start > width or start < lo else end - width
+        left = min(max(0.0, left), max(0.0, self._duration - width))
+        self.wave.setXRange(left, left + width, padding=0)
+
+    def follow(self, t: float) -> None:
+        """During playback: page on when the cursor runs out of a zoomed view, as Praat."""
+        lo, hi = self.visible_range()
+        if not lo <= t <= hi:
+            self.reveal(t)
+
     def zoom_all(self) -> None:
         self.wave.setXRange(0.0, max(self.qdoc.document.duration, 0.01), padding=0)
 

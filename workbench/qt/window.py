@@ -13,6 +13,8 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, Q
 from workbench.docfile import RECORDING
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
+from workbench.qt.keys import EditorKeys
+from workbench.qt.mainmenus import install_menus
 from workbench.qt.model import QtDocument, SpeechAfterEdits
 from workbench.qt.panels import FaceTable, MarkupText, ProblemList, problem_dock, undo_actions
 from workbench.qt.playback import Playback
@@ -67,7 +69,10 @@ class MainWindow(QMainWindow):
         self.busy_bar = QProgressBar()
         self.setCentralWidget(self._central())
         self.actions_by_name: dict[str, QAction] = {}
+        self.keys = EditorKeys(self, self.timeline, playback, self.statusBar().showMessage)
+        self.actions_by_name.update(self.keys.actions)
         self._tool_bar()
+        self.menus = install_menus(self, self.actions_by_name, self.timeline)
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
@@ -75,6 +80,7 @@ class MainWindow(QMainWindow):
             qdoc, session.resynthesise, parent=self,
             at_once=lambda: session.media.mode == RECORDING and session.recording is not None)
         qdoc.cursor.connect(self._show_time)
+        qdoc.cursor.connect(self._follow)
         qdoc.selection.connect(self._show_time)
         qdoc.loaded.connect(self._show_time)
         qdoc.markup.connect(self._retitle)
@@ -119,8 +125,8 @@ class MainWindow(QMainWindow):
     def _tool_bar(self) -> None:
         bar = QToolBar("Transport")
         bar.setMovable(False)
-        tl, pb = self.timeline, self.playback
-        bar.addAction(self._action("open", "Open…", self._open_dialog, "Ctrl+O"))
+        pb = self.playback
+        bar.addAction(self._action("open", "Open…", self._open_dialog, "Ctrl+Shift+O"))
         bar.addAction(self._action("resynthesise", "Resynthesise", self.session.resynthesise, "F5"))
         bar.addSeparator()
         undo, redo = undo_actions(self, self.qdoc)
@@ -132,10 +138,10 @@ class MainWindow(QMainWindow):
         bar.addAction(self._action("stop", "■ Stop", pb.stop, "Esc"))
         bar.addAction(self._action("loop", "Loop", self._set_loop, "L", checkable=True))
         bar.addSeparator()
-        bar.addAction(self._action("zoom_in", "Zoom in", lambda: tl.zoom(0.5), "Ctrl+="))
-        bar.addAction(self._action("zoom_out", "Zoom out", lambda: tl.zoom(2.0), "Ctrl+-"))
-        bar.addAction(self._action("zoom_selection", "Zoom to selection", tl.zoom_selection, "Ctrl+N"))
-        bar.addAction(self._action("zoom_all", "Show all", tl.zoom_all, "Ctrl+A"))
+        for name in ("zoom_in", "zoom_out", "zoom_selection", "zoom_all", "zoom_back"):
+            action = self.keys.actions[name]
+            action.setToolTip(f"{action.text()} ({action.shortcut().toString()})")
+            bar.addAction(action)
         bar.addSeparator()
         bar.addWidget(self.time_label)
         self.addToolBar(bar)
@@ -163,6 +169,10 @@ class MainWindow(QMainWindow):
             export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
         self.video_export = export
         return export
+
+    def _follow(self, t: float) -> None:
+        if self.playback.playing:
+            self.timeline.follow(t)
 
     def _set_loop(self, on: bool) -> None:
         self.playback.loop = on
