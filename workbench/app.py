@@ -17,10 +17,7 @@ if TYPE_CHECKING:
     from workbench.qt.menus import FileActions
 
 EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT, EXIT_NO_GUI = 0, 1, 2, 3, 4
-# Where QSettings keeps the workbench's settings (~/.config/RUTH/RUTH Workbench.conf), and
-# the name of its .desktop file (share/ruth-workbench.desktop).
-ORGANISATION, DOMAIN, APPLICATION = "RUTH", "ruth-workbench.org", "RUTH Workbench"
-DESKTOP_ID = "ruth-workbench"
+DESKTOP_ID = "ruth-workbench"  # the name of its .desktop file (workbench/data)
 NO_GUI = """ruth-workbench: the workbench's Qt packages are not installed ({}).
 The engine (`ruth`) works without them; for the workbench install the gui extra:
     pip install 'ruth-workbench[gui]'"""
@@ -110,6 +107,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     request_gl_format()
     app = QApplication.instance() or QApplication(sys.argv[:1])
+    from workbench.qt.settings import APPLICATION, DOMAIN, ORGANISATION
+
     app.setOrganizationName(ORGANISATION)
     app.setOrganizationDomain(DOMAIN)
     app.setApplicationName(APPLICATION)
@@ -124,12 +123,15 @@ def run(args: argparse.Namespace) -> int:
     from workbench.qt.build import build_workbench
     from workbench.qt.menus import FileActions
     from workbench.qt.screenshot import arrange_screenshot, when_loaded
+    from workbench.qt.settings import restore_window
     from workbench.session import bundled_example
 
     wb = build_workbench(args.voice)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
     wb.window.resize(*args.size)
+    if args.screenshot is None:  # a screenshot is always of the default layout and size
+        restore_window(wb.window)
     wb.window.show()
     code = [EXIT_OK]
 

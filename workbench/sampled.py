@@ -27,15 +27,15 @@ class Sampled:
         return self.t0 + self.dt * np.arange(len(self.values), dtype=np.float64)
 
 
-def pitch_track(samples: npt.NDArray[np.float32], sample_rate_hz: int) -> Sampled:
+def pitch_track(samples: npt.NDArray[np.float32], sample_rate_hz: int,
+                floor_hz: float = PITCH_FLOOR_HZ, ceiling_hz: float = PITCH_CEILING_HZ) -> Sampled:
     """F0 in Hz from Praat's autocorrelation method (the engine's ``pitch_track``), NaN when
-    unvoiced, as the plot wants it."""
+    unvoiced, as the plot wants it; ``floor_hz``..``ceiling_hz`` as Praat's pitch range."""
     from ruth_engine.pitch import pitch_track as engine_pitch_track
 
-    if len(samples) < sample_rate_hz * 3 / PITCH_FLOOR_HZ:  # shorter than Praat's window
+    if len(samples) < sample_rate_hz * 3 / floor_hz:  # shorter than Praat's window
         return Sampled(0.0, PITCH_STEP_S, np.zeros(0))
-    track = engine_pitch_track(samples, sample_rate_hz, PITCH_STEP_S, PITCH_FLOOR_HZ,
-                               PITCH_CEILING_HZ)
+    track = engine_pitch_track(samples, sample_rate_hz, PITCH_STEP_S, floor_hz, ceiling_hz)
     f0 = np.array(track.values, dtype=np.float64)
     f0[f0 <= 0.0] = math.nan
     return Sampled(track.t0, track.dt, f0)

@@ -20,6 +20,8 @@ os.environ["QT_QPA_PLATFORM"] = "xcb"
 os.environ.pop("RUTH_WORKBENCH_VIEWPORT", None)
 # Autosave and recovery files go to a folder of this run, never the user's own.
 os.environ["RUTH_WORKBENCH_STATE_DIR"] = tempfile.mkdtemp(prefix="ruth-workbench-state-")
+# QSettings (geometry, recent files, last folders) too: never the user's own configuration.
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="ruth-workbench-config-")
 
 
 def pytest_configure(config: pytest.Config) -> None:

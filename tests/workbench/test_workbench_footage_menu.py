@@ -59,7 +59,7 @@ def test_export_video_writes_the_animation_with_speech(  # type: ignore[no-untyp
     with qtbot.waitSignal(workbench.qdoc.busy, check_params_cb=lambda b: not b, timeout=10000):
         workbench.session.open(EXAMPLE)
     out = tmp_path / "face"
-    monkeypatch.setattr("workbench.qt.menus.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("workbench.qt.settings.QFileDialog.getSaveFileName",
                         lambda *a, **k: (str(out), "Video (*.mp4)"))
     file_actions.actions["export_video"].trigger()
     export = workbench.window.video_export

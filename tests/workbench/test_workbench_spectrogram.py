@@ -62,3 +62,27 @@ def test_the_row_draws_the_open_sound_off_the_gui_thread(
     assert tl.spectrum.vb.viewRange()[0] == pytest.approx(tl.wave.vb.viewRange()[0])
     tl.show_spectrogram(False)
     assert not tl.spectrum.isVisible()
+
+
+def test_pitch_settings_are_the_documents(workbench: Workbench, qtbot, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A ceiling under the speaker's F0 leaves the track without those frames; the range is
+    kept in the document's settings and comes back with it."""
+    from workbench import files
+    from workbench.docfile import load_document
+    from workbench.qt.mainmenus import set_pitch_settings
+    from workbench.qt.pitchrange import CEILING_KEY, FLOOR_KEY
+
+    with qtbot.waitSignal(workbench.qdoc.loaded, timeout=10000):
+        workbench.session.open(EXAMPLE)
+    tl = workbench.window.timeline
+    before = tl.pitch_curve.getData()[1]
+    voiced = before[np.isfinite(before)]
+    assert len(voiced) > 50 and np.median(voiced) > 90
+    with qtbot.waitSignal(tl.pitch_tracker.ready, timeout=20000):
+        set_pitch_settings(workbench.session, tl, 60.0, 90.0)
+    after = tl.pitch_curve.getData()[1]
+    assert np.nanmax(after) <= 90.0 + 1e-6 and np.isfinite(after).sum() < len(voiced)
+    path = tmp_path / "doc.ruthwb"
+    files.save(workbench.session, path)
+    saved = load_document(path).settings
+    assert (saved[FLOOR_KEY], saved[CEILING_KEY]) == (60.0, 90.0)

@@ -10,6 +10,9 @@ from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QMainWind
 
 from ruth_engine import __version__
 from workbench.qt.keys import KEYS, cheat_sheet
+from workbench.qt.layout import arrange
+from workbench.qt.pitchrange import (CEILING_KEY, FLOOR_KEY, PitchSettingsDialog,
+                                     pitch_range)
 from workbench.qt.timeline import TimelineView
 
 EDIT = ("undo", "redo", None, "cut", "copy", "paste", None, "find", "find_next", None,
@@ -37,6 +40,20 @@ def install_menus(window: QMainWindow, actions: dict[str, QAction],
         action.toggled.connect(slot)
         rows.addAction(action)
         actions[name] = action
+    layout = menus["View"].addMenu("Layout")
+    for name, text, side in (("layout_side_by_side", "Face and footage side by side", True),
+                             ("layout_stacked", "Face above footage", False)):
+        action = QAction(text, window)
+        action.triggered.connect(lambda _c=False, s=side: arrange(window, window.docks, s))  # type: ignore[attr-defined]
+        layout.addAction(action)
+        actions[name] = action
+    panes = menus["View"].addMenu("Panes")
+    for dock in window.docks.all():  # type: ignore[attr-defined]
+        panes.addAction(dock.toggleViewAction())
+    pitch = QAction("Pitch settings…", window)
+    pitch.triggered.connect(lambda _c=False: ask_pitch_settings(window, timeline))
+    menus["View"].addAction(pitch)
+    actions["pitch_settings"] = pitch
     menus["View"].addSeparator()
     _fill(menus["View"], actions, VIEW)
     _fill(menus["Play"], actions, PLAY)
@@ -50,6 +67,21 @@ def install_menus(window: QMainWindow, actions: dict[str, QAction],
     actions["about"] = about
     menus["Help"].addActions([shortcuts, about])
     return menus
+
+
+def ask_pitch_settings(window: QMainWindow, timeline: TimelineView) -> None:
+    """View ▸ Pitch settings…: the document's pitch range, as in Praat."""
+    session = window.session  # type: ignore[attr-defined]
+    dialog = PitchSettingsDialog(*pitch_range(session.settings), parent=window)
+    if dialog.exec() == QDialog.DialogCode.Accepted:
+        set_pitch_settings(session, timeline, *dialog.values())
+
+
+def set_pitch_settings(session: object, timeline: TimelineView, floor: float,
+                       ceiling: float) -> None:
+    settings = session.settings  # type: ignore[attr-defined]
+    settings[FLOOR_KEY], settings[CEILING_KEY] = floor, ceiling
+    timeline.set_pitch_range(*pitch_range(settings))
 
 
 def _fill(menu: QMenu, actions: dict[str, QAction], names: tuple[str | None, ...]) -> None:

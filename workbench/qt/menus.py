@@ -9,7 +9,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QFileDialog, QInputDialog, QMainWindow, QMenu, QToolBar, QWidget
+from PySide6.QtWidgets import QInputDialog, QMainWindow, QMenu, QToolBar, QWidget
 
 from ruth_engine.align.text import text_markup
 from ruth_engine.errors import RuthError
@@ -18,6 +18,7 @@ from workbench.autosave import Autosaver, pending_recovery, read_recovery, recov
 from workbench.docfile import FESTIVAL, RECORDING, SUFFIX, Media, WorkbenchFile
 from workbench.qt.model import QtDocument
 from workbench.qt.recovery import RecoveryBanner
+from workbench.qt.settings import RecentMenu, add_recent, ask_open, ask_save
 from workbench.recording import is_recording, transcript_beside
 from workbench.session import Session
 
@@ -40,10 +41,13 @@ EXPORTS = {".ruth": ("Markup…", "RUTH markup (*.ruth)"),
 
 def open_with_dialog(parent: QWidget, session: Session) -> None:
     """File ▸ Open…: any kind; a recording with no transcript beside it asks for one."""
-    name, _ = QFileDialog.getOpenFileName(parent, "Open", "", OPEN_FILTER)
-    if not name:
-        return
-    path = Path(name)
+    path = ask_open(parent, "open", "Open", OPEN_FILTER)
+    if path is not None:
+        open_path(parent, session, path)
+
+
+def open_path(parent: QWidget, session: Session, path: Path) -> None:
+    """Open a file of any kind, as File ▸ Open does (also for recent files and drops)."""
     if is_recording(path) and transcript_beside(path) is None:
         text, ok = QInputDialog.getText(parent, "Transcript", f"What is said in {path.name}?")
         if ok and text.strip():
@@ -108,6 +112,8 @@ class FileActions(QObject):
         else:
             self._add(menu, "open", "Open…", lambda: open_with_dialog(self.window, self.session),
                       "Ctrl+Shift+O")
+        self.recent = RecentMenu(menu.addMenu("Open recent"),
+                                 lambda p: open_path(self.window, self.session, p))
         self._add(menu, "open_recording", "Open recording…", self.open_recording_dialog)
         self._add(menu, "attach_recording", "Attach recording…", self.attach_recording_dialog)
         self._add(menu, "open_footage", "Open footage…", self.open_footage_dialog)
@@ -126,6 +132,7 @@ class FileActions(QObject):
 
     def _source_bar(self) -> None:
         bar = QToolBar("Speech")
+        bar.setObjectName("speech-bar")
         bar.setMovable(False)
         group = QActionGroup(bar)
         group.setExclusive(True)
@@ -143,6 +150,7 @@ class FileActions(QObject):
 
     def _banner_bar(self) -> None:
         self.banner_bar = QToolBar("Recovery")
+        self.banner_bar.setObjectName("recovery-bar")
         self.banner_bar.setMovable(False)
         self.banner_bar.addWidget(self.banner)
         self.window.addToolBarBreak()
@@ -178,7 +186,8 @@ class FileActions(QObject):
 
     def open_footage_dialog(self) -> None:
         """File ▸ Open footage…: the video of the recording being coded, beside the face."""
-        name, _ = QFileDialog.getOpenFileName(self.window, "Open footage", "", FOOTAGE_FILTER)
+        chosen = ask_open(self.window, "footage", "Open footage", FOOTAGE_FILTER)
+        name = str(chosen) if chosen is not None else ""
         if name:
             files.set_footage(self.session, Path(name))
 
@@ -187,7 +196,8 @@ class FileActions(QObject):
         if self.session.document.loaded is None:
             self.window.statusBar().showMessage("Nothing to export yet: no speech is loaded")
             return
-        name, _ = QFileDialog.getSaveFileName(self.window, "Export video", "", "Video (*.mp4)")
+        chosen = ask_save(self.window, "export", "Export video", "Video (*.mp4)")
+        name = str(chosen) if chosen is not None else ""
         if name:
             path = Path(name) if name.lower().endswith(".mp4") else Path(name + ".mp4")
             self.window.export_video(path)  # type: ignore[attr-defined]
@@ -198,6 +208,7 @@ class FileActions(QObject):
         return files.snapshot(self.session, self.session.document.path)
 
     def _opened(self, path: Path) -> None:
+        add_recent(path)
         self.offer = None
         self.banner_bar.setVisible(False)
         pending = pending_recovery(path)
@@ -251,9 +262,9 @@ class FileActions(QObject):
         self.session.document.status_changed.emit(text)
 
     def _ask(self, title: str, filter_: str, save: bool = False, name: str = "") -> Path | None:
-        ask = QFileDialog.getSaveFileName if save else QFileDialog.getOpenFileName
-        chosen, _ = ask(self.window, title, name, filter_)
-        return Path(chosen) if chosen else None
+        kind = "save" if save else "open"
+        return (ask_save(self.window, kind, title, filter_, name) if save
+                else ask_open(self.window, kind, title, filter_))
 
     def save(self) -> bool:
         path = self.session.document.path

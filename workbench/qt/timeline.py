@@ -14,7 +14,9 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.model import QtDocument
+from workbench.qt.pitchrange import PitchTracker
 from workbench.qt.spectrogram import SpectrogramRow
+from workbench.sampled import PITCH_CEILING_HZ, PITCH_FLOOR_HZ, Sampled
 from workbench.qt.tieredit import TierEditor, TierViewBox
 from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
@@ -52,6 +54,9 @@ class TimelineView(QWidget):
         for row, stretch in enumerate((3, 3, 2, 6)):
             self.graphics.ci.layout.setRowStretchFactor(row, stretch)
         self.spectrogram = SpectrogramRow(self.spectrum, parent=self)
+        self.pitch_range = (PITCH_FLOOR_HZ, PITCH_CEILING_HZ)
+        self.pitch_tracker = PitchTracker(self)
+        self.pitch_tracker.ready.connect(self._show_pitch)
         self.tiers.invertY(True)
         tier_axis = self.tiers.getAxis("left")
         tier_axis.setStyle(tickFont=tier_font(), textFillLimits=[(0, 1.0)])
@@ -144,8 +149,12 @@ class TimelineView(QWidget):
             peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
             self.wave.setYRange(-peak, peak, padding=0.05)
             self.spectrogram.show(loaded.samples, loaded.sample_rate_hz)
-        if shown is None or shown[2] is not loaded.pitch:
-            self._show_pitch(loaded)
+        if shown is None or shown[2] is not loaded.pitch or shown[0] is not loaded.samples:
+            if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+                self._show_pitch(loaded.pitch)
+            else:  # the document's own range: the loader's track is Praat's default one
+                self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz,
+                                           *self.pitch_range)
         self._shown_sound = (loaded.samples, loaded.sample_rate_hz, loaded.pitch)
         old = self._duration
         self._set_duration(duration)
@@ -165,9 +174,21 @@ class TimelineView(QWidget):
         self.tier_rows.draw(shown, doc.loaded.schedule if doc.loaded is not None else None)
         self.editor.redraw_marks()
 
-    def _show_pitch(self, loaded: Loaded) -> None:
-        f0 = loaded.pitch.values
-        self.pitch_curve.setData(loaded.pitch.times(), f0)
+    def set_pitch_range(self, floor: float, ceiling: float) -> None:
+        """Praat's pitch settings: the track of the sound shown, from ``floor`` to
+        ``ceiling`` Hz (computed again off the GUI thread)."""
+        self.pitch_range = (floor, ceiling)
+        loaded = self.qdoc.document.loaded
+        if loaded is None:
+            return
+        if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+            self._show_pitch(loaded.pitch)
+        else:
+            self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz, floor, ceiling)
+
+    def _show_pitch(self, pitch: Sampled) -> None:
+        f0 = pitch.values
+        self.pitch_curve.setData(pitch.times(), f0)
         voiced = f0[np.isfinite(f0)]
         if len(voiced):
             lo, hi = float(np.min(voiced)), float(np.max(voiced))

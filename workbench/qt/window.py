@@ -6,7 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QResizeEvent
+from PySide6.QtCore import QMimeData
+from PySide6.QtGui import (QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QKeySequence,
+                           QResizeEvent)
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, QSizePolicy, QSplitter,
                                QHBoxLayout, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
@@ -14,6 +16,10 @@ from workbench.docfile import RECORDING
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.keys import EditorKeys
+from workbench.qt.layout import make_docks
+from workbench.qt.pitchrange import pitch_range
+from workbench.qt.menus import open_path
+from workbench.qt.settings import save_window
 from workbench.qt.mainmenus import install_menus
 from workbench.qt.model import QtDocument, SpeechAfterEdits
 from workbench.qt.panels import FaceTable, MarkupText, ProblemList, problem_dock, undo_actions
@@ -50,6 +56,13 @@ class AspectBox(QWidget):
 
 
 FILE_FILTER = "RUTH markup or schedule (*.ruth *.json);;All files (*)"
+VIDEO_SUFFIXES = {".mp4", ".mov", ".mkv", ".webm", ".avi", ".m4v"}
+
+
+def dropped_files(data: QMimeData) -> list[Path]:
+    """The local files of a drag, existing ones only."""
+    return [Path(url.toLocalFile()) for url in data.urls()
+            if url.isLocalFile() and Path(url.toLocalFile()).is_file()]
 
 
 class MainWindow(QMainWindow):
@@ -62,7 +75,6 @@ class MainWindow(QMainWindow):
         self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
         self.footage = Footage(qdoc, playback, self)
         self.footage_panel = FootagePanel(self.footage)
-        self.footage_panel.setVisible(False)
         self.face_table = FaceTable(qdoc)
         self.markup_text = MarkupText(qdoc)
         self.time_label = QLabel()
@@ -87,28 +99,18 @@ class MainWindow(QMainWindow):
         qdoc.status.connect(self.statusBar().showMessage)
         qdoc.busy.connect(self.busy_bar.setVisible)
         playback.state.connect(self._show_playing)
+        self.setAcceptDrops(True)
+        session.opened.connect(
+            lambda _path: self.timeline.set_pitch_range(*pitch_range(session.settings)))
         self._retitle()
         self._show_time()
 
     def _central(self) -> QWidget:
-        right = QWidget()
-        column = QVBoxLayout(right)
-        column.setContentsMargins(4, 4, 4, 4)
-        faces = QHBoxLayout()  # the viewport and the footage side by side
-        faces.addWidget(AspectBox(self.viewport), 1)
-        faces.addWidget(self.footage_panel, 1)
-        column.addLayout(faces, 0)
-        tabs = QTabWidget()
-        tabs.addTab(self.face_table, "Face at cursor")
-        tabs.addTab(self.markup_text, "Markup")
-        column.addWidget(tabs, 1)
-        splitter = QSplitter(Qt.Orientation.Horizontal)
-        splitter.addWidget(self.timeline)
-        splitter.addWidget(right)
-        splitter.setStretchFactor(0, 5)
-        splitter.setStretchFactor(1, 2)
-        splitter.setSizes([920, 520])
-        return splitter
+        """The timeline in the middle; the face, the footage, the face table and the markup
+        in docks that can be resized, moved, tabbed and detached (workbench.qt.layout)."""
+        self.docks = make_docks(self, AspectBox(self.viewport), self.footage_panel,
+                                self.face_table, self.markup_text)
+        return self.timeline
 
     def _action(self, name: str, text: str, slot: object, shortcut: str | None = None,
                 checkable: bool = False) -> QAction:
@@ -124,6 +126,7 @@ class MainWindow(QMainWindow):
 
     def _tool_bar(self) -> None:
         bar = QToolBar("Transport")
+        bar.setObjectName("transport-bar")
         bar.setMovable(False)
         pb = self.playback
         bar.addAction(self._action("open", "Open…", self._open_dialog, "Ctrl+Shift+O"))
@@ -197,8 +200,31 @@ class MainWindow(QMainWindow):
         path = self.qdoc.document.path
         self.setWindowTitle(f"{path.name if path else 'untitled'} — RUTH Workbench")
 
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+        if dropped_files(event.mimeData()):
+            event.acceptProposedAction()
+
+    def dropEvent(self, event: QDropEvent) -> None:
+        """A file dropped on the window opens as File ▸ Open would open it (a video
+        dropped on the footage pane becomes the footage)."""
+        paths = dropped_files(event.mimeData())
+        if not paths:
+            return
+        event.acceptProposedAction()
+        footage = self.docks.footage
+        on_footage = footage.isVisible() and footage.geometry().contains(event.position().toPoint())
+        if on_footage and paths[0].suffix.lower() in VIDEO_SUFFIXES:
+            self.set_footage(paths[0], self.footage.offset)
+            return
+        open_path(self, self.session, paths[0])
+        if len(paths) > 1:
+            self.statusBar().showMessage(f"Opened {paths[0].name}; the workbench opens one "
+                                         f"file at a time ({len(paths) - 1} more dropped)")
+
     def closeEvent(self, event: QCloseEvent) -> None:
+        save_window(self)
         self.playback.stop()
         self.footage.player.stop()
         self.timeline.spectrogram.close()
+        self.timeline.pitch_tracker.close()
         super().closeEvent(event)
