@@ -14,6 +14,9 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.model import QtDocument
+from workbench.qt.pitchrange import PitchTracker
+from workbench.qt.spectrogram import SpectrogramRow
+from workbench.sampled import PITCH_CEILING_HZ, PITCH_FLOOR_HZ, Sampled
 from workbench.qt.tieredit import TierEditor, TierViewBox
 from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
@@ -45,11 +48,15 @@ class TimelineView(QWidget):
         self.graphics.setBackground("w")
         self.graphics.ci.layout.setSpacing(0)
         self.wave = self._plot(0, "Sound")
-        self.pitch = self._plot(1, "F0 (Hz)")
-        self.tiers = self._plot(2, "", TierViewBox())
-        self.graphics.ci.layout.setRowStretchFactor(0, 3)
-        self.graphics.ci.layout.setRowStretchFactor(1, 2)
-        self.graphics.ci.layout.setRowStretchFactor(2, 6)
+        self.spectrum = self._plot(1, "Hz")
+        self.pitch = self._plot(2, "F0 (Hz)")
+        self.tiers = self._plot(3, "", TierViewBox())
+        for row, stretch in enumerate((3, 3, 2, 6)):
+            self.graphics.ci.layout.setRowStretchFactor(row, stretch)
+        self.spectrogram = SpectrogramRow(self.spectrum, parent=self)
+        self.pitch_range = (PITCH_FLOOR_HZ, PITCH_CEILING_HZ)
+        self.pitch_tracker = PitchTracker(self)
+        self.pitch_tracker.ready.connect(self._show_pitch)
         self.tiers.invertY(True)
         tier_axis = self.tiers.getAxis("left")
         tier_axis.setStyle(tickFont=tier_font(), textFillLimits=[(0, 1.0)])
@@ -87,7 +94,13 @@ class TimelineView(QWidget):
 
     @property
     def plots(self) -> list[pg.PlotItem]:
-        return [self.wave, self.pitch, self.tiers]
+        return [self.wave, self.spectrum, self.pitch, self.tiers]
+
+    def show_spectrogram(self, on: bool) -> None:
+        """Show or hide the spectrogram row (View menu)."""
+        self.spectrum.setVisible(on)
+        self.graphics.ci.layout.setRowStretchFactor(1, 3 if on else 0)
+        self.graphics.ci.layout.setRowMaximumHeight(1, 1e6 if on else 0)
 
     # -- building ---------------------------------------------------------------------
 
@@ -135,8 +148,13 @@ class TimelineView(QWidget):
                                     loaded.samples.astype(np.float64))
             peak = float(np.max(np.abs(loaded.samples))) if n else 1.0
             self.wave.setYRange(-peak, peak, padding=0.05)
-        if shown is None or shown[2] is not loaded.pitch:
-            self._show_pitch(loaded)
+            self.spectrogram.show(loaded.samples, loaded.sample_rate_hz)
+        if shown is None or shown[2] is not loaded.pitch or shown[0] is not loaded.samples:
+            if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+                self._show_pitch(loaded.pitch)
+            else:  # the document's own range: the loader's track is Praat's default one
+                self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz,
+                                           *self.pitch_range)
         self._shown_sound = (loaded.samples, loaded.sample_rate_hz, loaded.pitch)
         old = self._duration
         self._set_duration(duration)
@@ -156,9 +174,21 @@ class TimelineView(QWidget):
         self.tier_rows.draw(shown, doc.loaded.schedule if doc.loaded is not None else None)
         self.editor.redraw_marks()
 
-    def _show_pitch(self, loaded: Loaded) -> None:
-        f0 = loaded.pitch.values
-        self.pitch_curve.setData(loaded.pitch.times(), f0)
+    def set_pitch_range(self, floor: float, ceiling: float) -> None:
+        """Praat's pitch settings: the track of the sound shown, from ``floor`` to
+        ``ceiling`` Hz (computed again off the GUI thread)."""
+        self.pitch_range = (floor, ceiling)
+        loaded = self.qdoc.document.loaded
+        if loaded is None:
+            return
+        if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+            self._show_pitch(loaded.pitch)
+        else:
+            self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz, floor, ceiling)
+
+    def _show_pitch(self, pitch: Sampled) -> None:
+        f0 = pitch.values
+        self.pitch_curve.setData(pitch.times(), f0)
         voiced = f0[np.isfinite(f0)]
         if len(voiced):
             lo, hi = float(np.min(voiced)), float(np.max(voiced))
@@ -206,6 +236,23 @@ class TimelineView(QWidget):
         centre = t if lo <= t <= hi else (lo + hi) / 2
         half = (hi - lo) * factor / 2
         self.wave.setXRange(centre - half, centre + half, padding=0)
+
+    def reveal(self, start: float, end: float | None = None) -> None:
+        """Scroll (not zoom) so that ``start`` (..``end`` where it fits) is in view."""
+        lo, hi = self.visible_range()
+        end = start if end is None else end
+        if lo <= start and end <= hi:
+            return
+        width = hi - lo
+        left = start if end - start > width or start < lo else end - width
+        left = min(max(0.0, left), max(0.0, self._duration - width))
+        self.wave.setXRange(left, left + width, padding=0)
+
+    def follow(self, t: float) -> None:
+        """During playback: page on when the cursor runs out of a zoomed view, as Praat."""
+        lo, hi = self.visible_range()
+        if not lo <= t <= hi:
+            self.reveal(t)
 
     def zoom_all(self) -> None:
         self.wave.setXRange(0.0, max(self.qdoc.document.duration, 0.01), padding=0)
