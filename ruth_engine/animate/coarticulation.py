@@ -42,6 +42,7 @@ class Segments:
     classes: tuple[str, ...]  # (n_seg,) viseme class of each segment
     start: Array  # (n_seg,) led start, seconds
     end: Array  # (n_seg,) led end
+    lead: Array  # (n_seg,) how much earlier than the audio (start + lead is the audio's start)
     half: Array  # (n_seg,) half-width of the full-dominance plateau
     theta_a: Array  # (n_seg,) anticipatory rate, 1/s
     theta_c: Array  # (n_seg,) carry-over rate, 1/s
@@ -74,7 +75,8 @@ def segments(visemes: Sequence[Viseme], model: Coarticulation) -> Segments:
     slowest = np.minimum(theta_a, theta_c)
     reach = float(np.max(half + (CUTOFF_LOG / slowest) ** (1.0 / c))) if ms else 0.0
     return Segments(
-        classes=tuple(visemes[i].viseme for i in order), start=start, end=end, half=half,
+        classes=tuple(visemes[i].viseme for i in order), start=start, end=end, lead=lead[order],
+        half=half,
         theta_a=theta_a, theta_c=theta_c, c=c,
         log_alpha=np.log(np.array([m.alpha for m in ms], dtype=np.float64).reshape(-1, n)[order]),
         goals=np.array([m.goals for m in ms], dtype=np.float64).reshape(-1, n)[order],
@@ -161,14 +163,21 @@ def _smile_dominance(smile: Array, blend_smile: SmileBlend) -> tuple[Array, Arra
 
 def constraint_weight(times: Array, segs: Segments, pick: slice, constraint: Constraint
                       ) -> Array:
-    """How fully the constraint holds at each time (n_t,): 1 within max(hold, span * duration)
-    centred on a segment of its class, smoothstep to 0 over ``ramp`` either side."""
+    """How fully the constraint holds at each time (n_t,): 1 for max(hold, span * duration +
+    lead) seconds centred half-way between a segment's led centre and its centre in the audio;
+    smoothstep to 0 over ``ramp`` either side.
+
+    So the held shape is seen both where the mouth's timing puts it (led) and in a still taken
+    at the middle of the sound in the audio, however short the segment: a frame at the middle
+    of an [m] in Praat shows sealed lips, and the release after it follows the audio."""
     mine = np.array([k == constraint.viseme for k in segs.classes[pick]], dtype=bool)
     if not mine.any():
         return np.zeros(len(times))
     start, end = segs.start[pick][mine], segs.end[pick][mine]
-    half = 0.5 * np.maximum(constraint.hold, constraint.span * (end - start))
-    outside = np.abs(times[:, None] - 0.5 * (start + end)[None, :]) - half[None, :]
+    lead = segs.lead[pick][mine]
+    half = 0.5 * np.maximum(constraint.hold, constraint.span * (end - start) + lead)
+    middle = 0.5 * (start + end) + 0.5 * lead
+    outside = np.abs(times[:, None] - middle[None, :]) - half[None, :]
     if constraint.ramp > 0.0:
         u = np.clip(1.0 - outside / constraint.ramp, 0.0, 1.0)
         w = u * u * (3.0 - 2.0 * u)

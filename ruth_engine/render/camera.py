@@ -17,6 +17,14 @@ TARGET = (0.0, -0.24, 0.1)  # the point the camera looks at: mid-face, a little 
 DISTANCE = 10.0
 FOV_Y_DEG = 19.0
 
+# Close-ups of the mouth, for judging visemes: (azimuth, target, vertical field of view).
+MOUTH_TARGET = (0.0, -0.52, 0.78)
+CLOSE_UPS: dict[str, tuple[float, tuple[float, float, float], float]] = {
+    "mouth": (0.0, MOUTH_TARGET, 4.6),
+    "mouth-profile": (90.0, (0.0, -0.52, 0.62), 5.2),
+}
+VIEW_NAMES: tuple[str, ...] = (*VIEWS, *CLOSE_UPS)
+
 
 class ViewError(RuthError):
     """An unknown view name."""
@@ -43,17 +51,25 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> M4:
     return m.astype(np.float32)
 
 
+def _frame(view: str) -> tuple[float, tuple[float, float, float], float]:
+    if view in VIEWS:
+        return VIEWS[view], TARGET, FOV_Y_DEG
+    if view in CLOSE_UPS:
+        return CLOSE_UPS[view]
+    raise ViewError(f"unknown view {view!r}; expected one of {', '.join(VIEW_NAMES)}")
+
+
 def view_matrix(view: str) -> M4:
-    if view not in VIEWS:
-        raise ViewError(f"unknown view {view!r}; expected one of {', '.join(VIEWS)}")
-    a = math.radians(VIEWS[view])
-    t = np.array(TARGET)
+    azimuth, target, _ = _frame(view)
+    a = math.radians(azimuth)
+    t = np.array(target)
     eye = t + DISTANCE * np.array([math.sin(a), 0.08, math.cos(a)])
     return look_at(eye, t)
 
 
-def projection(aspect: float) -> M4:
+def projection(aspect: float, view: str = "front") -> M4:
     # Keep the head the same size whatever the aspect: widen, never crop, a tall frame.
-    fov = FOV_Y_DEG if aspect >= 0.75 else math.degrees(
-        2 * math.atan(math.tan(math.radians(FOV_Y_DEG) / 2) * 0.75 / aspect))
+    fov_y = _frame(view)[2]
+    fov = fov_y if aspect >= 0.75 else math.degrees(
+        2 * math.atan(math.tan(math.radians(fov_y) / 2) * 0.75 / aspect))
     return perspective(fov, aspect, 1.0, 30.0)

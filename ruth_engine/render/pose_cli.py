@@ -12,8 +12,8 @@ from typing import Any
 
 from ruth_engine.errors import RuthError
 from ruth_engine.face.params import PARAMETER_NAMES, POSE, ParamError, parse_params
+from ruth_engine.render.camera import VIEW_NAMES
 
-VIEW_NAMES = ("front", "three-quarter", "profile")
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
 

@@ -51,7 +51,7 @@ class HeadRenderer:
         self._nrm.write(np.ascontiguousarray(normals, np.float32).tobytes())
         w, h = fbo.size
         self._uniform("u_view").write(view_matrix(view).T.tobytes())
-        self._uniform("u_proj").write(projection(w / h).T.tobytes())
+        self._uniform("u_proj").write(projection(w / h, view).T.tobytes())
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)

@@ -93,14 +93,16 @@ def head_weight(v: F) -> F:
 
 
 def build(step: float = GRID_STEP, faces: int = SKIN_FACES, verbose: bool = True) -> HeadModel:
-    from ruth_engine.face.build.keys import all_keys
+    from ruth_engine.face.build.keys import Masks, all_keys_of, seal
 
     t0 = time.perf_counter()
     sk = skin_piece(step, faces)
     a = assemble(sk)
     if verbose:
         print(f"geometry: {len(a.v)} vertices, {len(a.t)} triangles ({time.perf_counter() - t0:.1f} s)")
-    names, kdef, kval, koff = all_keys(a)
+    masks = Masks(a)
+    names, kdef, kval, koff = all_keys_of(masks)
+    a.v = a.v + seal(masks)  # the rest mouth is sealed (keys are offsets, made on the open slit)
     base_mesh_n = vertex_normals(a.v, a.t)
     knrm = np.stack([vertex_normals(a.v + o, a.t) - base_mesh_n for o in koff]) if len(koff) else koff
     if verbose:

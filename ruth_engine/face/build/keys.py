@@ -86,10 +86,24 @@ def rotate_x(v: F, pivot: tuple[float, float, float], angle: F) -> F:
     return res
 
 
+# How much the corners of the lower lip lag the jaw at each key: at a small opening the
+# corners stay together and the lips part in the middle (a release opens from the centre).
+CORNER_LAG = {0.25: 0.75, 0.5: 0.4, 0.75: 0.12, 1.0: 0.0}
+
+
+def corner_weight(m: Masks) -> F:
+    """1 on the lower lip towards its corners, fading into the cheek and the chin."""
+    au = np.abs(m.u)
+    w: F = (smoothstep(0.3, 0.95, au) * np.exp(-((np.maximum(au - 1.0, 0.0) / 0.35) ** 2))
+            * np.exp(-((m.dy / 0.07) ** 2)) * m.low * m.face)
+    return w
+
+
 def jaw(m: Masks) -> Keys:
     w = jaw_weight(m)
-    return [(t, rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(L.JAW_OPEN_DEG * t)) - m.a.v)
-            for t in (0.25, 0.5, 0.75, 1.0)]
+    cw = corner_weight(m)
+    return [(t, rotate_x(m.a.v, L.JAW_HINGE, w * (1 - lag * cw) * math.radians(L.JAW_OPEN_DEG * t))
+             - m.a.v) for t, lag in CORNER_LAG.items()]
 
 
 def stretch(m: Masks) -> Keys:
@@ -203,12 +217,33 @@ def smile(m: Masks) -> Keys:
     n = len(m.x)
     wide = np.exp(-((m.ax / 0.42) ** 4)) * np.exp(-((m.dy / 0.24) ** 2)) * smoothstep(0.3, 0.7, m.z) * m.face
     cs = smoothstep(0.0, 1.0, m.ax / 0.17)
-    part_lips = 0.012 * m.upper_lip - 0.014 * m.lower_lip
-    mouth = _vec(0.035 * m.sgn * cs * wide, 0.07 * cs ** 2 * wide + part_lips, -0.03 * cs * wide, n)
+    # The corners go out, up and back, the upper and the lower lip alike: a smile never parts
+    # closed lips (the jaw and the speech deformations open them).
+    mouth = _vec(0.035 * m.sgn * cs * wide, 0.07 * cs ** 2 * wide, -0.03 * cs * wide, n)
     cheek = _gauss2(m.ax, m.y, 0.33, -0.28, 0.17, 0.14) * m.face * smoothstep(0.3, 0.6, m.z)
     cheeks = _vec(0.0, 0.025 * cheek, 0.012 * cheek, n)
     (_, lid_half), (_, lid_full) = _lid_keys(m, False, [0.3, 0.6], [0.5, 1.0])
     return [(0.5, 0.6 * mouth + 0.3 * cheeks + lid_half), (1.0, mouth + cheeks + lid_full)]
+
+
+SLIT_GAP = 0.0105  # a little more than the slit's half-height (0.009): the lips press at rest
+SLIT_REACH = 0.025  # how far above and below the mouth line the seal reaches
+
+
+def seal(m: Masks) -> F:
+    """Offsets (n, 3) that close the slit between the lips: the rest mouth is sealed.
+
+    The skin is meshed with a thin slit between the lips (so that the one surface runs into
+    the mouth and the jaw can open it); here each lip's side of the slit moves to the mouth
+    line and a little past it, so the lips meet and press. The shift fades within a few
+    millimetres of the mouth line (the lips' outer surfaces barely move) and along the slit
+    to nothing at the corners, where the slit ends. The deformation keys are computed on
+    the unsealed geometry, whose masks tell the lips apart, and added to the sealed rest."""
+    u2 = np.clip(1.0 - (m.x / (L.MOUTH_HALF_WIDTH + 0.005)) ** 2, 0.0, 1.0)
+    gap = SLIT_GAP * np.sqrt(u2)
+    near = m.skin * smoothstep(0.5, 0.62, m.z)
+    dy = -np.sign(m.dy) * gap * np.exp(-((m.dy / SLIT_REACH) ** 2)) * near
+    return _vec(0.0, dy, 0.0, len(m.x))
 
 
 MAKERS: dict[str, Callable[[Masks], Keys]] = {
@@ -221,7 +256,10 @@ MAKERS: dict[str, Callable[[Masks], Keys]] = {
 
 def all_keys(a: Assembly) -> tuple[tuple[str, ...], list[int], list[float], F]:
     """Every key of every deformation: (names, deformation index, value, offsets)."""
-    m = Masks(a)
+    return all_keys_of(Masks(a))
+
+
+def all_keys_of(m: Masks) -> tuple[tuple[str, ...], list[int], list[float], F]:
     kdef: list[int] = []
     kval: list[float] = []
     offs: list[F] = []
