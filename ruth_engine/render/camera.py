@@ -21,7 +21,7 @@ FOV_Y_DEG = 19.0
 MOUTH_TARGET = (0.0, -0.52, 0.78)
 CLOSE_UPS: dict[str, tuple[float, tuple[float, float, float], float]] = {
     "mouth": (0.0, MOUTH_TARGET, 4.6),
-    "mouth-profile": (90.0, (0.0, -0.52, 0.62), 5.2),
+    "mouth-profile": (90.0, (0.0, -0.52, 0.78), 6.0),
 }
 VIEW_NAMES: tuple[str, ...] = (*VIEWS, *CLOSE_UPS)
 

@@ -27,34 +27,36 @@ def pixel(point: tuple[float, float, float], size: tuple[int, int], view: str = 
     return int((1 - y) / 2 * size[1]), int((x + 1) / 2 * size[0])
 
 
-def mouth_box(size: tuple[int, int]) -> tuple[slice, slice]:
-    """Rows and columns of the mouth region in a ``mouth`` view image of ``size``."""
+def mouth_box(size: tuple[int, int], view: str = "mouth") -> tuple[slice, slice]:
+    """Rows and columns of the mouth region in an image of ``size`` seen from ``view``
+    (a front view: ``front`` or ``mouth``)."""
     x, lo, hi = BOX
     c = MOUTH_LINE
-    top, left = pixel((c[0] - x, c[1] + hi, c[2]), size)
-    bottom, right = pixel((c[0] + x, c[1] + lo, c[2]), size)
+    top, left = pixel((c[0] - x, c[1] + hi, c[2]), size, view)
+    bottom, right = pixel((c[0] + x, c[1] + lo, c[2]), size, view)
     return slice(max(top, 0), bottom), slice(max(left, 0), right)
 
 
-def dark_mask(img: Image) -> NDArray[np.bool_]:
+def dark_mask(img: Image, view: str = "mouth") -> NDArray[np.bool_]:
     """Dark mouth-inside pixels of the mouth region (rows, cols of the box)."""
-    rows, cols = mouth_box((img.shape[1], img.shape[0]))
+    rows, cols = mouth_box((img.shape[1], img.shape[0]), view)
     lum = img[rows, cols].astype(np.float64) @ np.array([0.299, 0.587, 0.114]) / 255.0
     out: NDArray[np.bool_] = lum < DARK
     return out
 
 
-def dark_area(img: Image) -> int:
+def dark_area(img: Image, view: str = "mouth") -> int:
     """How many pixels of the mouth region show the dark inside of the mouth."""
-    return int(dark_mask(img).sum())
+    return int(dark_mask(img, view).sum())
 
 
-def region(img: Image) -> NDArray[np.float64]:
-    rows, cols = mouth_box((img.shape[1], img.shape[0]))
+def region(img: Image, view: str = "mouth") -> NDArray[np.float64]:
+    """The mouth region of an image, as floats 0..1."""
+    rows, cols = mouth_box((img.shape[1], img.shape[0]), view)
     out: NDArray[np.float64] = img[rows, cols].astype(np.float64) / 255.0
     return out
 
 
-def difference(a: Image, b: Image) -> float:
+def difference(a: Image, b: Image, view: str = "mouth") -> float:
     """Mean absolute difference (0..1) of two mouth regions, over pixels and channels."""
-    return float(np.abs(region(a) - region(b)).mean())
+    return float(np.abs(region(a, view) - region(b, view)).mean())

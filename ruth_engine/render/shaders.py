@@ -51,7 +51,7 @@ const vec3 IRIS_IN = vec3(0.52, 0.36, 0.18);
 const vec3 PUPIL = vec3(0.03, 0.02, 0.02);
 const vec3 LASH = vec3(0.12, 0.08, 0.07);
 const vec3 TEETH = vec3(0.96, 0.94, 0.87);
-const vec3 TONGUE = vec3(0.80, 0.40, 0.42);
+const vec3 TONGUE = vec3(0.76, 0.30, 0.36);  // deeper than the lips: a tongue tip reads
 
 float edge(float f) {
     float w = max(fwidth(f), 1e-5);

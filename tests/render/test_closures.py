@@ -144,7 +144,7 @@ def test_a_closure_at_its_limits_stays_sealed(off: Offscreen, open_area: int, sm
 def test_a_release_opens_from_the_centre(off: Offscreen, smile: float) -> None:
     """As the jaw starts to open, the lips part in the middle first, the corners later."""
     spans = []
-    for jaw, most in ((0.04, 0.55), (0.08, 0.75)):
+    for jaw, most in ((0.07, 0.55), (0.1, 0.75)):
         mask = dark_mask(off.image(FaceParams(jaw=jaw, smile=smile), "mouth"))
         assert mask.sum() > 0
         cols = np.nonzero(mask.any(axis=0))[0]

@@ -109,7 +109,7 @@ def jaw(m: Masks) -> Keys:
 def stretch(m: Masks) -> Keys:
     n = len(m.x)
     thin = -0.25 * m.dy * np.exp(-((m.dy / 0.06) ** 2))
-    return [(1.0, _vec(0.05 * m.u * m.mouth, thin * m.mouth, -0.02 * m.corner * m.mouth, n))]
+    return [(1.0, _vec(0.075 * m.u * m.mouth, thin * m.mouth, -0.03 * m.corner * m.mouth, n))]
 
 
 def lower_corners(m: Masks) -> Keys:
@@ -122,7 +122,8 @@ def round_upper(m: Masks) -> Keys:
     n = len(m.x)
     flat = 1 - np.minimum(m.corner, 1)
     dx = (-0.4 * m.up - 0.2 * m.low) * m.x * m.mouth
-    dz = 0.05 * m.upper_lip * (1 - 0.5 * np.minimum(m.corner, 1))
+    # the lips push forward (seen in profile), the upper more than the lower
+    dz = (0.08 * m.upper_lip + 0.035 * m.lower_lip) * (1 - 0.5 * np.minimum(m.corner, 1))
     return [(1.0, _vec(dx, 0.022 * m.upper_lip * flat, dz, n))]
 
 
@@ -134,7 +135,7 @@ def raise_upper(m: Masks) -> Keys:
 
 def pout_lower(m: Masks) -> Keys:
     n = len(m.x)
-    return [(1.0, _vec(0.0, -0.012 * m.lower_lip, 0.06 * m.lower_lip, n))]
+    return [(1.0, _vec(0.0, -0.012 * m.lower_lip, 0.08 * m.lower_lip, n))]
 
 
 def lower_lower(m: Masks) -> Keys:
@@ -145,8 +146,11 @@ def lower_lower(m: Masks) -> Keys:
 
 def tuck_lower(m: Masks) -> Keys:
     n = len(m.x)
+    # back under the upper incisors (their edges are 0.02 below the mouth line and 0.13
+    # behind the lips' front), the top of the lip rolled in against them
     w = m.lower_lip * (1 - 0.5 * np.minimum(m.corner, 1))
-    return [(1.0, _vec(0.0, 0.014 * w, -0.07 * w, n))]
+    roll = smoothstep(-0.06, 0.0, m.dy) * w
+    return [(1.0, _vec(0.0, -0.004 * w - 0.008 * roll, -0.095 * w - 0.025 * roll, n))]
 
 
 def tongue_up(m: Masks) -> Keys:
@@ -155,7 +159,11 @@ def tongue_up(m: Masks) -> Keys:
     return [(0.5, _vec(0.0, 0.07 * e ** 1.5, -0.015 * e, n)), (1.0, _vec(0.0, 0.12 * e ** 1.5, -0.04 * e, n))]
 
 
-TONGUE_OUT_JAW_DEG = 6.0  # the jaw drops a little so the tongue passes between the teeth
+TONGUE_OUT_JAW_DEG = 3.0  # the jaw drops a little so the tongue passes between the teeth
+# Per key: how far the tip rises (it comes to the gap between the incisors' edges, ahead of
+# them, so it shows between the teeth in a front view) and how far the tongue comes forward.
+TONGUE_OUT_LIFT = {0.5: 0.09, 1.0: 0.105}
+TONGUE_OUT_FORWARD = {0.5: 0.085, 1.0: 0.175}
 
 
 def tongue_out(m: Masks) -> Keys:
@@ -168,8 +176,9 @@ def tongue_out(m: Masks) -> Keys:
     keys = []
     for k in (0.5, 1.0):
         opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 1.6 * k)))
-        slide = _vec(-0.1 * m.x * e, (0.05 * e - 0.2 * (m.y - (L.MOUTH_Y - 0.1)) * t) * k,
-                     (0.16 * t + 0.06 * e) * k, n)
+        slide = _vec(-0.1 * m.x * e * k,
+                     TONGUE_OUT_LIFT[k] * e - 0.2 * (m.y - (L.MOUTH_Y - 0.1)) * t * k,
+                     TONGUE_OUT_FORWARD[k] * (0.7 * t + 0.3 * e), n)
         keys.append((k, opened - m.a.v + slide))
     return keys
 

@@ -141,12 +141,15 @@ def lid(centre: tuple[float, float, float], side: int, upper: bool) -> Piece:
 def teeth(upper: bool) -> Piece:
     """A rounded bar swept along an elliptic arch behind the lips."""
     s = np.linspace(-1.35, 1.35, 15)
-    a, b, z0 = 0.17, 0.24, 0.665
+    # the lower arch a little inside the upper one (an overbite), so the rows never meet
+    a, b, z0 = (0.17, 0.24, 0.665) if upper else (0.16, 0.23, 0.652)
     cx, cz = a * np.sin(s), z0 - b * (1 - np.cos(s))
     out = np.stack([np.sin(s) / a, np.zeros_like(s), np.cos(s) / b * 0 + 1 / b * np.cos(s)], 1)
     out /= np.linalg.norm(out, axis=1, keepdims=True)
     h = 0.062
-    y_edge = L.MOUTH_Y + 0.01 if upper else L.MOUTH_Y - 0.034
+    # The upper incisors reach a little below the mouth line (hidden by the sealed lips, shown
+    # as soon as they part: "ee", "aa", f and v); the lower ones sit below them.
+    y_edge = L.MOUTH_Y - 0.02 if upper else L.MOUTH_Y - 0.045
     sgn = 1.0 if upper else -1.0
     # section: (outward offset, vertical offset from the biting edge)
     sec = [(-0.018, sgn * h), (-0.02, sgn * 0.02), (-0.012, 0.0), (0.0, 0.0), (0.008, sgn * 0.02), (0.006, sgn * h)]
