@@ -28,6 +28,7 @@ from ruth_engine.tiers.errors import TierError
 
 if TYPE_CHECKING:
     from ruth_engine.animate.settings import Coarticulation, Jogs
+    from ruth_engine.animate.gaze import Gaze
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
@@ -247,7 +248,8 @@ def _still(args: argparse.Namespace) -> int:
         raise ScheduleError(f"--at {args.at} lies outside the schedule's audio "
                             f"(0 to {schedule.duration:.3f} s)")
     coarticulation, jogs = _animation_settings(args)
-    params = params_at(schedule, args.at, coarticulation=coarticulation, jogs=jogs)
+    params = params_at(schedule, args.at, coarticulation=coarticulation, jogs=jogs,
+                       gaze=_gaze_settings(args))
     render_png(params, args.out, size=args.size, view=args.view)
     print(f"still: {args.out}")
     return EXIT_OK
@@ -280,7 +282,7 @@ def _render(args: argparse.Namespace) -> int:
     coarticulation, jogs = _animation_settings(args)
     info = render_video(schedule, audio, args.out, size=args.size, fps=args.fps,
                         view=args.view, progress=ProgressBar(sys.stderr),
-                        coarticulation=coarticulation, jogs=jogs)
+                        coarticulation=coarticulation, jogs=jogs, gaze=_gaze_settings(args))
     took = time.monotonic() - started
     print(f"video: {info.path} ({info.frames} frames at {info.fps} fps, "
           f"{info.video_seconds:.2f} s; rendered in {took:.1f} s)")
@@ -292,6 +294,16 @@ def _add_animation_options(p: argparse.ArgumentParser) -> None:
                    "laid over ruth_engine/data/coarticulation.toml")
     p.add_argument("--jogs", metavar="FILE", help="head-movement settings (TOML) laid over "
                    "ruth_engine/data/jogs.toml")
+    p.add_argument("--gaze", metavar="FILE", help="eye-movement settings (TOML) laid over "
+                   "ruth_engine/data/gaze.toml")
+    p.add_argument("--fixed-gaze", action="store_true", help="no idle saccades or fixation "
+                   "shifts: the eyes hold the viewer (for controlled stimuli)")
+
+
+def _gaze_settings(args: argparse.Namespace) -> Gaze:
+    from ruth_engine.animate.gaze import load_gaze
+
+    return load_gaze(args.gaze, idle=False if args.fixed_gaze else None)
 
 
 def _animation_settings(args: argparse.Namespace) -> tuple[Coarticulation, Jogs]:

@@ -1,7 +1,8 @@
 """Schedule -> face parameters over time: every parameter of every frame at once.
 
 The arrow "animation schedule -> face parameters(t)" of the pipeline: a pure function of the
-schedule, the frame rate and the settings, deterministic (no randomness, no clock).
+schedule, the frame rate and the settings, deterministic (no clock; the idle gaze's saccades
+are drawn from the gaze settings' seed, so the same input gives bit-identical output).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy.typing as npt
 from ruth_engine.animate import actions as act
 from ruth_engine.animate.coarticulation import mouth, segments
 from ruth_engine.animate.errors import AnimationError
+from ruth_engine.animate.gaze import Gaze, default_gaze, eyes, plan
 from ruth_engine.animate.settings import (HEAD_POSE, Coarticulation, Jogs,
                                           default_coarticulation, default_jogs)
 from ruth_engine.face.params import (DEFORMATIONS, EXPRESSION_DEFORMATIONS, PARAMETER_NAMES,
@@ -68,30 +70,33 @@ def frame_count(duration: float, fps: float) -> int:
 
 
 def animate(schedule: Schedule, fps: float, *, coarticulation: Coarticulation | None = None,
-            jogs: Jogs | None = None) -> FaceTrack:
+            jogs: Jogs | None = None, gaze: Gaze | None = None) -> FaceTrack:
     """Every face parameter at every frame ``i / fps`` of the schedule's audio."""
     if not (math.isfinite(fps) and fps > 0.0):
         raise AnimationError(f"frame rate must be a positive number, not {fps!r}")
     times = np.arange(frame_count(schedule.duration, fps), dtype=np.float64) / fps
-    values = evaluate(schedule, times, coarticulation=coarticulation, jogs=jogs)
+    values = evaluate(schedule, times, coarticulation=coarticulation, jogs=jogs, gaze=gaze)
     values.setflags(write=False)
     return FaceTrack(t0=0.0, dt=1.0 / fps, names=PARAMETER_NAMES, values=values)
 
 
 def params_at(schedule: Schedule, t: float, *, coarticulation: Coarticulation | None = None,
-              jogs: Jogs | None = None) -> FaceParams:
+              jogs: Jogs | None = None, gaze: Gaze | None = None) -> FaceParams:
     """The face at time ``t`` (seconds), for stills."""
     if not math.isfinite(t):
         raise AnimationError(f"time must be a finite number of seconds, not {t!r}")
     row = evaluate(schedule, np.array([t], dtype=np.float64), coarticulation=coarticulation,
-                   jogs=jogs)[0]
+                   jogs=jogs, gaze=gaze)[0]
     return FaceParams(**{n: float(v) for n, v in zip(PARAMETER_NAMES, row)})
 
 
 def evaluate(schedule: Schedule, times: npt.ArrayLike, *,
-             coarticulation: Coarticulation | None = None, jogs: Jogs | None = None) -> Array:
+             coarticulation: Coarticulation | None = None, jogs: Jogs | None = None,
+             gaze: Gaze | None = None) -> Array:
     """Every face parameter (PARAMETER_NAMES order) at each time: (n_t, n_params)."""
     model = coarticulation or default_coarticulation()
+    eye_settings = gaze or default_gaze()
+    saccades = plan(schedule, eye_settings)  # drawn once for the whole schedule
     t_all = np.asarray(times, dtype=np.float64).reshape(-1)
     segs = segments(schedule.visemes, model)
     expr_goals = act.expression_goals(schedule.actions)  # (n_a, 5)
@@ -108,6 +113,9 @@ def evaluate(schedule: Schedule, times: npt.ArrayLike, *,
         out[lo:lo + len(t), expression] = faces
         out[lo:lo + len(t), speech] = mouth(t, segs, faces[:, smile], model)
         out[lo:lo + len(t), head] = act.pose(templates, pose_goals)
+        out[lo:lo + len(t), _COLUMNS["eye_yaw"]], out[lo:lo + len(t), _COLUMNS["eye_pitch"]] = eyes(
+            t, out[lo:lo + len(t), _COLUMNS["head_pitch"]], out[lo:lo + len(t), _COLUMNS["head_yaw"]],
+            saccades, eye_settings)
     deform = [_COLUMNS[n] for n in DEFORMATIONS]
     out[:, deform] = np.clip(out[:, deform], 0.0, 1.0)
     return out

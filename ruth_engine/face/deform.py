@@ -10,10 +10,12 @@ and moves about the neck pivot, the effect fading down the neck by ``head_weight
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import NDArray
 
-from ruth_engine.face.model import HeadModel
+from ruth_engine.face.model import HeadModel, Part
 from ruth_engine.face.params import DEFORMATIONS, FaceParams
 from ruth_engine.face.rigid import axis_angle, euler, rotate_weighted
 
@@ -53,6 +55,42 @@ def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
     return pos, nrm
 
 
+# How far the lids follow the eyes' vertical turn (the upper lid rides with the gaze, the lower
+# one less), so looking down lowers the upper lid and looking up lifts it: no staring sclera
+# above the iris, no lid over the pupil.
+LID_FOLLOW_UPPER = 0.75
+LID_FOLLOW_LOWER = 0.35
+
+
+@lru_cache(maxsize=4)
+def lid_groups(model: HeadModel) -> tuple[tuple[int, NDArray[np.int64], bool], ...]:
+    """The four lid shells as (eye 0 or 1, vertex indices, is the upper lid): the connected
+    pieces of the LID part, told apart by side and by where their front lies."""
+    lids = np.nonzero(model.part == Part.LID)[0]
+    if len(lids) == 0:
+        return ()
+    label = np.arange(model.n_vertices)
+    tri = model.triangles[np.all(np.isin(model.triangles, lids), axis=1)].astype(np.int64)
+    while True:  # propagate the smallest label across triangles until nothing changes
+        low = label[tri].min(axis=1)
+        new = label.copy()
+        for k in range(3):
+            np.minimum.at(new, tri[:, k], low)
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    groups = []
+    for root in np.unique(label[lids]):
+        idx = lids[label[lids] == root]
+        eye = 0 if model.positions[idx, 0].mean() < 0 else 1
+        c = model.eye_centres[eye]
+        front = idx[model.positions[idx, 2] > c[2] + 0.08]
+        upper = bool(len(front) and model.positions[front, 1].mean() > c[1])
+        groups.append((eye, idx, upper))
+    return tuple(groups)
+
+
 def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
     if params.eye_yaw == 0.0 and params.eye_pitch == 0.0:
         return
@@ -62,6 +100,14 @@ def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
         c = model.eye_centres[e]
         pos[sel] = (pos[sel] - c) @ rot.T + c
         nrm[sel] = nrm[sel] @ rot.T
+    if params.eye_pitch == 0.0:
+        return
+    for e, idx, upper in lid_groups(model):
+        follow = LID_FOLLOW_UPPER if upper else LID_FOLLOW_LOWER
+        lid_rot = euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32)
+        c = model.eye_centres[e]
+        pos[idx] = (pos[idx] - c) @ lid_rot.T + c
+        nrm[idx] = nrm[idx] @ lid_rot.T
 
 
 def move_head(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> tuple[F32, F32]:

@@ -12,7 +12,7 @@ from typing import Any
 
 from ruth_engine.errors import RuthError
 from ruth_engine.face.params import PARAMETER_NAMES, POSE, ParamError, parse_params
-from ruth_engine.render.camera import VIEW_NAMES
+from ruth_engine.render.camera import VIEW_NAMES as VIEW_NAMES  # re-exported for the CLI
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1

@@ -18,6 +18,7 @@ import av
 import numpy as np
 import numpy.typing as npt
 
+from ruth_engine.animate.gaze import Gaze
 from ruth_engine.animate.settings import Coarticulation, Jogs
 from ruth_engine.animate.track import FaceTrack, animate
 from ruth_engine.audio import read_audio
@@ -52,9 +53,9 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
                  supersample: int = 1, progress: Progress | None = None,
                  coarticulation: Coarticulation | None = None,
                  jogs: Jogs | None = None, compose: Compose | None = None,
-                 renderer: HeadRenderer | None = None) -> VideoInfo:
+                 renderer: HeadRenderer | None = None, gaze: Gaze | None = None) -> VideoInfo:
     """Render every frame of ``schedule`` with its audio into ``out_path`` (.mp4);
-    ``coarticulation`` and ``jogs`` replace the default animation settings; ``compose``
+    ``coarticulation``, ``jogs`` and ``gaze`` replace the default animation settings; ``compose``
     turns each rendered face into the frame encoded; ``renderer`` replaces the shared
     standalone one (a thread of its own needs a context of its own). An exception from
     ``progress`` or ``compose`` (a cancel) stops the render and leaves no file."""
@@ -64,7 +65,7 @@ def render_video(schedule: Schedule, audio_path: str | Path, out_path: str | Pat
     if not out.parent.is_dir():
         raise VideoError(f"{out}: the folder {out.parent} does not exist")
     samples, rate = read_audio(audio_path)
-    track = animate(schedule, fps, coarticulation=coarticulation, jogs=jogs)
+    track = animate(schedule, fps, coarticulation=coarticulation, jogs=jogs, gaze=gaze)
     n_frames = track.values.shape[0]
     video_seconds = n_frames / fps
     samples = _fit(samples, round(video_seconds * rate))
