@@ -15,6 +15,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
+from ruth_engine.face.build.layout import JAW_OPEN_DEG, TONGUE_OUT_JAW_DEG
 from ruth_engine.face.model import HeadModel, Part
 from ruth_engine.face.params import DEFORMATIONS, FaceParams
 from ruth_engine.face.rigid import axis_angle, euler, rotate_weighted
@@ -42,9 +43,30 @@ def key_weights(model: HeadModel, values: F64) -> F64:
     return w
 
 
+_JAW = DEFORMATIONS.index("jaw")
+_TONGUE_UP = DEFORMATIONS.index("tongue_up")
+_TONGUE_OUT = DEFORMATIONS.index("tongue_out")
+
+
+def effective_values(params: FaceParams) -> F64:
+    """The deformation values the keys are driven by (len(DEFORMATIONS),): the parameters,
+    except that the tongue cannot both curl up to the palate and come out between the teeth,
+    so ``tongue_out`` takes over from ``tongue_up`` (tongue_up * max(0, 1 - 2 tongue_out));
+    and the jaw opens no further than its own full opening, however much of it tongue_out
+    (which parts the jaw a little to let the tongue through) has already used. Every other
+    deformation acts alone; with these rules any combination of extremes keeps the tongue,
+    teeth and lips apart (tests/face/test_extremes.py)."""
+    values = np.array(params.deformation_values())
+    out = values[_TONGUE_OUT]
+    values[_TONGUE_UP] *= max(0.0, 1.0 - 2.0 * out)
+    used = TONGUE_OUT_JAW_DEG / JAW_OPEN_DEG * min(1.0, 4.0 * out)
+    values[_JAW] = min(values[_JAW], 1.0 - used)
+    return values
+
+
 def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
     """Positions and (unnormalised) normals after the keyed deformations only."""
-    w = key_weights(model, np.array(params.deformation_values()))
+    w = key_weights(model, effective_values(params))
     active = np.nonzero(w > 0.0)[0]
     pos = model.positions.copy()
     nrm = model.normals.copy()

@@ -72,7 +72,7 @@ def _vec(dx: F | float, dy: F | float, dz: F | float, n: int) -> F:
 def jaw_weight(m: Masks) -> F:
     w = m.low_wide * smoothstep(-0.3, 0.25, m.z) * smoothstep(-1.15, -0.8, m.y) * m.skin
     w = np.where(m.part(Part.TEETH, lid=3), 1.0, w)
-    w = np.where(m.part(Part.TONGUE), 0.92, w)
+    w = np.where(m.part(Part.TONGUE), 1.0, w)  # the tongue rides on the jaw with the lower teeth
     return w
 
 
@@ -114,7 +114,7 @@ def stretch(m: Masks) -> Keys:
 
 def lower_corners(m: Masks) -> Keys:
     n = len(m.x)
-    dy = (-0.032 * m.corner + 0.01 * (1 - np.minimum(m.corner, 1)) * m.low) * m.mouth
+    dy = (-0.032 * m.corner + 0.003 * (1 - np.minimum(m.corner, 1)) * m.low) * m.mouth
     return [(1.0, _vec(0.0, dy, -0.005 * m.corner * m.mouth, n))]
 
 
@@ -159,25 +159,27 @@ def tongue_up(m: Masks) -> Keys:
     return [(0.5, _vec(0.0, 0.07 * e ** 1.5, -0.015 * e, n)), (1.0, _vec(0.0, 0.12 * e ** 1.5, -0.04 * e, n))]
 
 
-TONGUE_OUT_JAW_DEG = 3.0  # the jaw drops a little so the tongue passes between the teeth
+TONGUE_OUT_JAW_DEG = L.TONGUE_OUT_JAW_DEG  # the jaw drops a little so the tongue passes between the teeth
 # Per key: how far the tip rises (it comes to the gap between the incisors' edges, ahead of
 # them, so it shows between the teeth in a front view) and how far the tongue comes forward.
-TONGUE_OUT_LIFT = {0.5: 0.09, 1.0: 0.105}
-TONGUE_OUT_FORWARD = {0.5: 0.085, 1.0: 0.175}
+# The jaw opens first (fully by the first key), so the tongue never meets closed teeth.
+TONGUE_OUT_LIFT = {0.25: 0.085, 0.5: 0.105, 1.0: 0.125}
+TONGUE_OUT_FORWARD = {0.25: 0.04, 0.5: 0.145, 1.0: 0.235}
 
 
 def tongue_out(m: Masks) -> Keys:
     """The tongue slides forward between the teeth, flattening; the jaw parts a little with it
-    (two keys, so the jaw follows its arc and the tongue clears the teeth all the way)."""
+    (three keys, so the jaw follows its arc and the tongue clears the teeth all the way)."""
     t = m.part(Part.TONGUE)
     e = m.a.extra * t
     n = len(m.x)
     w = jaw_weight(m)
     keys = []
-    for k in (0.5, 1.0):
-        opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 1.6 * k)))
-        slide = _vec(-0.1 * m.x * e * k,
-                     TONGUE_OUT_LIFT[k] * e - 0.2 * (m.y - (L.MOUTH_Y - 0.1)) * t * k,
+    for k in TONGUE_OUT_LIFT:
+        opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 4.0 * k)))
+        # narrower and flatter as it comes out, so it passes between the rows of teeth
+        slide = _vec(-0.35 * m.x * t * k,
+                     TONGUE_OUT_LIFT[k] * e - 0.4 * (m.y - (L.MOUTH_Y - 0.1)) * t * k,
                      TONGUE_OUT_FORWARD[k] * (0.7 * t + 0.3 * e), n)
         keys.append((k, opened - m.a.v + slide))
     return keys

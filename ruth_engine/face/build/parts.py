@@ -170,8 +170,9 @@ def _fix_outward(v: F, t: I, inside: F) -> Piece:
 
 
 def tongue() -> Piece:
-    c = np.array([0.0, L.MOUTH_Y - 0.1, 0.47])
-    r = np.array([0.135, 0.05, 0.22])
+    # inside the lower arch, its tip behind the lower incisors
+    c = np.array([0.0, L.MOUTH_Y - 0.1, 0.41])
+    r = np.array([0.12, 0.05, 0.2])
     rows, cols = 9, 14
     th = np.linspace(0, np.pi, rows)[:, None]
     ph = np.linspace(0, 2 * np.pi, cols, endpoint=False)[None, :]
