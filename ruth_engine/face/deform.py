@@ -124,9 +124,10 @@ def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
         nrm[sel] = nrm[sel] @ rot.T
     if params.eye_pitch == 0.0:
         return
+    rots = {upper: euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32)
+            for upper, follow in ((True, LID_FOLLOW_UPPER), (False, LID_FOLLOW_LOWER))}
     for e, idx, upper in lid_groups(model):
-        follow = LID_FOLLOW_UPPER if upper else LID_FOLLOW_LOWER
-        lid_rot = euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32)
+        lid_rot = rots[upper]
         c = model.eye_centres[e]
         pos[idx] = (pos[idx] - c) @ lid_rot.T + c
         nrm[idx] = nrm[idx] @ lid_rot.T
