@@ -78,8 +78,10 @@ void material(out vec3 albedo, out float spec, out float shine) {
         float pupil = edge(v_f1.y - 22.0);
         float t = clamp(v_f1.y / 22.0, 0.0, 1.0);
         vec3 ic = mix(IRIS_OUT, IRIS_IN, smoothstep(0.1, 0.9, t));
+        // a dark limbal ring at the iris edge and soft bands across the iris: iris detail
+        ic *= mix(0.55, 1.0, smoothstep(0.0, 0.25, t)) * (0.92 + 0.08 * cos(v_f1.y * 0.9));
         albedo = mix(mix(SCLERA, ic, iris), PUPIL, pupil);
-        spec = 0.7; shine = 90.0;
+        spec = 1.0; shine = 45.0;  // a catchlight on the cornea
     } else if (v_part == 2) {
         albedo = mix(SKIN, LASH, edge(v_f1.z));
     } else if (v_part == 3) {
