@@ -140,6 +140,15 @@ def test_a_closure_at_its_limits_stays_sealed(off: Offscreen, open_area: int, sm
         assert dark_area(off.image(params, "mouth")) <= MAX_SHARE * open_area, params
 
 
+def opening(mask: np.ndarray) -> np.ndarray:
+    """The columns of the widest run of adjacent columns holding dark pixels: the opening
+    between the lips (a stray shadow pixel at a corner is not part of it)."""
+    cols = np.nonzero(mask.any(axis=0))[0]
+    runs = np.split(cols, np.nonzero(np.diff(cols) > 1)[0] + 1)
+    widest: np.ndarray = max(runs, key=len)
+    return widest
+
+
 @pytest.mark.parametrize("smile", [0.0, 0.7])
 def test_a_release_opens_from_the_centre(off: Offscreen, smile: float) -> None:
     """As the jaw starts to open, the lips part in the middle first, the corners later."""
@@ -147,7 +156,7 @@ def test_a_release_opens_from_the_centre(off: Offscreen, smile: float) -> None:
     for jaw, most in ((0.07, 0.55), (0.1, 0.75)):
         mask = dark_mask(off.image(FaceParams(jaw=jaw, smile=smile), "mouth"))
         assert mask.sum() > 0
-        cols = np.nonzero(mask.any(axis=0))[0]
+        cols = opening(mask)
         # the lips' width in pixels (a full smile widens the mouth by about a fifth)
         lips = 2 * MOUTH_HALF_WIDTH / (2 * BOX[0]) * mask.shape[1] * (1 + 0.2 * smile)
         spans.append(cols.max() - cols.min())

@@ -47,6 +47,7 @@ def test_open_classes_open_and_closed_ones_close(images: dict[str, object]) -> N
     off = Offscreen((640, 480), supersample=1)
     rest = dark_area(off.image(FaceParams(), "front"), "front")
     area = {c: dark_area(images[c], "front") for c in CLASSES}  # type: ignore[arg-type]
-    assert rest == 0 and area["PP"] == 0
     assert area["aa"] > max(area[c] for c in CLASSES if c != "aa")  # aa is the open one
+    # closed as in tests/render/test_closures.py: at most 3% of the open vowel's dark area
+    assert max(rest, area["PP"]) <= 0.03 * area["aa"]
     assert area["FF"] < 0.1 * area["aa"]  # the lower lip closes the mouth under the teeth

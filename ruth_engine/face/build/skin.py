@@ -20,7 +20,7 @@ def _mirror(p: F) -> F:
 
 
 def cranium(p: F) -> F:
-    return ellipsoid(p, (0.0, 0.22, -0.08), (0.76, 0.9, 0.9))
+    return ellipsoid(p, (0.0, 0.22, -0.05), (0.76, 0.88, 0.86))
 
 
 def face_mass(p: F) -> F:
@@ -124,9 +124,11 @@ LOCKS = (
     ((-0.3, 0.95, 0.35), (-0.2, 0.55, 0.77)),
     ((-0.45, 0.85, 0.3), (-0.58, 0.42, 0.47)),
 )
-TUFTS = (  # volume at the back of the crown and the nape
-    ((0.0, 0.8, -0.5), (0.5, 0.36, 0.36)),
-    ((0.0, 0.32, -0.72), (0.52, 0.42, 0.27)),
+TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and the nape
+    ((0.0, 0.78, -0.3), (0.62, 0.3, 0.55)),
+    ((0.0, 0.32, -0.66), (0.52, 0.42, 0.25)),
+    ((-0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
+    ((0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
 )
 
 
@@ -139,8 +141,8 @@ def hair(p: F) -> F:
     g = np.clip((p[:, 1] - h) / (0.16 - 0.06 * front), 0.0, 1.0)  # a smoothstep, narrower at the front
     grow = g * g * (3.0 - 2.0 * g)
     # fuller over the forehead: the fringe stands off the brow in a soft roll
-    thick = (0.035 + 0.1 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
-    cap = ellipsoid(p, (0.0, 0.22, -0.08), (0.76, 0.9, 0.9)) - thick
+    thick = (0.035 + 0.07 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
+    cap = cranium(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
     return cap
