@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ruth_engine.export.frames import Frames
-from ruth_engine.face.deform import key_weights
+from ruth_engine.face.deform import effective_deformations, key_weights
 from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 from ruth_engine.face.params import DEFORMATIONS
 from ruth_engine.face.rigid import euler
@@ -180,7 +180,8 @@ def morph_targets(model: HeadModel) -> Targets:
 def target_weights(model: HeadModel, targets: Targets, frames: Frames) -> F64:
     """Each target's weight at each frame: (n_frames, n_targets), each in [0, 1]."""
     deform = np.stack([frames.column(n) for n in DEFORMATIONS], axis=1)
-    keys = np.stack([key_weights(model, row) for row in deform])  # (n_frames, n_keys)
+    # the couplings of deform.effective_values (the tongue and the jaw) applied per frame
+    keys = np.stack([key_weights(model, effective_deformations(row)) for row in deform])
     out: F64 = np.clip(keys @ targets.from_keys, 0.0, 1.0)
     return out
 

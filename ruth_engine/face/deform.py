@@ -56,7 +56,13 @@ def effective_values(params: FaceParams) -> F64:
     (which parts the jaw a little to let the tongue through) has already used. Every other
     deformation acts alone; with these rules any combination of extremes keeps the tongue,
     teeth and lips apart (tests/face/test_extremes.py)."""
-    values = np.array(params.deformation_values())
+    return effective_deformations(np.array(params.deformation_values()))
+
+
+def effective_deformations(raw: F64) -> F64:
+    """:func:`effective_values` of deformation values (len(DEFORMATIONS),) as they are
+    (exporters sample the parameters as arrays)."""
+    values: F64 = np.array(raw, dtype=np.float64)
     out = values[_TONGUE_OUT]
     values[_TONGUE_UP] *= max(0.0, 1.0 - 2.0 * out)
     used = TONGUE_OUT_JAW_DEG / JAW_OPEN_DEG * min(1.0, 4.0 * out)

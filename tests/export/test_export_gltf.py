@@ -82,7 +82,10 @@ def test_morph_targets_reproduce_ruths_deformation(seed: int) -> None:
     w = target_weights(model, targets, frames)[0]
     got = model.positions + np.tensordot(w, targets.positions, axes=1)
     assert np.abs(got - expected).max() < 1e-5
-    assert np.allclose(w[:len(DEFORMATIONS)], [getattr(params, n) for n in DEFORMATIONS])
+    from ruth_engine.face.deform import effective_values
+
+    # each deformation's own target carries its value, the tongue and jaw couplings applied
+    assert np.allclose(w[:len(DEFORMATIONS)], effective_values(params))
 
 
 def test_animation_lasts_the_speech_and_moves_face_and_head(glb: bytes, schedule: Schedule) -> None:
