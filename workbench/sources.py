@@ -6,53 +6,21 @@ Each function returns a job for the loader: a function of no arguments that buil
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Callable
 from pathlib import Path
-
 
 from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup
 from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.io import load_schedule
-from ruth_engine.speech.festival import FestivalProcess
-from ruth_engine.speech.synthesize import Speech, synthesize
-from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
 from workbench.document import Loaded
 from workbench.loader import Job
 from workbench.sampled import pitch_track
 
 AUDIO_NAME = "speech.wav"  # what a synthesised document's schedule names as its audio
 
-Synthesiser = Callable[[Markup], Speech]
-
-
-class FestivalSynthesiser:
-    """Festival through the engine; one child process, started on first use."""
-
-    def __init__(self, voice: str = DEFAULT_VOICE) -> None:
-        self.voice = voice
-        self._festival: FestivalProcess | None = None
-        self._lock = threading.Lock()
-
-    def __call__(self, markup: Markup) -> Speech:
-        with self._lock:
-            if self._festival is None:
-                self._festival = FestivalProcess()
-                self._festival.start(preload=VOICES[self.voice].selection_call())
-            return synthesize(markup, self.voice, self._festival)
-
-    def set_voice(self, voice: str) -> None:
-        """Speak with ``voice`` from the next call (Festival is started again)."""
-        if voice != self.voice:
-            self.close()
-            self.voice = voice
-
-    def close(self) -> None:
-        with self._lock:
-            if self._festival is not None:
-                self._festival.close()
-                self._festival = None
+__all__ = ["AUDIO_NAME", "FestivalSynthesiser", "Synthesiser", "schedule_file_job",
+           "synthesis_job"]
 
 
 def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:

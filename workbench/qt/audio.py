@@ -1,37 +1,26 @@
-"""Sound output: the paper's sound thread, a QThread whose timer keeps a
-:class:`workbench.pulse.PulseSink` fed in 20 ms units through
-:class:`workbench.sound.SoundPlayer`; its :class:`PlayedTime` is the animation clock's time
-source, so the face follows the sound actually played (written less the server's latency).
+"""Sound output: the paper's sound thread, a QThread whose timer keeps the engine's sink
+(``ruth_engine.live.output.open_sink``: PulseAudio, else PortAudio) fed in 20 ms units
+through :class:`ruth_engine.live.sound.SoundPlayer`; its :class:`PlayedTime` is the
+animation clock's time source, so the face follows the sound actually played (written
+less the server's latency).
 
-Why PulseAudio's own API and not QAudioSink: see ``workbench/pulse.py`` (QAudioSink's count
-ran 0.25 s ahead of the sound heard). With no sound server, :func:`make_sound_output`
-returns None and playback runs on the system clock.
+Why PulseAudio's own API and not QAudioSink: see ``ruth_engine/live/pulse.py``
+(QAudioSink's count ran 0.25 s ahead of the sound heard). With no sound device,
+:func:`make_sound_output` returns None and playback runs on the system clock.
 """
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
 from PySide6.QtCore import QObject, Qt, QThread, QTimer, Signal, Slot
 
-from workbench.pulse import PulseSink, PulseUnavailable
-from workbench.sound import PlayedTime, SoundPlayer
+from ruth_engine.live.output import OpenedSink, open_sink, sound_server_present
+from ruth_engine.live.sound import PlayedTime, Sink, SoundPlayer
 
 TICK_MS = 5  # how often the sound thread tops up the sink
-
-
-def sound_server_present() -> bool:
-    """Whether a PulseAudio (or PipeWire-Pulse) server is there to talk to, asked before
-    connecting: libpulse would otherwise try to start a server of its own."""
-    server = os.environ.get("PULSE_SERVER")
-    if server:
-        return not server.startswith("unix:") or Path(server[5:]).exists()
-    runtime = os.environ.get("XDG_RUNTIME_DIR") or f"/run/user/{os.getuid()}"
-    return (Path(runtime) / "pulse" / "native").exists()
 
 
 @dataclass(frozen=True)
@@ -49,10 +38,11 @@ class PlayRequest:
 class _SoundWorker(QObject):
     """Lives on the sound thread: owns the sink and the timer that feeds it."""
 
-    def __init__(self, played: PlayedTime) -> None:
+    def __init__(self, played: PlayedTime, sink: Sink) -> None:
         super().__init__()
         self._played = played
-        self._sink: PulseSink | None = None
+        self._opened_sink = sink
+        self._sink: Sink | None = None
         self._player: SoundPlayer | None = None
         self._timer: QTimer | None = None
 
@@ -62,7 +52,7 @@ class _SoundWorker(QObject):
         run, samples, rate, start, end, loop = (request.run, request.samples, request.rate,
                                                 request.start, request.end, request.loop)
         if self._player is None:
-            self._sink = PulseSink()
+            self._sink = self._opened_sink
             self._player = SoundPlayer(self._sink, self._played)
             self._timer = QTimer(self)
             self._timer.setTimerType(Qt.TimerType.PreciseTimer)
@@ -82,8 +72,9 @@ class _SoundWorker(QObject):
     @Slot()
     def close(self) -> None:
         self.stop()
-        if self._sink is not None:
-            self._sink.close()
+        close = getattr(self._opened_sink, "close", None)
+        if callable(close):
+            close()
         QThread.currentThread().quit()
 
     def _tick(self) -> None:
@@ -100,12 +91,13 @@ class SoundOutput(QObject):
     _stop = Signal()
     _close = Signal()
 
-    def __init__(self, parent: QObject | None = None) -> None:
+    def __init__(self, opened: OpenedSink, parent: QObject | None = None) -> None:
         super().__init__(parent)
+        self.backend, self.detail = opened.backend, opened.detail  # "pulse" or "portaudio"
         self.played = PlayedTime()
         self._thread = QThread()
         self._thread.setObjectName("RUTH sound")
-        self._worker = _SoundWorker(self.played)
+        self._worker = _SoundWorker(self.played, opened.sink)
         self._worker.moveToThread(self._thread)
         self._play.connect(self._worker.play)
         self._stop.connect(self._worker.stop)
@@ -131,12 +123,8 @@ class SoundOutput(QObject):
 
 def make_sound_output(parent: QObject | None = None) -> SoundOutput | None:
     """The sound output, or None where there is no sound device (system clock then)."""
-    if not sound_server_present():
-        return None
-    try:
-        probe = PulseSink()
-        probe.begin(16000)
-        probe.close()
-    except PulseUnavailable:
-        return None
-    return SoundOutput(parent)
+    opened = open_sink()
+    return None if opened is None else SoundOutput(opened, parent)
+
+
+__all__ = ["PlayRequest", "SoundOutput", "make_sound_output", "sound_server_present"]

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from PySide6.QtWidgets import QLabel
+
 from ruth_engine.speech.voices import DEFAULT_VOICE
 from workbench.clock import AnimationClock, TimeSource
 from workbench.document import Document
 from workbench.loader import Loader, SyncLoader
-from workbench.qt.audio import make_sound_output
+from workbench.qt.audio import SoundOutput, make_sound_output
 from workbench.qt.model import QtDocument, ReplyBridge
 from workbench.qt.playback import Playback
 from workbench.qt.window import MainWindow
@@ -53,4 +55,12 @@ def build_workbench(voice: str = DEFAULT_VOICE, synthesiser: Synthesiser | None 
     clock = AnimationClock(source) if source is not None else AnimationClock()
     playback = Playback(qdoc, clock, qdoc, sound)
     window = MainWindow(qdoc, session, playback)
+    window.statusBar().addPermanentWidget(QLabel(sound_label(sound, time_source is not None)))
     return Workbench(document, qdoc, session, loader, synth, playback, window)
+
+
+def sound_label(sound: SoundOutput | None, injected_clock: bool = False) -> str:
+    """What the status bar says about the sound: the backend chosen, or why there is none."""
+    if sound is not None:
+        return f"sound: {sound.backend} ({sound.detail})"
+    return "sound: none (test clock)" if injected_clock else "sound: none (system clock)"

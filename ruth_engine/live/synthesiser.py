@@ -1,0 +1,50 @@
+"""Festival for the real-time pipeline: one child process, started on first use, shared by
+the requests of one loader (the workbench's and ``ruth live``'s)."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+from ruth_engine.markup.model import Markup
+from ruth_engine.speech.festival import FestivalProcess
+from ruth_engine.speech.synthesize import Speech, synthesize
+from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+
+Synthesiser = Callable[[Markup], Speech]
+
+
+class FestivalSynthesiser:
+    """Festival through the engine; one child process, started on first use."""
+
+    def __init__(self, voice: str = DEFAULT_VOICE) -> None:
+        self.voice = voice
+        self._festival: FestivalProcess | None = None
+        self._lock = threading.Lock()
+
+    def start(self) -> None:
+        """Start Festival now (it loads its voice while the caller does other things)."""
+        with self._lock:
+            self._process()
+
+    def _process(self) -> FestivalProcess:
+        if self._festival is None:
+            self._festival = FestivalProcess()
+            self._festival.start(preload=VOICES[self.voice].selection_call())
+        return self._festival
+
+    def __call__(self, markup: Markup) -> Speech:
+        with self._lock:
+            return synthesize(markup, self.voice, self._process())
+
+    def set_voice(self, voice: str) -> None:
+        """Speak with ``voice`` from the next call (Festival is started again)."""
+        if voice != self.voice:
+            self.close()
+            self.voice = voice
+
+    def close(self) -> None:
+        with self._lock:
+            if self._festival is not None:
+                self._festival.close()
+                self._festival = None
