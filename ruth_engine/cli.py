@@ -70,7 +70,15 @@ def build_parser() -> argparse.ArgumentParser:
     add_pose_parser(commands)
     _add_convert(commands)
     _add_template(commands)
+    _add_live_and_applications(commands)
     return parser
+
+
+def _add_live_and_applications(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """``ruth live`` (docs/live.md) and the paper's two applications piped into it."""
+    from ruth_engine.live.cli import add_live_parser
+
+    add_live_parser(commands)
 
 
 # -- synth ------------------------------------------------------------------------------

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from ruth_engine.annotate import annotate, is_content_word, spell_number
+from ruth_engine.annotate import accented_words, annotate, is_content_word, spell_number
 from ruth_engine.errors import MarkupError
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
@@ -42,8 +42,45 @@ def test_commas_semicolons_and_colons_end_intermediate_phrases() -> None:
 
 
 def test_long_clause_is_cut_after_every_fourth_content_word() -> None:
+    markup = annotate("Red green blue black of white pink grey.")
+    assert [w.value("tone") for w in markup.words] == [None, None, None, "L-", None, None, None,
+                                                       "L-L%"]
+
+
+def test_a_cut_never_splits_a_noun_phrase() -> None:
+    # the fourth content word is "old": the old cut read "an old L- | spacecraft"
+    markup = annotate("Young scientists found an old spacecraft orbiting the moon.")
+    tones = {w.text: w.value("tone") for w in markup.words}
+    assert tones["old"] is None and tones["spacecraft"] is None
+    assert tones["orbiting"] == "L-" and tones["moon"] == "L-L%"
+
+
+def test_a_run_without_a_constituent_boundary_is_not_cut() -> None:
     markup = annotate("Red green blue black white pink grey.")
-    assert [w.value("tone") for w in markup.words] == [None, None, None, "L-", None, None, "L-L%"]
+    assert [w.value("tone") for w in markup.words][:-1] == [None] * 6
+
+
+def test_negated_contractions_are_all_auxiliaries() -> None:
+    markup = annotate("I can't go, I don't know, it isn't here, we won't stay, they shouldn't care.")
+    for word in ("can't", "don't", "isn't", "won't", "shouldn't"):
+        assert not is_content_word(word)
+    assert all(w.value("accent") is None for w in markup.words
+               if w.text.endswith("n't"))
+
+
+def test_accent_strategies() -> None:
+    text = "Tell me about your mother and your father."
+    def accented(strategy: str) -> list[str]:
+        return [w.text for w in annotate(text, strategy).words if w.value("accent")]
+    assert accented("all") == ["Tell", "mother", "father"]
+    assert accented("final") == ["father"]
+    none = annotate(text, "none")
+    assert [(w.text, w.value("accent")) for w in none.words if w.value("accent")] == [
+        ("father", "L*")]
+    fragment = accented_words("your mother and your father", "none")
+    assert [w.value("accent") for w in fragment] == [None] * 5
+    assert [w.text for w in accented_words("my 2 cats", "all") if w.value("accent")] == [
+        "two", "cats"]
 
 
 def test_no_cut_when_no_content_word_would_follow() -> None:

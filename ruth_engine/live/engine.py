@@ -1,0 +1,391 @@
+"""A live RUTH: the paper's command, loader, display and sound threads (Figure 2) on one
+animation clock, Qt-free.
+
+- **command**: :meth:`LiveRuth.submit` (called by whatever reads the lines: stdin, a
+  socket, the workbench's window) parses a line, answers ``queued`` or ``error`` at once,
+  and posts the request. ``interrupt`` and ``status`` act at once; everything else keeps
+  its place in the queue.
+- **loader**: prepares each utterance request in order (Festival, or saved files), as soon
+  as it is queued, so the next utterance is ready while the current one plays.
+- **display**: takes the queue in order; plays an utterance on the clock, evaluating the
+  face at 60 frames/s on schedule (with no window too: frames are published for whoever
+  draws them), answers ``started`` and ``finished``; runs ``save``, ``wait`` and ``quit``
+  when it reaches them.
+- **sound**: a :class:`~ruth_engine.live.output.SoundThread` when there is a device; its
+  time heard is the clock's source. Without one (``--headless``) the clock is the system's.
+
+Interrupt: the clock stops where it is, the sound fades out over 30 ms, the face is blended
+back to rest over ``REST_SECONDS`` (80 ms) and every queued request is dropped, each with
+an ``interrupted`` event.
+"""
+
+from __future__ import annotations
+
+import collections
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ruth_engine.face.params import PARAMETER_NAMES, FaceParams
+from ruth_engine.live.clock import AnimationClock
+from ruth_engine.live.commands import (IMMEDIATE, MAX_LINE_BYTES, Canned, Command, CommandError,
+                                       Interrupt, Play, Quit, Save, Status, Synthesize,
+                                       Utterance, Wait, command_name, parse_command)
+from ruth_engine.live.events import LiveEvent
+from ruth_engine.live.loader import Loader, Outcome, Request
+from ruth_engine.live.output import SoundThread
+from ruth_engine.live.prepare import FPS, Prepared, prepare, save_prepared
+from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
+
+MAX_QUEUE = 64  # requests waiting (utterances, save, wait, quit); more are refused
+REST_SECONDS = 0.08  # an interrupted face is back at rest after this
+Reply = Callable[[LiveEvent], None]
+REST = np.zeros(len(PARAMETER_NAMES))  # (n_params,) FaceParams() as a row
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One accepted request, as the display thread sees it."""
+
+    request_id: int
+    name: str
+    command: Command
+    reply: Reply
+    received: float  # wall seconds
+
+
+@dataclass(frozen=True)
+class Frame:
+    """The face the display thread evaluated last: what a window draws."""
+
+    request_id: int  # 0: at rest, nothing played yet
+    t: float  # the animation clock
+    params: FaceParams
+    index: int  # frames evaluated so far, all utterances together
+
+
+class LiveRuth:
+    def __init__(self, synthesiser: Synthesiser | None = None, voice: str = "kal",
+                 sound: SoundThread | None = None, max_queue: int = MAX_QUEUE,
+                 fps: float = FPS, log: Callable[[str], None] | None = None) -> None:
+        self._t0 = time.monotonic()
+        self.voice = voice
+        self._synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
+        self.sound = sound
+        self.clock = AnimationClock(sound.played) if sound is not None else AnimationClock()
+        self.max_queue, self.fps = max_queue, fps
+        self._log = log or (lambda message: None)
+        self._lock = threading.Condition()
+        self._queue: collections.deque[Entry] = collections.deque()
+        self._ready: dict[int, Outcome[Prepared]] = {}
+        self._wanted: set[int] = set()  # utterances queued and not dropped
+        self._next_id = 0
+        self._generation = 0  # bumped by every interrupt
+        self._playing: Entry | None = None
+        self._last: tuple[Entry, Prepared] | None = None
+        self._interrupted_by: Entry | None = None
+        self._interrupt_at = 0.0
+        self._closing = False
+        self.quit_requested = threading.Event()
+        self.idle = threading.Event()
+        self.idle.set()
+        self._wake = threading.Event()
+        self._frame = Frame(0, 0.0, FaceParams(), 0)
+        self._loader: Loader[Prepared] = Loader(self._prepared, supersede=False,
+                                                name="ruth-live-loader")
+        self._loader.submit(Request(0, self._warm_up))
+        self._display = threading.Thread(target=self._display_loop, name="ruth-display",
+                                         daemon=True)
+        self._display.start()
+
+    # -- the command thread's side -------------------------------------------------------
+
+    def wall(self) -> float:
+        return time.monotonic() - self._t0
+
+    def submit(self, line: str, reply: Reply, seq: int | None = None) -> int:
+        """Take one command line; answer ``queued`` or ``error`` now. Its request id."""
+        received = self.wall()
+        with self._lock:
+            self._next_id += 1
+            request_id = self._next_id
+        name = command_name(line) or "?"
+        extra: tuple[tuple[str, Any], ...] = (("seq", seq),) if seq is not None else ()
+        try:
+            if len(line.encode("utf-8", "replace")) > MAX_LINE_BYTES:
+                raise CommandError(f"line too long: more than {MAX_LINE_BYTES} bytes")
+            command = parse_command(line)
+        except CommandError as exc:
+            reply(self._error(request_id, name, exc, extra))
+            return request_id
+        entry = Entry(request_id, name, command, reply, received)
+        if isinstance(command, IMMEDIATE):
+            reply(self._event(entry, "queued", *extra))
+            self._immediate(entry)
+            return request_id
+        with self._lock:
+            if len(self._queue) >= self.max_queue:
+                refused = CommandError(f"queue full: {self.max_queue} requests are waiting; "
+                                       "send 'wait' or 'interrupt'")
+                reply(self._error(request_id, name, refused, extra))
+                return request_id
+            self._queue.append(entry)
+            self.idle.clear()
+            if isinstance(command, (Synthesize, Canned, Play)):
+                self._wanted.add(request_id)
+            reply(self._event(entry, "queued", *extra))
+            self._lock.notify_all()
+        if isinstance(command, (Synthesize, Canned, Play)):
+            self._loader.submit(Request(request_id, self._job(request_id, command)))
+        return request_id
+
+    def _immediate(self, entry: Entry) -> None:
+        if isinstance(entry.command, Interrupt):
+            self.interrupt(entry)
+        else:
+            entry.reply(self._event(entry, "finished", *self.status().items()))
+
+    def status(self) -> dict[str, Any]:
+        with self._lock:
+            playing = self._playing.request_id if self._playing else None
+            queued = len(self._queue)
+        return {"state": "playing" if playing is not None else ("busy" if queued else "idle"),
+                "playing": playing, "queued": queued, "frames": self._frame.index,
+                "voice": self.voice, "fps": self.fps,
+                "sound": self.sound.backend if self.sound is not None else "none",
+                "clock": "sound" if self.sound is not None else "system"}
+
+    def interrupt(self, entry: Entry | None = None) -> None:
+        """Stop what plays (the display thread answers ``interrupted``), drop the queue."""
+        with self._lock:
+            self._generation += 1
+            dropped = list(self._queue)
+            self._queue.clear()
+            self._wanted.clear()
+            self._interrupted_by = entry
+            self._interrupt_at = self.wall()
+            self._lock.notify_all()
+        self._wake.set()
+        for queued in dropped:
+            queued.reply(self._event(queued, "interrupted", ("dropped", True)))
+        if entry is not None:
+            entry.reply(self._event(entry, "finished", ("dropped", len(dropped))))
+        self._update_idle()
+
+    def latest_frame(self) -> Frame:
+        return self._frame
+
+    def finish(self, timeout_s: float | None = None) -> bool:
+        """Wait until everything queued has been done (input ended). Whether it was."""
+        return self.idle.wait(timeout_s)
+
+    def close(self) -> None:
+        with self._lock:
+            self._closing = True
+            self._generation += 1
+            self._lock.notify_all()
+        self._wake.set()
+        self._display.join(2.0)
+        self._loader.close(2.0)
+        closer = getattr(self._synth, "close", None)
+        if callable(closer):
+            closer()
+        if self.sound is not None:
+            self.sound.close()
+
+    # -- the loader's side ---------------------------------------------------------------
+
+    def _warm_up(self) -> Prepared:
+        starter = getattr(self._synth, "start", None)
+        if callable(starter):
+            try:
+                starter()
+            except Exception as exc:  # reported once the first utterance needs Festival
+                self._log(f"ruth live: Festival did not start: {exc}")
+        raise _WarmUp()
+
+    def _job(self, request_id: int, utterance: Utterance) -> Callable[[], Prepared]:
+        def job() -> Prepared:
+            with self._lock:
+                if request_id not in self._wanted:
+                    raise _Dropped()
+            return prepare(utterance, self._synth)
+        return job
+
+    def _prepared(self, outcome: Outcome[Prepared]) -> None:
+        if outcome.request_id == 0:
+            return
+        with self._lock:
+            if outcome.request_id in self._wanted:  # else dropped by an interrupt
+                self._ready[outcome.request_id] = outcome
+                self._lock.notify_all()
+
+    # -- the display thread --------------------------------------------------------------
+
+    def _display_loop(self) -> None:
+        while (entry := self._next_entry()) is not None:
+            try:
+                self._run(entry)
+            except Exception as exc:  # never let one request stop the display thread
+                entry.reply(self._error(entry.request_id, entry.name, exc))
+            with self._lock:
+                self._playing = None
+            self._update_idle()
+
+    def _next_entry(self) -> Entry | None:
+        with self._lock:
+            while not self._queue and not self._closing:
+                self._lock.wait()
+            if self._closing:
+                return None
+            return self._queue.popleft()
+
+    def _update_idle(self) -> None:
+        with self._lock:
+            if not self._queue and self._playing is None:
+                self.idle.set()
+
+    def _run(self, entry: Entry) -> None:
+        command = entry.command
+        if isinstance(command, (Synthesize, Canned, Play)):
+            generation = self._generation
+            outcome = self._await(entry.request_id, generation)
+            if outcome is None:  # interrupted while it was being prepared
+                entry.reply(self._event(entry, "interrupted", ("dropped", True)))
+                return
+            if outcome.value is None:
+                entry.reply(self._error(entry.request_id, entry.name,
+                                        RuntimeError(outcome.error or "not prepared")))
+                return
+            self._play(entry, outcome.value, generation)
+        elif isinstance(command, Save):
+            self._save(entry, command.folder)
+        elif isinstance(command, Quit):
+            entry.reply(self._event(entry, "finished"))
+            self.quit_requested.set()
+        else:
+            assert isinstance(command, Wait)
+            entry.reply(self._event(entry, "finished"))
+
+    def _await(self, request_id: int, generation: int) -> Outcome[Prepared] | None:
+        with self._lock:
+            self._playing = None
+            while request_id not in self._ready:
+                if self._generation != generation:
+                    return None
+                self._lock.wait(0.05)
+            return self._ready.pop(request_id)
+
+    def _play(self, entry: Entry, prepared: Prepared, generation: int) -> None:
+        with self._lock:
+            if self._generation != generation:
+                entry.reply(self._event(entry, "interrupted", ("dropped", True)))
+                return
+            self._playing = entry
+            self._wanted.discard(entry.request_id)
+        if self.sound is not None:
+            self.sound.play(prepared.samples, prepared.sample_rate_hz, 0.0, prepared.duration)
+        self.clock.play(0.0, max(prepared.duration, 1e-3))
+        self._last = (entry, prepared)
+        self._show(entry.request_id, prepared, 0.0)
+        entry.reply(self._event(entry, "started", ("duration", round(prepared.duration, 4)),
+                                ("latency", round(self.wall() - entry.received, 4)),
+                                *((("warnings", list(prepared.warnings)),)
+                                  if prepared.warnings else ())))
+        frames = 1
+        period = 1.0 / self.fps
+        began = time.monotonic()
+        while True:  # frames on schedule: frame k at began + k / fps, late ones not made up
+            delay = began + frames * period - time.monotonic()
+            if delay < -period:
+                frames += int(-delay / period)  # skipped while the machine was busy
+                delay = 0.0
+            self._wake.wait(max(0.0, delay))
+            self._wake.clear()
+            if self._generation != generation:
+                self._stop(entry, prepared)
+                return
+            t = self.clock.now()
+            self._show(entry.request_id, prepared, t)
+            frames += 1
+            if not self.clock.playing:
+                break
+        entry.reply(self._event(entry, "finished", ("frames", frames)))
+
+    def _show(self, request_id: int, prepared: Prepared, t: float) -> None:
+        track = prepared.track
+        index = min(max(0, int(t * self.fps)), track.n_frames - 1) if track.n_frames else -1
+        params = track.frame(index) if index >= 0 else FaceParams()
+        self._frame = Frame(request_id, t, params, self._frame.index + 1)
+
+    def _stop(self, entry: Entry, prepared: Prepared) -> None:
+        """Interrupted: clock and sound stop now, the face goes back to rest smoothly."""
+        self.clock.stop()
+        if self.sound is not None:
+            self.sound.stop()
+        t = self.clock.now()
+        by = self._interrupted_by
+        latency = self.wall() - self._interrupt_at
+        entry.reply(self._event(entry, "interrupted", ("played", round(t, 4)),
+                                ("latency", round(latency, 4)),
+                                ("rest_in", REST_SECONDS),
+                                ("by", by.request_id if by is not None else None)))
+        start = np.array([getattr(self._frame.params, n) for n in PARAMETER_NAMES])
+        began = time.monotonic()
+        while (w := (time.monotonic() - began) / REST_SECONDS) < 1.0:
+            blend = w * w * (3.0 - 2.0 * w)  # smoothstep: no jerk at either end
+            self._set_frame(entry.request_id, t, start * (1.0 - blend) + REST * blend)
+            time.sleep(1.0 / self.fps)
+        self._set_frame(0, t, REST)
+
+    def _set_frame(self, request_id: int, t: float, row: np.ndarray[Any, Any]) -> None:
+        params = FaceParams(**{n: float(v) for n, v in zip(PARAMETER_NAMES, row)})
+        self._frame = Frame(request_id, t, params, self._frame.index + 1)
+
+    def _save(self, entry: Entry, folder: Path) -> None:
+        if self._last is None:
+            entry.reply(self._error(entry.request_id, entry.name,
+                                    CommandError("nothing to save: no animation has been "
+                                                 "played yet")))
+            return
+        source, prepared = self._last
+        try:
+            names = save_prepared(prepared, folder)
+        except OSError as exc:
+            entry.reply(self._error(entry.request_id, entry.name, exc))
+            return
+        entry.reply(self._event(entry, "saved", ("dir", str(folder)), ("files", names),
+                                ("of", source.request_id)))
+
+    # -- events --------------------------------------------------------------------------
+
+    def _event(self, entry: Entry, event: str, *fields: tuple[str, Any]) -> LiveEvent:
+        return LiveEvent(entry.request_id, entry.name, event, self.clock.now(), self.wall(),
+                         tuple(fields))
+
+    def _error(self, request_id: int, name: str, exc: Exception,
+               extra: tuple[tuple[str, Any], ...] = ()) -> LiveEvent:
+        fields: list[tuple[str, Any]] = list(extra)
+        if isinstance(exc, CommandError):
+            fields += [("message", exc.message), ("line", exc.line), ("column", exc.column)]
+            if exc.problems:
+                fields.append(("problems", [str(p) for p in exc.problems]))
+        else:
+            fields.append(("message", f"{type(exc).__name__}: {exc}"
+                           if not isinstance(exc, RuntimeError) else str(exc)))
+        self._log(f"ruth live: request {request_id} ({name}): {dict(fields)['message']}")
+        return LiveEvent(request_id, name, "error", self.clock.now(), self.wall(),
+                         tuple(fields))
+
+
+class _WarmUp(Exception):
+    """The loader's first job only starts Festival; it has nothing to play."""
+
+
+class _Dropped(Exception):
+    """An utterance dropped by an interrupt before the loader reached it."""

@@ -1,0 +1,79 @@
+"""The loader's strategies (the paper's loader thread): an utterance request becomes a
+:class:`Prepared` animation, from Festival or from saved files, and what ``save`` writes."""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from ruth_engine.animate.track import FaceTrack, animate
+from ruth_engine.audio import read_audio
+from ruth_engine.fileio import write_files
+from ruth_engine.live.commands import Canned, Play, Synthesize, Utterance
+from ruth_engine.live.synthesiser import Synthesiser
+from ruth_engine.markup.model import Markup
+from ruth_engine.markup.writer import format_markup
+from ruth_engine.schedule.derive import derive_schedule
+from ruth_engine.schedule.io import load_schedule, schedule_to_json
+from ruth_engine.schedule.model import Schedule
+
+FPS = 60.0  # the display thread's frame rate
+AUDIO_NAME, SCHEDULE_NAME, MARKUP_NAME = "speech.wav", "schedule.json", "utterance.ruth"
+
+
+@dataclass(frozen=True, eq=False)
+class Prepared:
+    """One animation ready to play: its schedule, its sound, its face at every frame."""
+
+    schedule: Schedule
+    samples: npt.NDArray[np.float32]  # (n_samples,) mono, -1..1
+    sample_rate_hz: int
+    track: FaceTrack  # the face at FPS over the schedule
+    markup: Markup | None = None  # None for canned and played animations
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def duration(self) -> float:
+        return self.schedule.duration
+
+
+def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
+    """Synthesise, or load, one utterance (runs on the loader thread)."""
+    if isinstance(utterance, Synthesize):
+        speech = synthesiser(utterance.markup)
+        schedule = derive_schedule(utterance.markup, speech.utterance, AUDIO_NAME,
+                                   voice=speech.voice)
+        return _prepared(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
+                         speech.warnings)
+    if isinstance(utterance, Canned):
+        schedule = load_schedule(utterance.folder / SCHEDULE_NAME)
+        samples, rate = read_audio(utterance.folder / schedule.audio)
+        return _prepared(schedule, samples, rate)
+    schedule = load_schedule(utterance.schedule)
+    samples, rate = read_audio(utterance.audio)
+    return _prepared(schedule, samples, rate)
+
+
+def _prepared(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
+              markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
+    return Prepared(schedule, samples, rate, animate(schedule, FPS), markup, warnings)
+
+
+def save_prepared(prepared: Prepared, folder: Path) -> list[str]:
+    """Write what reproduces ``prepared`` into ``folder`` (all files or none): the schedule,
+    its speech as 16-bit WAV and, when it came from markup, the markup. The names written."""
+    import soundfile
+
+    wav = io.BytesIO()
+    soundfile.write(wav, prepared.samples, prepared.sample_rate_hz, format="WAV",
+                    subtype="PCM_16")
+    schedule = replace(prepared.schedule, audio=AUDIO_NAME)
+    files = {SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8"), AUDIO_NAME: wav.getvalue()}
+    if prepared.markup is not None:
+        files[MARKUP_NAME] = format_markup(prepared.markup).encode("utf-8")
+    write_files(folder, files)
+    return sorted(files)
