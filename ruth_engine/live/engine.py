@@ -297,14 +297,15 @@ class LiveRuth:
                                 ("latency", round(self.wall() - entry.received, 4)),
                                 *((("warnings", list(prepared.warnings)),)
                                   if prepared.warnings else ())))
-        frames = 1
+        frames, slot = 1, 1
         period = 1.0 / self.fps
         began = time.monotonic()
-        while True:  # frames on schedule: frame k at began + k / fps, late ones not made up
-            delay = began + frames * period - time.monotonic()
+        while True:  # frame k due at began + k / fps; late ones are skipped, not made up
+            delay = began + slot * period - time.monotonic()
             if delay < -period:
-                frames += int(-delay / period)  # skipped while the machine was busy
+                slot += int(-delay / period)
                 delay = 0.0
+            slot += 1
             self._wake.wait(max(0.0, delay))
             self._wake.clear()
             if self._generation != generation:
