@@ -76,9 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_live_and_applications(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """``ruth live`` (docs/live.md) and the paper's two applications piped into it."""
+    from ruth_engine.apps.cli import add_application_parsers
     from ruth_engine.live.cli import add_live_parser
 
     add_live_parser(commands)
+    add_application_parsers(commands)
 
 
 # -- synth ------------------------------------------------------------------------------
