@@ -40,6 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="select this span once loaded")
     p.add_argument("--size", default=(1440, 900), type=window_size, metavar="WxH",
                    help="window size in pixels (default 1440x900)")
+    p.add_argument("--live", action="store_true",
+                   help="a live RUTH in a window, driven by commands (what `ruth live` "
+                   "opens; `ruth-workbench --live --help` for its options, docs/live.md)")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -78,6 +81,12 @@ def has_display() -> bool:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    given = list(sys.argv[1:] if argv is None else argv)
+    if "--live" in given:  # a live RUTH in a window: what `ruth live` hands over to
+        from workbench.qt.live import main as live_main
+
+        given.remove("--live")
+        return live_main(given)
     args = build_parser().parse_args(argv)
     if not has_display():
         print(NO_DISPLAY, file=sys.stderr)

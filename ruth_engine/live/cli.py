@@ -37,6 +37,17 @@ def add_live_arguments(p: argparse.ArgumentParser) -> None:
                    help=f"requests that may wait at once (default {MAX_QUEUE})")
 
 
+def add_window_arguments(p: argparse.ArgumentParser) -> None:
+    """Options of the window only (``ruth-workbench --live``); ``--headless`` ignores them."""
+    p.add_argument("--size", default="800x600", metavar="WxH",
+                   help="window size (default 800x600)")
+    p.add_argument("--no-sound", action="store_true",
+                   help="window: no sound device, the system clock")
+    p.add_argument("--screenshot", metavar="OUT.png", type=Path,
+                   help="window: save it --screenshot-at seconds after start")
+    p.add_argument("--screenshot-at", type=float, default=3.0, metavar="SECONDS")
+
+
 def add_live_parser(commands: Any) -> None:
     p: argparse.ArgumentParser = commands.add_parser(
         "live", help="a RUTH that takes commands on stdin (and local sockets) and answers "
@@ -47,6 +58,7 @@ def add_live_parser(commands: Any) -> None:
                    help="no window and no sound device: the system clock, frames still "
                    "evaluated on schedule")
     add_live_arguments(p)
+    add_window_arguments(p)
     p.set_defaults(run=run_live)
 
 
