@@ -111,7 +111,7 @@ def parse_command(line: str) -> Command:
         return Play(Path(audio), Path(schedule))
     if name == "save":
         return Save(Path(_paths(rest, 1, "save DIR", rest_column)[0]))
-    simple = {"interrupt": Interrupt(), "wait": Wait(), "status": Status(), "quit": Quit()}
+    simple: dict[str, Command] = {"interrupt": Interrupt(), "wait": Wait(), "status": Status(), "quit": Quit()}
     if name in simple:
         if rest:
             raise CommandError(f"'{name}' takes no arguments", column=rest_column)

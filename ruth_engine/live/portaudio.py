@@ -11,6 +11,7 @@ output latency), never what was merely written.
 
 from __future__ import annotations
 
+import importlib
 import threading
 from typing import Any
 
@@ -22,11 +23,10 @@ class PortAudioUnavailable(Exception):
 
 
 def _sounddevice() -> Any:
-    try:
-        import sounddevice
+    try:  # imported by name: sounddevice has no type information
+        return importlib.import_module("sounddevice")
     except (ImportError, OSError) as exc:  # sounddevice raises OSError without libportaudio
         raise PortAudioUnavailable(f"no PortAudio (Debian: libportaudio2): {exc}") from exc
-    return sounddevice
 
 
 def default_output_device() -> str:

@@ -58,7 +58,7 @@ class LiveViewport(QOpenGLWidget):
 class _Events(QObject):
     """Replies to the window's own commands, carried to the GUI thread."""
 
-    event = Signal(object)
+    happened = Signal(object)
 
 
 class LiveWindow(QMainWindow):
@@ -84,8 +84,9 @@ class LiveWindow(QMainWindow):
         self.statusBar().addWidget(self.state)
         self.statusBar().addWidget(self.last_event, 1)
         self._events = _Events()
-        self._events.event.connect(self._show_event)
-        QShortcut(QKeySequence(Qt.Key.Key_Escape), self, activated=self._interrupt)
+        self._events.happened.connect(self._show_event)
+        escape = QShortcut(QKeySequence(Qt.Key.Key_Escape), self)
+        escape.activated.connect(self._interrupt)
         self._seen = -1
         self._timer = QTimer(self)
         self._timer.setInterval(REFRESH_MS)
@@ -102,7 +103,7 @@ class LiveWindow(QMainWindow):
                                if frame.request_id else "at rest")
 
     def submit(self, line: str) -> int:
-        return self.live.submit(line, self._events.event.emit)
+        return self.live.submit(line, self._events.happened.emit)
 
     def _submit(self) -> None:
         line = self.command_line.text().strip()
