@@ -1,0 +1,122 @@
+"""The live RUTH's threads without Festival: requests in order, frames on schedule,
+interrupt dropping the queue and the face back at rest, save, limits."""
+
+from __future__ import annotations
+
+import queue
+import time
+from pathlib import Path
+
+import pytest
+
+from ruth_engine.live.engine import REST_SECONDS, LiveRuth
+from ruth_engine.live.events import LiveEvent, event_from_json
+from live_fixtures import play_line
+
+
+class Replies:
+    """Every event, kept until a test takes it (events of one request stay in order)."""
+
+    def __init__(self) -> None:
+        self.events: queue.Queue[LiveEvent] = queue.Queue()
+        self.kept: list[LiveEvent] = []
+
+    def __call__(self, event: LiveEvent) -> None:
+        self.events.put(event_from_json(event.to_json()))  # as a client reads it
+
+    def next(self, request_id: int, kind: str, timeout: float = 10.0) -> LiveEvent:
+        deadline = time.monotonic() + timeout
+        while True:
+            for event in self.kept:
+                if event.request_id == request_id and event.event in (kind, "error"):
+                    self.kept.remove(event)
+                    assert event.event == kind, event
+                    return event
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise AssertionError(f"no {kind} for {request_id}")
+            try:
+                self.kept.append(self.events.get(timeout=left))
+            except queue.Empty:
+                pass
+
+
+def no_festival(markup: object) -> object:
+    raise AssertionError("these tests need no Festival")
+
+
+@pytest.fixture
+def live() -> LiveRuth:
+    ruth = LiveRuth(synthesiser=no_festival, max_queue=4)  # type: ignore[arg-type]
+    yield ruth  # type: ignore[misc]
+    ruth.close()
+
+
+def test_requests_play_in_order_on_the_clock(live: LiveRuth, tmp_path: Path) -> None:
+    replies = Replies()
+    first = live.submit(play_line(tmp_path, "mm-hmm"), replies)
+    second = live.submit(play_line(tmp_path, "hm-question"), replies)
+    assert replies.next(first, "queued") and replies.next(second, "queued")
+    a0, a1 = replies.next(first, "started"), replies.next(first, "finished")
+    b0, b1 = replies.next(second, "started"), replies.next(second, "finished")
+    assert a1.wall <= b0.wall and b0.wall - a1.wall < 0.05  # prepared while the first played
+    duration = a0.get("duration")
+    assert abs((a1.wall - a0.wall) - duration) < 0.06 and abs(a1.t - duration) < 1e-3
+    assert a1.get("frames") >= 0.6 * duration * live.fps  # frames evaluated on schedule
+    assert b1.t > 0.5 and live.latest_frame().request_id == second
+
+
+def test_interrupt_stops_drops_the_queue_and_returns_to_rest(live: LiveRuth, tmp_path: Path) -> None:
+    replies = Replies()
+    playing = live.submit(play_line(tmp_path, "uh-huh", stretch=4.0), replies)
+    waiting = live.submit(play_line(tmp_path, "mm"), replies)
+    replies.next(playing, "started")
+    time.sleep(0.5)
+    assert live.latest_frame().request_id == playing
+    sent = time.monotonic()
+    stop = live.submit("interrupt", replies)
+    dropped = replies.next(waiting, "interrupted")
+    stopped = replies.next(playing, "interrupted")
+    assert time.monotonic() - sent < 0.1
+    assert dropped.get("dropped") is True and 0.4 < stopped.get("played") < 0.75
+    assert replies.next(stop, "finished").get("dropped") == 1
+    time.sleep(REST_SECONDS + 0.05)
+    frame = live.latest_frame()
+    assert frame.request_id == 0 and frame.params.jaw == 0.0 and frame.params.blink == 0.0
+    assert live.status()["state"] == "idle"
+
+
+def test_save_then_canned_replays_it(live: LiveRuth, tmp_path: Path) -> None:
+    replies = Replies()
+    nothing = live.submit(f"save {tmp_path / 'none'}", replies)
+    assert "nothing to save" in replies.next(nothing, "error").get("message")
+    assert not (tmp_path / "none").exists()
+    played = live.submit(play_line(tmp_path, "yeah"), replies)
+    saved = live.submit(f"save {tmp_path / 'kept'}", replies)
+    duration = replies.next(played, "started").get("duration")
+    assert replies.next(saved, "saved").get("files") == ["schedule.json", "speech.wav"]
+    canned = live.submit(f"canned {tmp_path / 'kept'}", replies)
+    start, end = replies.next(canned, "started"), replies.next(canned, "finished")
+    assert start.get("duration") == duration and abs(end.wall - start.wall - duration) < 0.06
+
+
+def test_limits_and_errors_leave_it_running(live: LiveRuth, tmp_path: Path) -> None:
+    replies = Replies()
+    long_line = live.submit("say " + "la " * 30000, replies)
+    assert "line too long" in replies.next(long_line, "error").get("message")
+    missing = live.submit(f"canned {tmp_path / 'nowhere'}", replies)
+    assert "nowhere" in replies.next(missing, "error").get("message")
+    ids = [live.submit(play_line(tmp_path, "mm", stretch=3.0), replies) for _ in range(6)]
+    refused = [i for i in ids if _first(replies, i).event == "error"]
+    assert len(refused) >= 1  # at most 4 may wait
+    live.submit("interrupt", replies)
+    status = live.submit("status", replies)
+    assert replies.next(status, "finished").get("queued") == 0
+
+
+def _first(replies: Replies, request_id: int) -> LiveEvent:
+    while True:
+        for event in replies.kept:
+            if event.request_id == request_id:
+                return event
+        replies.kept.append(replies.events.get(timeout=5))
