@@ -49,13 +49,13 @@ def test_fade_out_continues_from_the_point_heard_down_to_silence() -> None:
     player.play(played.new_run(), tone, rate, 0.0, 1.0)
     sink.processed = 0.01  # the sink's count starts 10 ms ahead of what is heard
     player.tick()
-    now[0], sink.processed = 0.25, 0.26125
+    now[0], sink.processed = 0.25, 0.26
     sink.data.clear()
-    player.fade_out(0.03)  # heard: 0.25125 s, sample 2010
+    player.fade_out(0.03)  # heard: 0.26 - 0.01 = 0.25 s, sample 2000
     samples = np.frombuffer(bytes(sink.data), "<i2").astype(np.float32) / 32767
     fade = samples[:240]
     assert sink.begins == 2  # what the sink held was dropped
-    expected = tone[2010:2250] * np.linspace(1, 0, 240)
+    expected = tone[2000:2240] * np.linspace(1, 0, 240)
     assert np.allclose(fade, expected, atol=2e-4)
     assert np.all(samples[240:] == 0.0)
 
