@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from ruth_engine.animate.track import params_at
 from ruth_engine.face.params import PARAMETER_NAMES, FaceParams
 from ruth_engine.live.clock import AnimationClock
 from ruth_engine.live.commands import (IMMEDIATE, MAX_LINE_BYTES, Canned, Command, CommandError,
@@ -39,9 +40,10 @@ from ruth_engine.live.commands import (IMMEDIATE, MAX_LINE_BYTES, Canned, Comman
 from ruth_engine.live.events import LiveEvent
 from ruth_engine.live.loader import Loader, Outcome, Request
 from ruth_engine.live.output import SoundThread
-from ruth_engine.live.prepare import FPS, Prepared, prepare, save_prepared
+from ruth_engine.live.prepare import Prepared, prepare, save_prepared
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
 
+FPS = 60.0  # the display thread evaluates the face this often while an animation plays
 MAX_QUEUE = 64  # requests waiting (utterances, save, wait, quit); more are refused
 REST_SECONDS = 0.08  # an interrupted face is back at rest after this
 Reply = Callable[[LiveEvent], None]
@@ -292,7 +294,7 @@ class LiveRuth:
             self.sound.play(prepared.samples, prepared.sample_rate_hz, 0.0, prepared.duration)
         self.clock.play(0.0, max(prepared.duration, 1e-3))
         self._last = (entry, prepared)
-        self._show(entry.request_id, prepared, 0.0)
+        self._show(entry.request_id, prepared, 0.0)  # the first frame: evaluated by the loader
         entry.reply(self._event(entry, "started", ("duration", round(prepared.duration, 4)),
                                 ("latency", round(self.wall() - entry.received, 4)),
                                 *((("warnings", list(prepared.warnings)),)
@@ -319,9 +321,8 @@ class LiveRuth:
         entry.reply(self._event(entry, "finished", ("frames", frames)))
 
     def _show(self, request_id: int, prepared: Prepared, t: float) -> None:
-        track = prepared.track
-        index = min(max(0, int(t * self.fps)), track.n_frames - 1) if track.n_frames else -1
-        params = track.frame(index) if index >= 0 else FaceParams()
+        params = prepared.first_frame if t <= 0.0 else params_at(prepared.schedule,
+                                                                  min(t, prepared.duration))
         self._frame = Frame(request_id, t, params, self._frame.index + 1)
 
     def _stop(self, entry: Entry, prepared: Prepared) -> None:

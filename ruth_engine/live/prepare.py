@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from ruth_engine.animate.track import FaceTrack, animate
+from ruth_engine.animate.track import params_at
 from ruth_engine.audio import read_audio
+from ruth_engine.face.params import FaceParams
 from ruth_engine.fileio import write_files
 from ruth_engine.live.commands import Canned, Play, Synthesize, Utterance
 from ruth_engine.live.synthesiser import Synthesiser
@@ -21,18 +22,18 @@ from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.io import load_schedule, schedule_to_json
 from ruth_engine.schedule.model import Schedule
 
-FPS = 60.0  # the display thread's frame rate
 AUDIO_NAME, SCHEDULE_NAME, MARKUP_NAME = "speech.wav", "schedule.json", "utterance.ruth"
 
 
 @dataclass(frozen=True, eq=False)
 class Prepared:
-    """One animation ready to play: its schedule, its sound, its face at every frame."""
+    """One animation ready to play: its schedule and its sound (the display thread
+    evaluates the face from the schedule at each frame, about 1 ms each)."""
 
     schedule: Schedule
     samples: npt.NDArray[np.float32]  # (n_samples,) mono, -1..1
     sample_rate_hz: int
-    track: FaceTrack  # the face at FPS over the schedule
+    first_frame: FaceParams  # the face at 0 s, evaluated ahead so the start costs nothing
     markup: Markup | None = None  # None for canned and played animations
     warnings: tuple[str, ...] = ()
 
@@ -60,7 +61,7 @@ def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
 
 def _prepared(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
               markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
-    return Prepared(schedule, samples, rate, animate(schedule, FPS), markup, warnings)
+    return Prepared(schedule, samples, rate, params_at(schedule, 0.0), markup, warnings)
 
 
 def save_prepared(prepared: Prepared, folder: Path) -> list[str]:
