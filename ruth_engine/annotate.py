@@ -24,6 +24,7 @@ import re
 from dataclasses import dataclass
 
 from ruth_engine.errors import MarkupError, Problem
+from ruth_engine.homographs import homograph_pos
 from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.markup.validate import validate
 from ruth_engine.numbers import spell_number
@@ -92,9 +93,20 @@ def annotate(text: str, accents: str = "new") -> Markup:
     words: list[Word] = []
     for sentence in sentences:
         words += _annotate_sentence(sentence, seen, accents)
-    markup = Markup(tuple(words))
+    markup = Markup(tuple(_with_homograph_pos(words)))
     validate(markup)  # the heuristics promise valid markup; fail loudly if they break it
     return markup
+
+
+def _with_homograph_pos(words: list[Word]) -> list[Word]:
+    """A noun/verb homograph gets the ``pos`` its context calls for, written out so that the
+    reading is seen in the markup (``ruth_engine.homographs``)."""
+    texts = [w.text for w in words]
+    out = []
+    for index, word in enumerate(words):
+        pos = homograph_pos(texts, index)
+        out.append(Word(word.text, word.attributes + (Attribute("pos", pos),)) if pos else word)
+    return out
 
 
 def _sentences(text: str) -> list[_Sentence]:

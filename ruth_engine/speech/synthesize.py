@@ -17,6 +17,7 @@ import numpy.typing as npt
 import soundfile
 
 from ruth_engine.markup.model import Markup
+from ruth_engine.homographs import homograph_pos
 from ruth_engine.markup.validate import validate
 from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.speech.readback import RawReply, parse_reply, timed_utterance
@@ -76,10 +77,13 @@ def festival_words(markup: Markup, spoken: Sequence[SpokenWord]) -> tuple[list[F
     """The Words list for Festival, and for each Festival word the markup word it says.
 
     Register goes on a word's first part; accent and tone on its last (English stresses
-    the last part of "well known", "five hundred"); a part-of-speech tag on every part.
+    the last part of "well known", "five hundred"); a part-of-speech tag on every part: the
+    markup's ``pos``, else, for a noun/verb homograph, the reading its context calls for
+    (``ruth_engine.homographs``), else none (Festival's tagger decides).
     """
     words: list[FestivalWord] = []
     owner: list[int] = []
+    texts = [w.text for w in markup.words]
     for item in spoken:
         word = markup.words[item.markup_index]
         last = len(item.parts) - 1
@@ -90,8 +94,9 @@ def festival_words(markup: Markup, spoken: Sequence[SpokenWord]) -> tuple[list[F
             for name in ("accent", "tone") if k == last else ():
                 if word.value(name):
                     features.append((name, word.value(name) or ""))
-            if word.value("pos"):
-                features.append(("pos", word.value("pos") or ""))
+            pos = word.value("pos") or homograph_pos(texts, item.markup_index)
+            if pos:
+                features.append(("pos", pos))
             words.append((part, features))
             owner.append(item.markup_index)
     return words, owner
