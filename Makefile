@@ -73,6 +73,7 @@ bench: setup
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/align.py
 	$(BIN)/python benchmarks/workbench.py
+	$(BIN)/python benchmarks/live.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis
