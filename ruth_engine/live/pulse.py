@@ -21,6 +21,7 @@ PA_SAMPLE_S16LE = 3
 PA_STREAM_PLAYBACK = 1
 NO_PREFERENCE = 0xFFFFFFFF  # (uint32_t) -1: the server chooses
 TARGET_SECONDS = 0.1  # the latency kept: the most a stop leaves to be heard
+PREBUF_SECONDS = 0.02  # the sound held before the server starts (again) to play
 # The server's buffer is twice that, so that a write within the target never blocks.
 
 
@@ -76,7 +77,11 @@ class PulseSink:
     def _open(self, rate: int) -> _Stream:
         spec = _Spec(PA_SAMPLE_S16LE, rate, 1)
         buffer = 2 * 2 * round(TARGET_SECONDS * rate)
-        attr = _Attr(NO_PREFERENCE, buffer, NO_PREFERENCE, NO_PREFERENCE, NO_PREFERENCE)
+        # prebuf: how much the server wants before it (re)starts playing. Its default is the
+        # whole buffer, more than the sink ever holds (TARGET_SECONDS), so after a run had
+        # drained, the next run's sound waited for ever; one 20 ms unit starts it.
+        prebuf = 2 * round(PREBUF_SECONDS * rate)
+        attr = _Attr(NO_PREFERENCE, buffer, prebuf, NO_PREFERENCE, NO_PREFERENCE)
         err = ctypes.c_int(0)
         handle = self._lib.pa_simple_new(None, b"RUTH Workbench", PA_STREAM_PLAYBACK, None,
                                          b"speech", ctypes.byref(spec), None,

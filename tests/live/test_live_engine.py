@@ -34,7 +34,8 @@ class Replies:
                     return event
             left = deadline - time.monotonic()
             if left <= 0:
-                raise AssertionError(f"no {kind} for {request_id}")
+                raise AssertionError(f"no {kind} for {request_id}; came: "
+                                     + "; ".join(e.to_json() for e in self.kept))
             try:
                 self.kept.append(self.events.get(timeout=left))
             except queue.Empty:
