@@ -17,8 +17,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import moderngl
-from PySide6.QtCore import QObject, Qt, QTimer, Signal
-from PySide6.QtGui import QKeySequence, QShortcut
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtGui import QKeyEvent
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QApplication, QLabel, QLineEdit, QMainWindow, QVBoxLayout, QWidget
 
@@ -85,13 +85,25 @@ class LiveWindow(QMainWindow):
         self.statusBar().addWidget(self.last_event, 1)
         self._events = _Events()
         self._events.happened.connect(self._show_event)
-        escape = QShortcut(QKeySequence(Qt.Key.Key_Escape), self)
-        escape.activated.connect(self._interrupt)
+        self.command_line.installEventFilter(self)  # Esc there interrupts too
         self._seen = -1
         self._timer = QTimer(self)
         self._timer.setInterval(REFRESH_MS)
         self._timer.timeout.connect(self._refresh)
         self._timer.start()
+
+    def keyPressEvent(self, event: QKeyEvent) -> None:
+        if event.key() == Qt.Key.Key_Escape:
+            self._interrupt()
+        else:
+            super().keyPressEvent(event)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if (event.type() == QEvent.Type.KeyPress and isinstance(event, QKeyEvent)
+                and event.key() == Qt.Key.Key_Escape):
+            self._interrupt()
+            return True
+        return super().eventFilter(watched, event)
 
     def _refresh(self) -> None:
         frame = self.live.latest_frame()
@@ -158,12 +170,15 @@ def main(argv: Sequence[str]) -> int:
     width, height = (int(v) for v in args.size.lower().split("x"))
     window.resize(width, height)
     window.show()
+    shot_pending = [args.screenshot is not None]  # never end before the screenshot is taken
     watch = QTimer(window)
-    watch.timeout.connect(lambda: _maybe_quit(live, ended, stay))
+    watch.timeout.connect(lambda: None if shot_pending[0] else _maybe_quit(live, ended, stay))
     watch.start(50)
     if args.screenshot is not None:
-        QTimer.singleShot(round(args.screenshot_at * 1000),
-                          lambda: _screenshot(window, args.screenshot))
+        def take() -> None:
+            _screenshot(window, args.screenshot)
+            shot_pending[0] = False
+        QTimer.singleShot(round(args.screenshot_at * 1000), take)
     try:
         app.exec()
     finally:
