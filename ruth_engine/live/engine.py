@@ -46,6 +46,7 @@ from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
 FPS = 60.0  # the display thread evaluates the face this often while an animation plays
 MAX_QUEUE = 64  # requests waiting (utterances, save, wait, quit); more are refused
 REST_SECONDS = 0.08  # an interrupted face is back at rest after this
+STALL_SECONDS = 3.0  # a sound clock that stands still this long is given up for the utterance
 Reply = Callable[[LiveEvent], None]
 REST = np.zeros(len(PARAMETER_NAMES))  # (n_params,) FaceParams() as a row
 
@@ -299,26 +300,44 @@ class LiveRuth:
                                 ("latency", round(self.wall() - entry.received, 4)),
                                 *((("warnings", list(prepared.warnings)),)
                                   if prepared.warnings else ())))
+        self._run_frames(entry, prepared, generation)
+
+    def _run_frames(self, entry: Entry, prepared: Prepared, generation: int) -> None:
         frames, slot = 1, 1
         period = 1.0 / self.fps
-        began = time.monotonic()
-        while True:  # frame k due at began + k / fps; late ones are skipped, not made up
-            delay = began + slot * period - time.monotonic()
-            if delay < -period:
-                slot += int(-delay / period)
-                delay = 0.0
-            slot += 1
-            self._wake.wait(max(0.0, delay))
-            self._wake.clear()
-            if self._generation != generation:
-                self._stop(entry, prepared)
-                return
-            t = self.clock.now()
-            self._show(entry.request_id, prepared, t)
-            frames += 1
-            if not self.clock.playing:
-                break
-        entry.reply(self._event(entry, "finished", ("frames", frames)))
+        began = moved_at = time.monotonic()
+        sound_clock, last_t, stalled = self.clock, 0.0, False
+        try:
+            while True:  # frame k due at began + k / fps; late ones are skipped, not made up
+                delay = began + slot * period - time.monotonic()
+                if delay < -period:
+                    slot += int(-delay / period)
+                    delay = 0.0
+                slot += 1
+                self._wake.wait(max(0.0, delay))
+                self._wake.clear()
+                if self._generation != generation:
+                    self._stop(entry, prepared)
+                    return
+                t = self.clock.now()
+                if t > last_t:
+                    last_t, moved_at = t, time.monotonic()
+                elif (self.sound is not None and not stalled
+                      and time.monotonic() - moved_at > STALL_SECONDS):
+                    stalled = True  # the device takes no sound: never hang, go on by the system clock
+                    self._log(f"ruth live: the sound device ({self.sound.backend}) played nothing "
+                              f"for {STALL_SECONDS} s; request {entry.request_id} goes on by the "
+                              "system clock")
+                    self.clock = AnimationClock()
+                    self.clock.play(t, max(prepared.duration, t + 1e-3))
+                self._show(entry.request_id, prepared, t)
+                frames += 1
+                if not self.clock.playing:
+                    break
+            entry.reply(self._event(entry, "finished", ("frames", frames),
+                                    *((("clock", "system: the sound stalled"),) if stalled else ())))
+        finally:
+            self.clock = sound_clock
 
     def _show(self, request_id: int, prepared: Prepared, t: float) -> None:
         params = prepared.first_frame if t <= 0.0 else params_at(prepared.schedule,

@@ -57,11 +57,13 @@ def _try(backend: str) -> OpenedSink | None:
         if not sound_server_present():
             return None
         try:
-            sink = PulseSink()
-            sink.begin(16000)  # connects now: a server that refuses is found here
+            probe = PulseSink()
+            probe.begin(16000)  # connects now: a server that refuses is found here
+            probe.close()
         except PulseUnavailable:
             return None
-        return OpenedSink(sink, "pulse", os.environ.get("PULSE_SERVER", "PulseAudio"))
+        # A sink of its own for the sound thread: its stream is opened there, on first play.
+        return OpenedSink(PulseSink(), "pulse", os.environ.get("PULSE_SERVER", "PulseAudio"))
     if backend == "portaudio":
         from ruth_engine.live.portaudio import PortAudioSink, PortAudioUnavailable
 

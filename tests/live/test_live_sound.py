@@ -99,3 +99,31 @@ def test_sound_thread_on_a_fake_sink_reports_its_backend() -> None:
     assert open_sink(()) is None
     with pytest.raises(ValueError, match="unknown sound backend"):
         open_sink(("alsa",))
+
+
+def test_a_device_that_plays_nothing_never_hangs_the_queue(tmp_path: object) -> None:
+    from pathlib import Path
+
+    from live_fixtures import play_line
+    from ruth_engine.live.engine import STALL_SECONDS, LiveRuth
+    from test_live_engine import Replies, no_festival
+
+    class DeadSink(FakeSink):
+        def bytes_free(self) -> int:
+            return 0  # takes nothing, plays nothing
+
+        def drained(self) -> bool:
+            return False
+
+    live = LiveRuth(synthesiser=no_festival,  # type: ignore[arg-type]
+                    sound=SoundThread(OpenedSink(DeadSink(), "dead", "test")))
+    replies = Replies()
+    try:
+        rid = live.submit(play_line(Path(str(tmp_path)), "mm"), replies)
+        start = replies.next(rid, "started")
+        done = replies.next(rid, "finished", timeout=STALL_SECONDS + 5)
+        assert done.get("clock") == "system: the sound stalled"
+        assert done.wall - start.wall < STALL_SECONDS + start.get("duration") + 0.5
+        assert live.status()["clock"] == "sound"  # the next utterance tries the sound again
+    finally:
+        live.close()
