@@ -147,6 +147,15 @@ class LiveRuth:
             self._loader.submit(Request(request_id, self._job(request_id, command)))
         return request_id
 
+    def refuse(self, reply: Reply, command: str, message: str, seq: int | None = None) -> int:
+        """A line refused before it could be read (e.g. too long): an error with an id."""
+        with self._lock:
+            self._next_id += 1
+            request_id = self._next_id
+        extra: tuple[tuple[str, Any], ...] = (("seq", seq),) if seq is not None else ()
+        reply(self._error(request_id, command, CommandError(message), extra))
+        return request_id
+
     def _immediate(self, entry: Entry) -> None:
         if isinstance(entry.command, Interrupt):
             self.interrupt(entry)

@@ -78,7 +78,8 @@ def serve_stream(live: LiveRuth, lines: Iterator[str | TooLong],
     """Every line to ``live`` in order, numbered (``seq``) for the client's matching."""
     for seq, line in enumerate(lines, start=1):
         if isinstance(line, TooLong):
-            live.submit("x" * (MAX_LINE_BYTES + 1), reply, seq)  # refused: line too long
+            live.refuse(reply, "?", f"line too long: {line.size} bytes, more than "
+                        f"{MAX_LINE_BYTES}; it was skipped", seq)
         elif line.strip() and not line.lstrip().startswith("#"):
             live.submit(line, reply, seq)
 

@@ -4,6 +4,7 @@ allowed with a token; long lines refused; the headless process imports no Qt."""
 from __future__ import annotations
 
 import io
+import json
 import socket
 import subprocess
 import sys
@@ -44,6 +45,14 @@ def test_long_lines_are_one_refusal_and_skipped() -> None:
     data = b"status\n" + b"x" * (MAX_LINE_BYTES * 2 + 5) + b"\nwait\n"
     lines = list(read_lines(io.BytesIO(data)))
     assert lines[0] == "status" and isinstance(lines[1], TooLong) and lines[2] == "wait"
+    done = subprocess.run([sys.executable, "-m", "ruth_engine", "live", "--headless"],
+                          input=data, capture_output=True, timeout=60)
+    assert done.returncode == 0
+    replies = [json.loads(line) for line in done.stdout.decode().splitlines()]
+    refused = [r for r in replies if r["event"] == "error"]
+    assert len(refused) == 1 and refused[0]["seq"] == 2 and refused[0]["command"] == "?"
+    assert refused[0]["message"].startswith(f"line too long: {MAX_LINE_BYTES * 2 + 6} bytes")
+    assert [r["command"] for r in replies if r["event"] == "finished"] == ["status", "wait"]
 
 
 def test_tcp_and_unix_connections_get_their_own_replies(tmp_path: Path) -> None:
