@@ -15,6 +15,8 @@ from ruth_engine.animate.errors import AnimationConfigError
 from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
+from ruth_engine.export.command import add_interchange_parsers
+from ruth_engine.export.errors import ExportError, ImportRefused
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
 from ruth_engine.fileio import atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
@@ -28,10 +30,11 @@ from ruth_engine.tiers.errors import TierError
 
 if TYPE_CHECKING:
     from ruth_engine.animate.settings import Coarticulation, Jogs
+    from ruth_engine.schedule.model import Schedule
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError)
+             TierError, CorpusError, AnimationConfigError, ParamError, ExportError, ImportRefused)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -70,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_pose_parser(commands)
     _add_convert(commands)
     _add_template(commands)
+    add_interchange_parsers(commands)
     _add_live_and_applications(commands)
     return parser
 
@@ -250,9 +254,8 @@ def _add_still(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def _still(args: argparse.Namespace) -> int:
     from ruth_engine.animate.track import params_at
     from ruth_engine.render.offscreen import render_png
-    from ruth_engine.schedule.io import load_schedule
 
-    schedule = load_schedule(args.schedule)
+    schedule = _animated_schedule(args)
     if not 0.0 <= args.at <= schedule.duration:
         raise ScheduleError(f"--at {args.at} lies outside the schedule's audio "
                             f"(0 to {schedule.duration:.3f} s)")
@@ -280,11 +283,10 @@ def _render(args: argparse.Namespace) -> int:
     import time
 
     from ruth_engine.render.video import render_video
-    from ruth_engine.schedule.io import load_schedule
 
     if not 1 <= args.fps <= 120:
         raise ScheduleError(f"--fps {args.fps}: expected 1 to 120 frames per second")
-    schedule = load_schedule(args.schedule)
+    schedule = _animated_schedule(args)
     audio = Path(args.schedule).parent / schedule.audio
     started = time.monotonic()
     coarticulation, jogs = _animation_settings(args)
@@ -302,6 +304,17 @@ def _add_animation_options(p: argparse.ArgumentParser) -> None:
                    "laid over ruth_engine/data/coarticulation.toml")
     p.add_argument("--jogs", metavar="FILE", help="head-movement settings (TOML) laid over "
                    "ruth_engine/data/jogs.toml")
+    p.add_argument("--animate", choices=("rule", "coded"), default="rule",
+                   help="drive the face by RUTH's timing rules (default) or as coded: copy "
+                   "synthesis from the coder's actions a schedule made from a coding carries")
+
+
+def _animated_schedule(args: argparse.Namespace) -> Schedule:
+    """The schedule file of ``args.schedule``, its actions as ``--animate`` chooses."""
+    from ruth_engine.schedule.coded import animated
+    from ruth_engine.schedule.io import load_schedule
+
+    return animated(load_schedule(args.schedule), args.animate)
 
 
 def _animation_settings(args: argparse.Namespace) -> tuple[Coarticulation, Jogs]:
@@ -398,6 +411,10 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--export", action="append", default=[], metavar="FORMAT",
+                   choices=("gltf", "arkit", "mouth-cues", "bml", "web"),
+                   help="also export each item (gltf, arkit, mouth-cues, bml, web; repeatable): "
+                   "OUT_DIR/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/")
     p.set_defaults(run=_batch)
 
 
@@ -408,6 +425,10 @@ def _batch(args: argparse.Namespace) -> int:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
                          Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+    if args.export:
+        from ruth_engine.batch import export_finished
+
+        outcomes = outcomes + export_finished(Path(args.out), outcomes, args.export)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
