@@ -94,6 +94,8 @@ class LiveClient:
         """Send one command; its immediate reply (``queued`` or ``error``)."""
         if "\n" in line or "\r" in line:
             raise LiveClientError("a command is one line: it may not hold a newline")
+        if not line.strip() or line.lstrip().startswith("#"):
+            raise LiveClientError("an empty line or a comment is no command (RUTH skips it)")
         with self._cond:
             self._seq += 1
             seq = self._seq
