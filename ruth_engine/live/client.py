@@ -129,19 +129,25 @@ class LiveClient:
     # -- receiving -----------------------------------------------------------------------
 
     def _read(self) -> None:
-        for raw in self._reader:
-            try:
-                event = event_from_json(raw.decode("utf-8"))
-            except ValueError:
-                continue
-            with self._cond:
-                seq = event.get("seq")
-                if isinstance(seq, int) and event.event in ("queued", "error"):
-                    self._by_seq[seq] = event
-                self._events.append(event)
-                self._cond.notify_all()
+        try:
+            for raw in self._reader:
+                self._take(raw)
+        except (OSError, ValueError):  # the connection was reset or closed: RUTH went away
+            pass
         with self._cond:
             self._closed = True
+            self._cond.notify_all()
+
+    def _take(self, raw: bytes) -> None:
+        try:
+            event = event_from_json(raw.decode("utf-8"))
+        except ValueError:
+            return
+        with self._cond:
+            seq = event.get("seq")
+            if isinstance(seq, int) and event.event in ("queued", "error"):
+                self._by_seq[seq] = event
+            self._events.append(event)
             self._cond.notify_all()
 
     def events(self, timeout_s: float | None = None) -> Iterator[LiveEvent]:
@@ -179,15 +185,22 @@ class LiveClient:
     def close(self, timeout_s: float = 30.0) -> int | None:
         """End the input and wait for a child RUTH to exit; its exit code."""
         self.end_input()
+        code: int | None = None
         if self.process is not None:
             try:
-                return self.process.wait(timeout_s)
+                code = self.process.wait(timeout_s)
             except subprocess.TimeoutExpired:
                 self.process.kill()
-                return self.process.wait()
+                code = self.process.wait()
         if self._sock is not None:
+            try:
+                self._sock.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
             self._sock.close()
-        return None
+        self._thread.join(2.0)
+        self._reader.close()
+        return code
 
 
 def _open(address: str) -> socket.socket:
