@@ -22,6 +22,8 @@ APT_PACKAGES += libpipewire-0.3-0
 APT_PACKAGES += chromium
 # ruth-workbench --install-desktop: the MIME and desktop databases, and their checker.
 APT_PACKAGES += shared-mime-info desktop-file-utils
+# ruth live and the workbench play sound through PortAudio where there is no PulseAudio.
+APT_PACKAGES += libportaudio2
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -92,6 +94,7 @@ bench: setup
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/align.py
 	$(BIN)/python benchmarks/workbench.py
+	$(BIN)/python benchmarks/live.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis tools/node/node_modules

@@ -48,6 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--install-desktop", action="store_true",
                    help="install the .desktop file, the icon and the .ruthwb MIME type for "
                    "this user (under $XDG_DATA_HOME, default ~/.local/share) and exit")
+    p.add_argument("--live", action="store_true",
+                   help="a live RUTH in a window, driven by commands (what `ruth live` "
+                   "opens; `ruth-workbench --live --help` for its options, docs/live.md)")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -86,6 +89,12 @@ def has_display() -> bool:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    given = list(sys.argv[1:] if argv is None else argv)
+    if "--live" in given:  # a live RUTH in a window: what `ruth live` hands over to
+        from workbench.qt.live import main as live_main
+
+        given.remove("--live")
+        return live_main(given)
     args = build_parser().parse_args(argv)
     if args.install_desktop:
         from workbench.desktop import install_desktop
