@@ -13,7 +13,8 @@ from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.schedule.io import load_schedule
 from ruth_engine.schedule.model import Phone, Schedule, Syllable, Tone
 from ruth_engine.schedule.model import Word as SWord
-from ruth_engine.tiers.convert import markup_of, schedule_to_tiers, tier_names, tiers_to_markup
+from ruth_engine.tiers.convert import (markup_of, read_coding, schedule_to_tiers, tier_names,
+                                     tiers_to_markup, words_tier)
 from ruth_engine.tiers.eaf import eaf_text, parse_eaf
 from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, TierSet
@@ -164,25 +165,75 @@ def test_points_go_to_the_word_they_end_and_initial_tones_to_the_word_they_start
         (Attribute("tone", "L-L%"),)]  # 1.1 lies in a pause: the nearest word
 
 
-@pytest.mark.parametrize("tier, message", [
+@pytest.mark.parametrize("tier, message, markup", [
     (PointTier("tones", (Point(0.2, "H*"), Point(0.3, "L*"))),
-     "word 1 'a' would get accent 'L*' ('tones' point 'L*' at 0.3) but has accent 'H*' already"),
-    (PointTier("tones", (Point(0.2, "X*"),)), "'tones' point 'X*' at 0.2 is not a ToBI label RUTH knows; expected one of H*, !H*"),
-    (IntervalTier("jog", (Interval(0.1, 0.4, "D"),)), "covers one word only ('a'); a markup underliner opens"),
-    (IntervalTier("brow", (Interval(0.1, 0.9, "9"),)), "'brow' interval '9' at 0.1..0.9 is not a brow code; expected one of 1+2, 4"),
-    (IntervalTier("register", (Interval(1.85, 1.95, "H"),)), "'register' interval 'H' at 1.85..1.95 covers no word"),
-    (PointTier("smile_batons", (Point(0.2, "D*"),)), "'smile_batons' point 'D*' at 0.2 is not a smile baton; expected one of S*"),
+     "word 1 'a' has accent 'H*' already; markup holds one accent per word, so RUTH animates "
+     "'H*' and not 'L*'", "a[accent=H*] b c"),
+    (PointTier("tones", (Point(0.2, "X*"),)), "an accent of uncertain type: RUTH animates H*",
+     "a[accent=H*] b c"),
+    (PointTier("tones", (Point(0.2, "HiF0"),)), "'HiF0' marks the highest F0 of the "
+     "intermediate phrase; RUTH does not animate it (kept on the tier)", "a b c"),
+    (PointTier("tones", (Point(0.2, "Q*!"),)), "Festival's rules have no Q*!: RUTH animates H*",
+     "a[accent=H*] b c"),
+    (PointTier("tones", (Point(0.2, "zz"),)), "'zz' is not a ToBI label RUTH knows; it is not "
+     "animated (kept on the tier)", "a b c"),
+    (IntervalTier("jog", (Interval(0.1, 0.4, "D"),)), "covers one word only ('a'); a markup "
+     "underliner spans two words or more, so RUTH animates it as a baton D* on that word",
+     "a[jog=D*] b c"),
+    (IntervalTier("brow", (Interval(0.1, 0.9, "9"),)), "'9' is not a brow code RUTH animates "
+     "(1+2, 4); not animated", "a b c"),
+    (IntervalTier("register", (Interval(1.85, 1.95, "H"),)), "covers no word; not animated",
+     "a b c"),
+    (PointTier("smile_batons", (Point(0.2, "D*"),)), "'D*' is not a smile baton RUTH animates "
+     "(S*); not animated", "a b c"),
 ])
-def test_tiers_markup_cannot_hold_are_refused_with_reasons(tier: IntervalTier | PointTier,
-                                                           message: str) -> None:
-    with pytest.raises(TierError) as caught:
-        tiers_to_markup(_coded(tier))
-    assert message in str(caught.value)
+def test_labels_ruth_cannot_animate_are_kept_and_noted(tier: IntervalTier | PointTier,
+                                                       message: str, markup: str) -> None:
+    coding = read_coding(_coded(tier))
+    assert [n.message for n in coding.notes] == [message]
+    assert coding.notes[0].tier == tier.name and coding.notes[0].index == len(tier.items) - 1
+    assert _shown(coding.markup) == markup
+    assert coding.words_tier == "words"
+
+
+@pytest.mark.parametrize("labels, markup", [
+    (("H*?", "L-?"), 'a[accent=H*,tone=L-] b c'),
+    (("X*?", "X%?"), 'a[accent=H*,tone=L-L%] b c'),
+    (("*?", "%r"), 'a[accent=H*] b c'),
+    (("L+!H*", "!H-"), 'a[accent=L+!H*,tone=!H-] b c'),
+    (("H+L*", "!H-H%"), 'a[accent=L*,tone=H-H%] b c'),
+])
+def test_the_tobi_inventory_opens(labels: tuple[str, ...], markup: str) -> None:
+    tones = PointTier("tones", (Point(0.2, labels[0]), Point(0.5, labels[1])))
+    breaks = PointTier("breaks", (Point(0.5, "4p"), Point(1.0, "3-"), Point(1.8, "1p")))
+    coding = read_coding(_coded(tones, breaks))
+    assert _shown(coding.markup) == markup
+    assert all(n.tier == "tones" for n in coding.notes)
+
+
+def test_a_lone_boundary_tone_joins_its_phrase_accent() -> None:
+    tones = PointTier("tones", (Point(0.45, "L-"), Point(0.5, "L%"), Point(1.8, "H%")))
+    coding = read_coding(_coded(tones))
+    assert _shown(coding.markup) == 'a[tone=L-L%] b c[tone=H-H%]'
+    assert "joined with 'L-' on word 1 'a': RUTH animates L-L%" in [n.message for n in coding.notes]
+
+
+def test_edges_a_hair_past_a_word_boundary_do_not_take_the_next_word() -> None:
+    brow = IntervalTier("brow", (Interval(0.0, 1.2001, "1+2"),))
+    tones = PointTier("tones", (Point(0.2, "H*"), Point(0.5001, "L-")))
+    coding = read_coding(_coded(brow, tones))
+    assert _shown(coding.markup) == \
+        'a[accent=H*,tone=L-,brow=1+2] b[brow] c'
+    assert [n.message for n in coding.notes] == [
+        "0.1 ms past the end of word 1 'a': taken as on its boundary (tolerance 10 ms)",
+        "ends 0.1 ms into word 3 'c': taken as ending with 'b' (tolerance 10 ms)"]
+    wide = IntervalTier("brow", (Interval(0.0, 1.3, "1+2"),))  # 100 ms into 'c': counted
+    assert _shown(read_coding(_coded(wide)).markup) == 'a[brow=1+2] b c[brow]'
 
 
 def test_no_words_tier() -> None:
     with pytest.raises(TierError, match="the tiers have no 'words' interval tier with words in it "
-                       "\\(tiers: tones; also accepted: word, orthography, ortho, transcription\\)"):
+                       "\\(tiers: tones; also accepted: word, orthography, ortho, transcription; or name one with --words-tier\\)"):
         tiers_to_markup(TierSet(0.0, 1.0, (PointTier("tones"),)))
 
 
@@ -195,3 +246,36 @@ def test_a_word_tier_by_another_name_is_found() -> None:
 def test_markup_must_match_the_schedule(figure6: Schedule) -> None:
     with pytest.raises(TierError, match="the markup's words are not the schedule's words"):
         schedule_to_tiers(figure6, Markup((Word("far"),)))
+
+
+def test_a_phone_tier_is_never_taken_as_words() -> None:
+    phonemes = IntervalTier("phonemes", tuple(Interval(k / 10, (k + 1) / 10, p) for k, p in
+                                              enumerate("DH AH0 K AE1 T".split())))
+    with pytest.raises(TierError, match="'phonemes' holds phones, not words"):
+        words_tier(TierSet(0.0, 1.0, (phonemes,)))
+    ipa = IntervalTier("tier1", tuple(Interval(k / 10, (k + 1) / 10, p) for k, p in
+                                      enumerate(["ð", "ə", "k", "æ", "t"])))
+    with pytest.raises(TierError, match="tier 'tier1' holds phones \\(ð ə k æ t ...\\), not "
+                       "words; give the tier of words \\(--words-tier NAME\\)"):
+        words_tier(TierSet(0.0, 1.0, (ipa,)))
+    with pytest.raises(TierError, match="tier 'tier1' holds phones"):
+        words_tier(TierSet(0.0, 1.0, (ipa,)), "tier1")
+
+
+def test_the_words_tier_by_name() -> None:
+    mine = IntervalTier("spoken", (Interval(0.1, 0.5, "far"), Interval(0.5, 0.9, "greater")))
+    other = IntervalTier("notes", (Interval(0.1, 0.5, "x"),))
+    tierset = TierSet(0.0, 1.0, (other, mine))
+    assert words_tier(tierset, "spoken") == mine
+    with pytest.raises(TierError, match="there is no interval tier 'nope' to take as words "
+                       "\\(interval tiers: notes, spoken\\)"):
+        words_tier(tierset, "nope")
+    assert read_coding(tierset, "spoken").words_tier == "spoken"
+
+
+def _shown(markup: Markup) -> str:
+    """``a[accent=H*,brow] b``: each word with its attributes (a bare tag without '=')."""
+    def attr(a: Attribute) -> str:
+        return a.name if a.value is None else f"{a.name}={a.value}"
+    return " ".join(w.text + (f"[{','.join(map(attr, w.attributes))}]" if w.attributes else "")
+                    for w in markup.words)

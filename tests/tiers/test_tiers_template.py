@@ -15,6 +15,7 @@ from ruth_engine.tiers.model import Interval, IntervalTier
 from ruth_engine.tiers.template import (TEMPLATE_DATE, TEMPLATE_DIR, available_templates,
                                         load_template, new_annotation, speech_extent,
                                         transcript_words, words_tier)
+from ruth_engine.tiers.tobi import BREAK_INDICES, TOBI_TONES, is_break_index
 from ruth_engine.vocab import (ACCENTS, BROW_CODES, JOG_CODES, REGISTERS, SMILE_CODES, TONES)
 
 
@@ -29,8 +30,10 @@ def test_the_shipped_templates() -> None:
 
 def test_vocabularies_are_those_of_the_engine() -> None:
     v = {name: voc for name, voc in load_template("ruth-coding").vocabularies().items()}
-    assert v["tones"].values == ACCENTS + TONES
-    assert v["breaks"].values == ("0", "1", "2", "3", "4")
+    assert v["tones"].values == tuple(label for label, _ in TOBI_TONES)
+    assert v["tones"].values[:len(ACCENTS + TONES)] == ACCENTS + TONES
+    assert v["breaks"].values == tuple(label for label, _ in BREAK_INDICES)
+    assert all(is_break_index(b) for b in v["breaks"].values)
     assert dict(v["register"].entries) == REGISTERS
     assert dict(v["brow"].entries) == BROW_CODES
     assert v["brow_batons"].values == tuple(c + "*" for c in BROW_CODES)
