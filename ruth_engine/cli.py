@@ -132,9 +132,14 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--text", help="plain transcript: phrases from punctuation, no accents")
     source.add_argument("--markup", metavar="FILE", help="RUTH markup of what is said")
-    source.add_argument("--textgrid", metavar="FILE", help="a TextGrid with a words tier")
+    source.add_argument("--textgrid", metavar="FILE", help="a coding (TextGrid or EAF) with a "
+                        "words tier: its word and phone times are kept, what has none aligned")
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--words-tier", metavar="NAME", help="with --textgrid: the tier of words "
+                   "(default: words, word, orthography, ... or the only interval tier)")
+    p.add_argument("--realign", action="store_true", help="with --textgrid: align every word "
+                   "and phone again instead of keeping the coding's times")
     p.set_defaults(run=_align)
 
 

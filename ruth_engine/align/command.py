@@ -27,6 +27,14 @@ RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
 
 def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
     """The files to write into ``args.out`` and the lines to print."""
+    if getattr(args, "textgrid", None) is not None:  # a coding: its times are kept
+        from ruth_engine.align.coding_files import coded_files, coded_lines, coding_file_name
+
+        coding = Path(args.textgrid)
+        files, schedule, timing = coded_files(
+            Path(args.audio), coding, load_rules(args.rules), Path(args.out),
+            getattr(args, "words_tier", None), getattr(args, "realign", False))
+        return files, coded_lines(timing, schedule, Path(args.out), coding_file_name(coding))
     markup, plain = transcript(args)
     files, schedule = aligned_files(Path(args.audio), markup, plain, load_rules(args.rules))
     name = schedule.audio

@@ -205,7 +205,7 @@ def _shown(value: str | None) -> str:
 WORD_TIER_NAMES = (WORDS, "word", "orthography", "ortho", "transcription")
 # Names of phone tiers, never taken as words unless named.
 PHONE_TIER_NAMES = ("phones", "phone", "phonemes", "phoneme", "segments", "segment", "seg",
-                    "phn", "phonetic")
+                    "phn", "phons", "phonetic")
 # Phone symbols of the phone sets corpora use: ARPAbet (with MFA's stress digits), the
 # silence marks of aligners, and one-symbol IPA/SAMPA phones.
 _ARPABET = frozenset(
