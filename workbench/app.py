@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -40,6 +40,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="select this span once loaded")
     p.add_argument("--size", default=(1440, 900), type=window_size, metavar="WxH",
                    help="window size in pixels (default 1440x900)")
+    p.add_argument("--export", metavar="OUT", type=Path,
+                   help="open FILE as the window would (with the recording or the EAF's media "
+                   "beside it), wait until it is loaded, write OUT (.TextGrid, .eaf, .ruth, "
+                   ".json schedule or .ruthwb, by its extension) and exit")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -47,6 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--test-edit", metavar="INDEX:NAME=VALUE", type=test_edit,
                    help=argparse.SUPPRESS)
     p.add_argument("--test-markup-out", metavar="FILE", type=Path, help=argparse.SUPPRESS)
+    # ... and a recording opened with a typed transcript (an untitled recording).
+    p.add_argument("--test-transcript", metavar="TEXT", help=argparse.SUPPRESS)
     return p
 
 
@@ -104,14 +110,24 @@ def run(args: argparse.Namespace) -> int:
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
     wb.window.resize(*args.size)
-    wb.window.show()
+    if args.export is None:
+        wb.window.show()
     code = [EXIT_OK]
 
     def done(result: int) -> None:
         code[0] = result
         QApplication.quit()
-    wb.session.open(args.file or bundled_example())
-    if args.screenshot is not None:
+    if args.test_transcript is not None and args.file is not None:
+        from ruth_engine.align.text import text_markup
+        from workbench.files import open_recording
+
+        open_recording(wb.session, args.file, text_markup(args.test_transcript, "<typed>"),
+                       plain=True)
+    else:
+        wb.session.open(args.file or bundled_example())
+    if args.export is not None:
+        arrange_export(wb, file_actions, args.export, done)
+    elif args.screenshot is not None:
         arrange_screenshot(wb, args.screenshot, args.at, args.select, SCREENSHOT_TIMEOUT_S, done)
     else:
         when_loaded(wb, lambda ok: loaded(wb, args, ok))
@@ -125,6 +141,48 @@ def run(args: argparse.Namespace) -> int:
         file_actions.close()
         wb.close()
     return code[0]
+
+
+def arrange_export(wb: Workbench, file_actions: FileActions, out: Path,
+                   done: Callable[[int], None]) -> None:
+    """``--export OUT``: once FILE is loaded, write OUT and end (1 if either failed, 3 if
+    nothing came within SCREENSHOT_TIMEOUT_S)."""
+    from PySide6.QtCore import QTimer
+
+    from workbench.qt.screenshot import when_loaded
+
+    status: list[str] = []
+    wb.qdoc.status.connect(status.append)
+    timer = QTimer(wb.window)
+    timer.setSingleShot(True)
+
+    def give_up() -> None:
+        print(f"ruth-workbench: nothing loaded within {SCREENSHOT_TIMEOUT_S:.0f} s",
+              file=sys.stderr)
+        done(EXIT_TIMEOUT)
+    timer.timeout.connect(give_up)
+    timer.start(int(SCREENSHOT_TIMEOUT_S * 1000))
+
+    def loaded(ok: bool) -> None:
+        timer.stop()
+        if not ok:
+            print(f"ruth-workbench: {status[-1] if status else 'loading failed'}",
+                  file=sys.stderr)
+            done(EXIT_LOAD_FAILED)
+            return
+        problems = wb.document.problems
+        for problem in problems:
+            print(f"ruth-workbench: problem: {problem.where()}: {problem.message}",
+                  file=sys.stderr)
+        written = file_actions.save_copy(out) if out.suffix.lower() == ".ruthwb" \
+            else file_actions.export_file(out)
+        if not written:
+            print(f"ruth-workbench: {status[-1] if status else 'not exported'}", file=sys.stderr)
+            done(EXIT_LOAD_FAILED)
+            return
+        print(f"exported: {out} ({wb.document.times})", flush=True)
+        done(EXIT_OK)
+    when_loaded(wb, loaded)
 
 
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:

@@ -24,6 +24,7 @@ STATE_ENV = "RUTH_WORKBENCH_STATE_DIR"
 QUIET_S = 1.0
 MAX_S = 5.0
 Snapshot = Callable[[], WorkbenchFile | None]
+UNSAVED = "\0unsaved"  # a clean text no document has
 
 
 def state_dir() -> Path:
@@ -61,6 +62,21 @@ def read_recovery(path: Path) -> WorkbenchFile:
     return load_document(path)
 
 
+def set_aside(path: Path) -> Path:
+    """Keep a recovery file that cannot be read (truncated, from a newer workbench) under a
+    name no document claims, beside where it was: ``NAME.unreadable-STAMP.ruthwb``. It is
+    never deleted; the caller says where it went."""
+    stamp = time.strftime("%Y%m%dT%H%M%S", time.localtime(path.stat().st_mtime))
+    base = path.name[:-len(SUFFIX)] if path.name.endswith(SUFFIX) else path.name
+    target = path.with_name(f"{base}.unreadable-{stamp}{SUFFIX}")
+    n = 1
+    while target.exists():
+        n += 1
+        target = path.with_name(f"{base}.unreadable-{stamp}-{n}{SUFFIX}")
+    path.rename(target)
+    return target
+
+
 class Autosaver:
     """Writes ``snapshot()`` to ``target`` when it differs from the clean state.
 
@@ -83,6 +99,16 @@ class Autosaver:
     @property
     def pending(self) -> bool:
         return self._first is not None
+
+    @property
+    def modified(self) -> bool:
+        """The document differs from what was last opened or saved."""
+        return self._text() != self._clean_text
+
+    def mark_unsaved(self) -> None:
+        """Nothing of what is shown is saved anywhere (recovered edits of a document that
+        has no file of its own): modified until saved or discarded."""
+        self._clean_text = UNSAVED
 
     def clean(self, target: Path | None = None, remove: bool = True) -> None:
         """The document as it is now is saved (or freshly opened): nothing to recover.
@@ -126,5 +152,6 @@ class Autosaver:
         return True
 
     def discard(self) -> None:
+        """The edits are thrown away (the user said so): the recovery file goes."""
         self._first = None
         self.target.unlink(missing_ok=True)

@@ -23,9 +23,11 @@ from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import parse_markup
 from ruth_engine.markup.writer import format_markup
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+from ruth_engine.tiers.errors import TierError
+from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
 
 FORMAT = "ruth-workbench"
-VERSION = 1
+VERSION = 2  # 2: the tiers with their times ("tiers"); 1 (markup only) is still read
 SUFFIX = ".ruthwb"
 FESTIVAL, RECORDING = "festival", "recording"
 MODES = (FESTIVAL, RECORDING)
@@ -61,6 +63,10 @@ class WorkbenchFile:
     media: Media = Media()
     settings: dict[str, Setting] = field(default_factory=dict)
     recovery_of: Path | None = None  # only in recovery files: the file being edited
+    # The tiers as the coder left them, every time and every tier (foreign ones too);
+    # None in a version 1 file (then the times come from the speech again).
+    tiers: TierSet | None = None
+    coded: bool = False  # the tiers' times are the coder's (recording mode), not Festival's
 
 
 # -- writing -----------------------------------------------------------------------------
@@ -77,9 +83,29 @@ def document_text(doc: WorkbenchFile, path: Path) -> str:
         "settings": dict(sorted(doc.settings.items())),
         "markup": format_markup(doc.markup).rstrip("\n").split("\n"),
     }
+    if doc.tiers is not None:
+        data["times"] = "coded" if doc.coded else "speech"
+        data["tiers"] = tiers_json(doc.tiers)
     if doc.recovery_of is not None:
         data["recovery_of"] = str(doc.recovery_of.resolve())
-    return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+    return _compact_items(json.dumps(data, indent=2, ensure_ascii=False)) + "\n"
+
+
+def tiers_json(tiers: TierSet) -> dict[str, Any]:
+    """A tier set as JSON values: every time as Python writes the float (read back exactly)."""
+    return {"xmin": tiers.xmin, "xmax": tiers.xmax, "tiers": [
+        {"name": t.name, "kind": "interval" if isinstance(t, IntervalTier) else "point",
+         "items": [[i.start, i.end, i.label] if isinstance(i, Interval) else [i.time, i.label]
+                   for i in t.items]} for t in tiers.tiers]}
+
+
+_ITEM = re.compile(r'\[\n\s+(-?[0-9.eE+-]+),\n\s+(?:(-?[0-9.eE+-]+),\n\s+)?("(?:[^"\\]|\\.)*")\n\s+\]')
+
+
+def _compact_items(text: str) -> str:
+    """One tier item a line (``[0.12, 0.4, "far"]``), not one number a line."""
+    return _ITEM.sub(lambda m: "[" + ", ".join(g for g in m.groups() if g is not None) + "]",
+                     text)
 
 
 def save_document(doc: WorkbenchFile, path: str | Path) -> None:
@@ -125,8 +151,52 @@ def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
             reader.fail(key, f"setting {key!r}: expected a string, number, true/false or "
                         f"null, found {type(value).__name__}")
     recovery_of = top.get("recovery_of")
+    tiers = _tiers(top["tiers"], reader) if "tiers" in top else None
+    times = reader.choice(top, "times", ("coded", "speech"), "speech")
     return WorkbenchFile(_markup(top, reader), media, dict(settings),
-                         Path(recovery_of) if isinstance(recovery_of, str) else None)
+                         Path(recovery_of) if isinstance(recovery_of, str) else None,
+                         tiers, times == "coded" and tiers is not None)
+
+
+def _tiers(value: Any, reader: _Reader) -> TierSet:
+    table = reader.table(value, "tiers")
+    rows = table.get("tiers")
+    if not isinstance(rows, list):
+        reader.fail("tiers", "'tiers': expected {\"xmin\": ..., \"xmax\": ..., \"tiers\": [...]}")
+    made: list[Tier] = []
+    for n, row in enumerate(rows, 1):
+        row = reader.table(row, f"tier {n}")
+        name, kind, items = row.get("name"), row.get("kind"), row.get("items")
+        if not isinstance(name, str) or kind not in ("interval", "point") \
+                or not isinstance(items, list):
+            reader.fail("tiers", f"tier {n}: expected {{\"name\": text, \"kind\": \"interval\" "
+                        f"or \"point\", \"items\": [...]}}, found {row!r:.80}")
+        try:
+            made.append(_tier(name, kind, items))
+        except (TypeError, ValueError, TierError) as exc:
+            reader.fail("tiers", f"tier {n} ({name!r}): {exc}")
+    try:
+        return TierSet(_number(table.get("xmin")), _number(table.get("xmax")), tuple(made))
+    except (TypeError, ValueError, TierError) as exc:
+        reader.fail("tiers", f"'tiers': {exc}")
+
+
+def _tier(name: str, kind: str, items: list[Any]) -> Tier:
+    if kind == "interval":
+        for item in items:
+            if not (isinstance(item, list) and len(item) == 3 and isinstance(item[2], str)):
+                raise ValueError(f"expected [start, end, \"label\"], found {item!r:.60}")
+        return IntervalTier(name, tuple(Interval(_number(a), _number(b), c) for a, b, c in items))
+    for item in items:
+        if not (isinstance(item, list) and len(item) == 2 and isinstance(item[1], str)):
+            raise ValueError(f"expected [time, \"label\"], found {item!r:.60}")
+    return PointTier(name, tuple(Point(_number(a), b) for a, b in items))
+
+
+def _number(value: Any) -> float:
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ValueError(f"expected seconds (a number), found {value!r}")
+    return float(value)
 
 
 def _media(top: dict[str, Any], reader: _Reader, base: Path) -> Media:

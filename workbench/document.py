@@ -34,7 +34,7 @@ from ruth_engine.tiers.template import Template
 from workbench.edits import Edit, EditError, ReplaceTiers, UndoStack
 from workbench.events import Event
 from workbench.sampled import Sampled
-from workbench.tiers import coding_tiers, default_template
+from workbench.tiers import coding_tiers, default_template, follow_speech, restore_coded
 from workbench.validation import Checked, TierProblem, check_tiers
 
 
@@ -69,7 +69,8 @@ class Document:
         self.markup: Markup | None = None  # of the tiers, when they read as markup
         self.template = template or default_template()
         self.tiers: TierSet | None = None
-        self.problems: tuple[TierProblem, ...] = ()
+        self.problems: tuple[TierProblem, ...] = ()  # the tiers' and the speech's
+        self._checked_problems: tuple[TierProblem, ...] = ()
         self.history = UndoStack()
         self._base: Markup | None = None  # as opened: gives the attributes no tier shows
         self._spoken: Markup | None = None  # what the speech on screen says
@@ -78,6 +79,15 @@ class Document:
         self.selection: tuple[float, float] | None = None
         self._issued = 0
         self._awaited: int | None = None
+        # The coder's times: while ``keep_times`` holds (recording mode) the tiers' times are
+        # the record (``coded``), and speech arriving never retimes them; its schedule is the
+        # prediction only. In Festival mode the tiers follow the speech, and the recording's
+        # coded tiers wait in ``_coded_aside`` until recording mode comes back.
+        self.keep_times = False
+        self.coded = False
+        self._coded_aside: TierSet | None = None
+        self.speech_problems: tuple[TierProblem, ...] = ()  # what the speech source refused
+        self.times_changed: Event[str] = Event()  # what the tiers' times are (shown)
         self.loaded_changed: Event[Loaded] = Event()
         self.markup_changed: Event[Markup | None] = Event()
         self.cursor_changed: Event[float] = Event()
@@ -113,30 +123,125 @@ class Document:
             return False
         self._awaited = None
         if reply.loaded is None:
-            self.status_changed.emit(reply.error or "loading failed")
+            self._refused(reply.error or "loading failed")
         else:
             self._show(reply.loaded)
         self.busy_changed.emit(False)  # last: whoever waits for the answer sees it in place
         return True
 
+    def _refused(self, error: str) -> None:
+        """The speech source refused the annotation (an aligner that cannot fit a word, a
+        Festival failure): the edit is kept, and the refusal is a problem on the words tier,
+        listed with the others, until speech of a later version comes."""
+        self.status_changed.emit(error)
+        if self.tiers is None:
+            return
+        span = self._changed_words() or (self.tiers.xmin, self.tiers.xmax)
+        self.speech_problems = (TierProblem("words", span[0], span[1],
+                                            f"the speech source refuses this: {error}"),)
+        self._publish_problems()
+
+    def _changed_words(self) -> tuple[float, float] | None:
+        """The span of the words that differ from the speech on screen, if any."""
+        words = self.tiers.interval_tier("words") if self.tiers is not None else None
+        if words is None or self.loaded is None:
+            return None
+        spoken = [w.text for w in self.loaded.schedule.words]
+        if len(spoken) != len(words.items):
+            return None
+        differ = [w for w, text in zip(words.items, spoken) if w.label != text]
+        return (differ[0].start, differ[-1].end) if differ else None
+
+    def _publish_problems(self) -> None:
+        self.problems = self._checked_problems + self.speech_problems
+        self.problems_changed.emit(self.problems)
+
     def _show(self, loaded: Loaded) -> None:
         self.loaded = loaded
+        self.speech_problems = ()
         markup = loaded.markup or markup_of(loaded.schedule)
         if self._base is None:
             self._base = markup
+        if self.keep_times and self.coded and self.tiers is not None:
+            # The coder's times stay; the speech gives the prediction behind the rows.
+            self._spoken = markup if loaded.markup is not None else None
+            self._publish_problems()
+            self.loaded_changed.emit(loaded)
+            self._placed(loaded)
+            return
         try:
-            tiers: TierSet | None = coding_tiers(loaded.schedule, markup, self.template)
+            spoken: TierSet | None = coding_tiers(loaded.schedule, markup, self.template)
         except TierError as exc:
-            tiers = None
+            spoken = None
             self.status_changed.emit(f"the speech's tiers cannot be shown: {exc}")
+        tiers = follow_speech(self.tiers, spoken) if spoken is not None else None
         # A schedule opened without its markup keeps none until the first edit makes one.
         checked = self._set_tiers(tiers, adopt=loaded.markup is not None)
         self._spoken = checked.markup if checked.valid else None
+        if self.keep_times and tiers is not None:
+            self.coded = True  # the first alignment of a recording: the coding's times
+            self.times_changed.emit(self.times)
         self.loaded_changed.emit(loaded)
+        self._placed(loaded)
+
+    def _placed(self, loaded: Loaded) -> None:
         if self.selection is not None and self.selection[0] >= loaded.duration:
             self.set_selection(None)
         self.set_cursor(self.cursor)
         self.status_changed.emit(summary(loaded))
+
+    # -- whose times ----------------------------------------------------------------------
+
+    @property
+    def times(self) -> str:
+        """What the tiers' times are, as the window says it."""
+        if self.keep_times and self.coded:
+            return "coded times (the recording's, kept as set)"
+        if self.keep_times:
+            return "times from aligning the recording (waiting)"
+        return "times of Festival's synthesised speech (not a recording's)"
+
+    def set_keep_times(self, keep: bool) -> None:
+        """Recording mode (True) or Festival mode (False) from now on. Leaving recording
+        mode sets the coded tiers aside; coming back takes them again (with the labels
+        edited meanwhile), never the synthetic times."""
+        if keep == self.keep_times:
+            return
+        self.keep_times = keep
+        if not keep:
+            if self.coded and self.tiers is not None:
+                self._coded_aside = self.tiers
+            self.coded = False
+        elif self._coded_aside is not None:
+            restored = restore_coded(self.tiers, self._coded_aside) \
+                if self.tiers is not None else self._coded_aside
+            self._coded_aside = None
+            if restored is not None:
+                self.coded = True
+                self._set_tiers(restored)
+        self.times_changed.emit(self.times)
+
+    def set_coded_tiers(self, tiers: TierSet, path: Path | None = None,
+                        base: Markup | None = None) -> None:
+        """A new annotation whose times are the coder's (a .ruthwb, an import with times):
+        kept as they are from now on, in recording mode (in Festival mode set aside for
+        the recording); not undoable."""
+        if path is not None:
+            self.path = path
+        self.history.clear()
+        self._base = base
+        self.coded = self.keep_times
+        self._coded_aside = None if self.keep_times else tiers
+        self._edited(tiers)
+        self._base = base or self.markup
+        self.times_changed.emit(self.times)
+
+    def record_tiers(self) -> tuple[TierSet | None, bool]:
+        """The tiers to save, and whether their times are coded: in Festival mode, the
+        recording's coded tiers (set aside) with the labels edited since."""
+        if self.tiers is not None and self._coded_aside is not None and not self.keep_times:
+            return restore_coded(self.tiers, self._coded_aside) or self._coded_aside, True
+        return self.tiers, self.coded
 
     def set_markup(self, markup: Markup | None, path: Path | None = None) -> None:
         """A new annotation from ``markup`` (opened or imported; not undoable): the tiers
@@ -147,6 +252,7 @@ class Document:
         if path is not None:
             self.path = path
         self.history.clear()
+        self.coded, self._coded_aside = False, None  # its times come from its speech
         self.markup_changed.emit(markup)
         tiers = self._retimed(markup)
         if tiers is not None or self.tiers is not None:
@@ -207,17 +313,21 @@ class Document:
             return True
         return self.edit(ReplaceTiers(tiers, what))
 
-    def set_tiers(self, tiers: TierSet, path: Path | None = None) -> None:
-        """A new annotation from tiers (not undoable); its speech is asked for when valid."""
+    def set_tiers(self, tiers: TierSet, path: Path | None = None,
+                  base: Markup | None = None) -> None:
+        """A new annotation from tiers (not undoable); its speech is asked for when valid.
+        ``base``: the markup the attributes no tier shows come from."""
         if path is not None:
             self.path = path
         self.history.clear()
-        self._base = None
+        self.coded, self._coded_aside = False, None
+        self._base = base
         self._edited(tiers)
-        self._base = self.markup
+        self._base = base or self.markup
 
     def _edited(self, tiers: TierSet) -> None:
         self.cancel_requests()  # whatever is in flight says what the tiers no longer hold
+        self.speech_problems = ()  # said of an earlier version; asked again below
         checked = self._set_tiers(tiers)
         if not checked.valid:
             self.status_changed.emit(f"{len(checked.problems)} problem(s) in the annotation: "
@@ -228,12 +338,13 @@ class Document:
     def _set_tiers(self, tiers: TierSet | None, adopt: bool = True) -> Checked:
         checked = Checked(None, ()) if tiers is None else \
             check_tiers(tiers, self.template, self._base)
-        self.tiers, self.problems = tiers, checked.problems
+        self.tiers, self._checked_problems = tiers, checked.problems
+        self.problems = self._checked_problems + self.speech_problems  # before the views hear
         if adopt and checked.markup is not None and checked.markup != self.markup:
             self.markup = checked.markup
             self.markup_changed.emit(self.markup)
         self.tiers_changed.emit(tiers)
-        self.problems_changed.emit(self.problems)
+        self._publish_problems()
         return checked
 
     def cancel_requests(self) -> None:

@@ -18,6 +18,7 @@ from ruth_engine.fileio import atomic_write_bytes, atomic_write_text
 from ruth_engine.markup.model import Attribute, Markup
 from ruth_engine.markup.validate import check_markup
 from ruth_engine.markup.writer import format_markup
+from ruth_engine.tiers.model import TierSet
 from workbench.docfile import (FESTIVAL, MODES, RECORDING, SUFFIX, Media, WorkbenchFile,
                                load_document, save_document)
 from ruth_engine.batch import AUDIO_SUFFIXES
@@ -46,6 +47,8 @@ def open_path(session: Session, path: Path) -> int | None:
             return _open_annotation(session, path)
         if is_recording(path):
             transcript = transcript_beside(path)
+            if transcript is None and (recovered := _untitled_recovery(path)) is not None:
+                return open_document(session, recovered, path)  # offered, and taken at once
             if transcript is None:
                 raise RuthError(f"no transcript beside it ({path.stem}.ruth, .eaf, .TextGrid "
                                 "or .txt): use File ▸ Open recording… to type one")
@@ -59,15 +62,72 @@ def open_path(session: Session, path: Path) -> int | None:
     return None
 
 
+def _untitled_recovery(audio: Path) -> WorkbenchFile | None:
+    """The autosaved coding of a recording that has no transcript beside it (its
+    annotation was typed), if one can be read (one that cannot is reported on opening)."""
+    from workbench.autosave import pending_recovery, read_recovery, set_aside
+
+    pending = pending_recovery(audio)
+    if pending is None:
+        return None
+    try:
+        return read_recovery(pending)
+    except (OSError, RuthError) as exc:
+        kept = set_aside(pending)
+        raise RuthError(f"its autosaved coding cannot be read ({exc}); it is kept as {kept}; "
+                        "and there is no transcript beside it: use File ▸ Open recording… "
+                        "to type one") from exc
+
+
 def _open_annotation(session: Session, path: Path) -> int | None:
-    markup, plain = read_transcript(path)
-    audio = recording_beside(path)
+    """A TextGrid or EAF: its tiers as coded (every time and tier kept), beside the
+    recording it names (an EAF's media descriptor) or has the name of; else spoken by
+    Festival."""
+    tiers, markup = read_coded(path)
+    audio, video = linked_media(path, tiers)
+    if audio is None:
+        audio = recording_beside(path)
     if audio is not None:
-        return open_recording(session, audio, markup, plain, path)
+        opened = open_recording(session, audio, markup, False, path, coded=tiers)
+        if video is not None:
+            set_footage(session, video)
+        return opened
     session.set_media(Media(voice=session.media.voice), None)
-    session.document.set_markup(markup, path)
+    session.document.set_coded_tiers(tiers, path, base=markup)
+    if video is not None:
+        set_footage(session, video)
     session.opened.emit(path)
     return session.resynthesise()
+
+
+def read_coded(path: Path) -> tuple[TierSet, Markup]:
+    """A TextGrid's or EAF's tiers, as they are (the words tier named ``words``), and the
+    markup RUTH reads from them."""
+    from ruth_engine.tiers.convert import tiers_to_markup, words_tier
+    from ruth_engine.tiers.eaf import load_eaf
+    from ruth_engine.tiers.model import IntervalTier
+    from ruth_engine.tiers.textgrid import load_textgrid
+
+    tiers = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
+    words = words_tier(tiers)
+    if words.name != "words" and tiers.get("words") is None:
+        tiers = replace(tiers, tiers=tuple(IntervalTier("words", t.items) if t is words else t
+                                           for t in tiers.tiers))
+    return tiers, tiers_to_markup(tiers)
+
+
+def linked_media(path: Path, tiers: TierSet) -> tuple[Path | None, Path | None]:
+    """The recording and the video an EAF links (its media descriptors), where they exist."""
+    try:
+        from ruth_engine.tiers import eaf
+    except ImportError:  # pragma: no cover
+        return None, None
+    linked = getattr(eaf, "linked_media", None)
+    if linked is None or path.suffix.lower() != ".eaf":
+        return None, None
+    audio, video = linked(tiers, path)
+    return (Path(audio) if audio is not None and Path(audio).exists() else None,
+            Path(video) if video is not None and Path(video).exists() else None)
 
 
 def recording_beside(annotation: Path) -> Path | None:
@@ -78,14 +138,18 @@ def recording_beside(annotation: Path) -> Path | None:
 
 
 def open_recording(session: Session, audio: Path, markup: Markup, plain: bool = False,
-                   path: Path | None = None) -> int:
+                   path: Path | None = None, coded: TierSet | None = None) -> int:
     """Align ``markup`` with the recording ``audio`` (off the GUI thread) and show it;
-    ``plain``: a bare transcript, phrased by its punctuation and pauses."""
+    ``plain``: a bare transcript, phrased by its punctuation and pauses; ``coded``: the
+    coder's tiers, whose times are kept (the aligner only fills in what they lack)."""
     source = RecordingSource(audio.resolve(), session.aligner)
     session.set_media(Media(RECORDING, session.media.voice, source.path), source)
-    session.document.set_markup(markup, path or audio)
+    if coded is not None:
+        session.document.set_coded_tiers(coded, path or audio, base=markup)
+    else:
+        session.document.set_markup(markup, path or audio)
     session.opened.emit(path or audio)
-    return session._request(source.job(markup, plain), f"Aligning {audio.name}")
+    return session._request(source.job(markup, plain, coded), f"Aligning {audio.name}")
 
 
 def attach_recording(session: Session, audio: Path) -> int | None:
@@ -120,7 +184,12 @@ def open_document(session: Session, doc: WorkbenchFile, path: Path | None,
     source = RecordingSource(recording, session.aligner) if recording is not None else None
     session.set_media(doc.media, source)
     session.settings = dict(doc.settings)
-    session.document.set_markup(doc.markup, path)
+    if doc.tiers is not None and doc.coded:
+        session.document.set_coded_tiers(doc.tiers, path, base=doc.markup)
+    elif doc.tiers is not None:
+        session.document.set_tiers(doc.tiers, path, base=doc.markup)
+    else:
+        session.document.set_markup(doc.markup, path)
     if announce and path is not None:
         session.opened.emit(path)
     return session.resynthesise(doc.markup)  # the speech of these very annotations
@@ -130,7 +199,9 @@ def snapshot(session: Session, recovery_of: Path | None = None) -> WorkbenchFile
     markup = session.document.markup
     if markup is None:
         return None
-    return WorkbenchFile(markup, session.media, dict(session.settings), recovery_of)
+    tiers, coded = session.document.record_tiers()
+    return WorkbenchFile(markup, session.media, dict(session.settings), recovery_of, tiers,
+                         coded)
 
 
 def save(session: Session, path: Path) -> None:
@@ -143,7 +214,14 @@ def save(session: Session, path: Path) -> None:
 
 def import_annotation(session: Session, path: Path) -> int | None:
     """Replace the annotations by those of a markup, TextGrid, EAF or .txt file; the
-    speech source stays (a recording is aligned again only if the words differ)."""
+    speech source stays (a recording is aligned again only if the words differ). A
+    TextGrid's or EAF's tiers come in as coded: their times and their own tiers kept."""
+    if path.suffix.lower() in (".textgrid", ".eaf"):
+        tiers, markup = read_coded(path)
+        session.document.set_coded_tiers(tiers, base=markup)
+        session.document.status_changed.emit(f"Imported {path.name}: {len(tiers.tiers)} tiers, "
+                                             "their times kept")
+        return session.resynthesise(markup)
     markup, plain = read_transcript(path)
     if session.media.mode == RECORDING and session.recording is not None:
         session.document.set_markup(markup)
@@ -183,7 +261,9 @@ def _export_tiers(session: Session, path: Path, kind: str) -> None:
 
     loaded = session.document.loaded
     assert loaded is not None
-    tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
+    tiers, _coded = session.document.record_tiers()
+    if tiers is None:
+        tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
     if kind == "textgrid":
         save_textgrid(tiers, path)
     else:

@@ -9,8 +9,8 @@ edit never touches the audio nor aligns again, unless it changes the words thems
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +22,7 @@ from ruth_engine.audio import read_audio
 from ruth_engine.batch import ANNOTATION_SUFFIXES, AUDIO_SUFFIXES, read_annotation
 from ruth_engine.markup.model import Markup
 from ruth_engine.schedule.derive import derive_schedule
+from ruth_engine.tiers.model import Interval, TierSet
 from ruth_engine.timed import TimedUtterance
 from workbench.document import Loaded
 from workbench.loader import Job
@@ -75,15 +76,19 @@ class RecordingSource:
         self._aligned: tuple[tuple[str, ...], TimedUtterance] | None = None
         self.alignments = 0  # how many times the words were aligned (tests, status)
 
-    def job(self, markup: Markup, plain: bool = False) -> Job:
+    def job(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Job:
         """The loader job: the recording with ``markup``'s schedule. ``plain``: the markup
-        is a bare transcript, phrased by the pauses found."""
-        return lambda: self.load(markup, plain)
+        is a bare transcript, phrased by the pauses found. ``coded``: the coder's tiers,
+        whose word and phone times the schedule takes (the aligner's only fill in what
+        they do not time)."""
+        return lambda: self.load(markup, plain, coded)
 
-    def load(self, markup: Markup, plain: bool = False) -> Loaded:
+    def load(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Loaded:
         with self._lock:
             audio = self._read()
             aligned = self._align(markup, audio)
+        if coded is not None:
+            aligned = retimed(aligned, coded)
         if plain:
             markup = with_pause_tones(markup, aligned)
         schedule = derive_schedule(markup, with_prosody(markup, aligned), self.path.name)
@@ -107,3 +112,76 @@ class RecordingSource:
     @property
     def aligned(self) -> TimedUtterance | None:
         return self._aligned[1] if self._aligned is not None else None
+
+
+# -- the coder's times ---------------------------------------------------------------------
+
+def retimed(utterance: TimedUtterance, coded: TierSet) -> TimedUtterance:
+    """``utterance`` (the aligner's) on the coder's times: each word exactly where the
+    ``words`` tier has it, each phone where the ``phones`` tier has it when that word's
+    phones are the same, else spread proportionally inside the coded word; pauses follow
+    the words around them. The utterance unchanged when the words are not the same."""
+    words_tier, phones_tier = coded.interval_tier("words"), coded.interval_tier("phones")
+    if words_tier is None or [w.label for w in words_tier.items] != \
+            [w.text for w in utterance.words]:
+        return utterance
+    coded_words = words_tier.items
+    coded_phones = phones_tier.items if phones_tier is not None else ()
+    maps = [_word_map(utterance, k, word, coded_phones) for k, word in enumerate(coded_words)]
+    between = _Map([(0.0, 0.0), (utterance.duration, max(utterance.duration, coded.xmax))]
+                   + [(u.start, c.start) for u, c in zip(utterance.words, coded_words)]
+                   + [(u.end, c.end) for u, c in zip(utterance.words, coded_words)])
+
+    def at(t: float, word: int | None) -> float:
+        return maps[word](t) if word is not None else between(t)
+
+    words = tuple(replace(u, start=c.start, end=c.end) for u, c in zip(utterance.words,
+                                                                      coded_words))
+    phones = tuple(replace(p, start=at(p.start, p.word), end=at(p.end, p.word))
+                   for p in utterance.phones)
+    syllables = tuple(replace(s, start=at(s.start, s.word), end=at(s.end, s.word),
+                              vowel_start=at(s.vowel_start, s.word),
+                              vowel_end=at(s.vowel_end, s.word)) for s in utterance.syllables)
+    events = tuple(replace(e, time=at(e.time, utterance.syllables[e.syllable].word))
+                   for e in utterance.events)
+    targets = tuple(replace(t, time=between(t.time)) for t in utterance.targets)
+    return replace(utterance, words=words, phones=phones, syllables=syllables, events=events,
+                   targets=tuple(sorted(targets, key=lambda t: t.time)))
+
+
+def _word_map(utterance: TimedUtterance, k: int, word: Interval,
+              coded_phones: Sequence[Interval]) -> _Map:
+    u = utterance.words[k]
+    mine = [p for p in utterance.phones if p.word == k]
+    inside = [p for p in coded_phones if word.start <= p.start and p.end <= word.end]
+    pairs = [(u.start, word.start), (u.end, word.end)]
+    if [p.phone.lower() for p in mine] == [p.label.lower().rstrip("012") for p in inside]:
+        pairs += [(p.start, c.start) for p, c in zip(mine, inside)]
+        pairs += [(p.end, c.end) for p, c in zip(mine, inside)]
+    return _Map(pairs)
+
+
+class _Map:
+    """A monotone piecewise-linear map of times through the given (from, to) anchors;
+    exact at each anchor."""
+
+    def __init__(self, pairs: list[tuple[float, float]]) -> None:
+        merged: dict[float, float] = {}
+        for x, y in sorted(pairs):
+            merged.setdefault(x, y)
+        self.xs = list(merged)
+        self.ys = [merged[x] for x in self.xs]
+
+    def __call__(self, t: float) -> float:
+        xs, ys = self.xs, self.ys
+        if len(xs) == 1 or t <= xs[0]:
+            return ys[0] + (t - xs[0])
+        if t >= xs[-1]:
+            return ys[-1] + (t - xs[-1])
+        for k in range(1, len(xs)):
+            if t <= xs[k]:
+                if t == xs[k]:
+                    return ys[k]
+                a, b = xs[k - 1], xs[k]
+                return ys[k - 1] + (t - a) / (b - a) * (ys[k] - ys[k - 1])
+        return ys[-1]

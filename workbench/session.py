@@ -68,7 +68,9 @@ class Session:
         if markup is None:
             return None
         if self.media.mode == RECORDING and self.recording is not None:
-            return self._request(self.recording.job(markup),
+            doc = self.document
+            coded = doc.tiers if doc.coded else None
+            return self._request(self.recording.job(markup, coded=coded),
                                  f"Timing the markup on {self.recording.path.name}")
         voice = getattr(self.synthesiser, "voice", "")
         return self._request(synthesis_job(markup, self.synthesiser),
@@ -83,6 +85,7 @@ class Session:
     def set_media(self, media: Media, recording: RecordingSource | None) -> None:
         """Where the speech comes from from now on (no request is made)."""
         self.media, self.recording = media, recording
+        self.document.set_keep_times(media.mode == RECORDING and recording is not None)
         set_voice = getattr(self.synthesiser, "set_voice", None)
         if callable(set_voice):
             set_voice(media.voice)

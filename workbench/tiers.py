@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.schedule.model import Action, Schedule
-from ruth_engine.tiers.convert import markup_of, schedule_to_tiers, tiers_to_markup
+from ruth_engine.tiers.convert import markup_of, schedule_to_tiers, tier_names, tiers_to_markup
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
 from ruth_engine.tiers.template import Template, load_template
 
@@ -199,3 +199,100 @@ def envelopes(schedule: Schedule, tier: str) -> tuple[Envelope, ...]:
 
 def _envelope(a: Action) -> Envelope:
     return Envelope(a.start, a.peak_start, a.peak_end, a.end, a.intensity, a.label)
+
+
+# -- whose times: the speech's, or the coder's -------------------------------------------
+
+def follow_speech(current: TierSet | None, spoken: TierSet) -> TierSet:
+    """The tiers of new speech (Festival mode: its times), in the order and with the tiers
+    the document has now: a tier the speech does not give (one no template names, one the
+    coder added) is kept as it is, and a tier the coder deleted stays deleted."""
+    if current is None:
+        return spoken
+    tiers = tuple(spoken.get(t.name) or t for t in current.tiers)
+    xmax = max([spoken.xmax] + [_last(t) for t in tiers])
+    return TierSet(spoken.xmin, xmax, tiers, spoken.name)
+
+
+def _last(tier: Tier) -> float:
+    if not tier.items:
+        return 0.0
+    last = tier.items[-1]
+    return last.end if isinstance(last, Interval) else last.time
+
+
+def restore_coded(shown: TierSet, coded: TierSet) -> TierSet | None:
+    """Back to the recording (Festival -> recording mode): the coded tiers, with the
+    labels edited while Festival's times were shown. Words, phones and every item whose
+    label and word did not change keep their coded times exactly; an item added in
+    Festival mode goes to the same place in its coded word; a tier the speech does not
+    time (the coder's own) is taken as shown. None when the words themselves changed (the
+    recording must then be aligned again)."""
+    words_shown, words_coded = shown.interval_tier(WORDS), coded.interval_tier(WORDS)
+    if words_shown is None or words_coded is None or \
+            [w.label for w in words_shown.items] != [w.label for w in words_coded.items]:
+        return None
+    warp = _Warp(words_shown.items, words_coded.items)
+    spoken = set(tier_names())
+    tiers: list[Tier] = []
+    for tier in shown.tiers:
+        old = coded.get(tier.name)
+        if tier.name not in spoken or old is None:
+            tiers.append(tier)
+        elif tier.name in (WORDS, "phones"):
+            tiers.append(old)
+        else:
+            tiers.append(_restored(tier, old, warp))
+    xmax = max([coded.xmax] + [_last(t) for t in tiers])
+    return TierSet(coded.xmin, xmax, tuple(tiers), coded.name)
+
+
+def _word_of(words: tuple[Interval, ...], t: float, ends: bool = False) -> int:
+    """The word (index) a time lies on: the word it ends (``ends``) or starts."""
+    for k, w in enumerate(words):
+        if (w.start < t <= w.end) if ends else (w.start <= t < w.end):
+            return k
+    return min(range(len(words)), key=lambda k: min(abs(words[k].start - t),
+                                                    abs(words[k].end - t)))
+
+
+class _Warp:
+    """Festival's times -> the recording's, word by word (proportionally inside a word)."""
+
+    def __init__(self, shown: tuple[Interval, ...], coded: tuple[Interval, ...]) -> None:
+        self.shown, self.coded = shown, coded
+
+    def time(self, t: float, ends: bool = False) -> float:
+        k = _word_of(self.shown, t, ends)
+        a, b = self.shown[k], self.coded[k]
+        if t <= a.start:
+            return b.start
+        if t >= a.end:
+            return b.end
+        return b.start + (t - a.start) / (a.end - a.start) * (b.end - b.start)
+
+
+def _restored(tier: Tier, old: Tier, warp: _Warp) -> Tier:
+    shown, coded = warp.shown, warp.coded
+    if isinstance(tier, IntervalTier):
+        kept = {(_word_of(coded, i.start), _word_of(coded, i.end, True), i.label): i
+                for i in (old.items if isinstance(old, IntervalTier) else ())}
+        items = [kept.get((_word_of(shown, i.start), _word_of(shown, i.end, True), i.label))
+                 or Interval(warp.time(i.start), warp.time(i.end, True), i.label)
+                 for i in tier.items]
+        return IntervalTier(tier.name, _no_overlap(items))
+    kept_points = {(_word_of(coded, p.time, True), p.label): p
+                   for p in (old.items if isinstance(old, PointTier) else ())}
+    points = [kept_points.get((_word_of(shown, p.time, True), p.label))
+              or Point(warp.time(p.time, True), p.label) for p in tier.items]
+    return PointTier(tier.name, tuple(sorted({p.time: p for p in points}.values(),
+                                             key=lambda p: p.time)))
+
+
+def _no_overlap(items: list[Interval]) -> tuple[Interval, ...]:
+    kept: list[Interval] = []
+    for item in sorted(items, key=lambda i: i.start):
+        if kept and item.start < kept[-1].end:
+            continue
+        kept.append(item)
+    return tuple(kept)

@@ -19,7 +19,11 @@ from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, TierSet
 from ruth_engine.tiers.template import Template
 from ruth_engine.vocab import is_baton
+from ruth_engine.tiers.convert import tier_names
 from workbench.tiers import ATTRIBUTE_TIERS, DERIVED, WORDS, item_span, markup_from_tiers
+
+
+SPOKEN = frozenset(tier_names())  # the tiers RUTH reads; any other is the coder's own
 
 
 @dataclass(frozen=True)
@@ -75,7 +79,7 @@ def tier_problems(tiers: TierSet, template: Template) -> list[TierProblem]:
                     problems.append(_on(tier.name, item, f"{label!r} is not in the {tier.name} "
                                         f"vocabulary ({vocabulary.id}): expected one of "
                                         + ", ".join(vocabulary.values)))
-        if isinstance(tier, IntervalTier) and tier.name != WORDS:
+        if isinstance(tier, IntervalTier) and tier.name != WORDS and tier.name in SPOKEN:
             problems += _coverage(tiers, tier)
     return problems
 

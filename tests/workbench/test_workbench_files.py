@@ -32,7 +32,7 @@ def test_a_document_round_trips_with_media_relative_to_it(tmp_path: Path) -> Non
     path.parent.mkdir()
     save_document(doc, path)
     data = json.loads(path.read_text("utf-8"))
-    assert data["format"] == "ruth-workbench" and data["version"] == 1
+    assert data["format"] == "ruth-workbench" and data["version"] == 2
     assert data["media"]["recording"] == "../media/take1.wav"
     assert data["markup"][0].startswith("((far ((register") and len(data["markup"]) == 8
     assert load_document(path) == doc
@@ -48,7 +48,7 @@ def test_a_document_moved_with_its_media_still_finds_them(tmp_path: Path) -> Non
 @pytest.mark.parametrize(("change", "line", "words"), [
     (lambda t: t.replace('"mode": "recording"', '"mode": "radio"'), 4,
      "'mode': expected one of festival, recording, found 'radio'"),
-    (lambda t: t.replace('"version": 1', '"version": 7'), 3, 'expected "version" 1'),
+    (lambda t: t.replace('"version": 2', '"version": 7'), 3, 'expected "version" 2'),
     (lambda t: t.replace('"footage_offset_s": -0.25', '"footage_offset_s": "soon"'), 10,
      "expected seconds (a number), found 'soon'"),
     (lambda t: t.replace('(jog \\"TR\\")', '(jog \\"TR\\" \\"x\\")'), 0, "markup line 1"),

@@ -86,8 +86,9 @@ def test_reopening_after_a_crash_offers_the_autosaved_edits(workbench, file_acti
     assert workbench.document.path == doc
     qtbot.waitUntil(lambda: recovery.exists() and load_document(recovery).markup.words[2]
                     .value("brow") == "4", timeout=5000)  # still protected until saved
+    assert file_actions.modified and workbench.window.isWindowModified()
     file_actions.close()
-    assert not recovery.exists()  # a clean exit
+    assert recovery.exists()  # neither saved nor discarded: kept for the next start
 
 
 def test_discarding_the_offer_removes_the_recovery_file(workbench, file_actions, qtbot, tmp_path) -> None:  # type: ignore[no-untyped-def]

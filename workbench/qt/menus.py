@@ -7,14 +7,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtCore import QEvent, QObject, QTimer, Signal
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QFileDialog, QInputDialog, QMainWindow, QMenu, QToolBar, QWidget
+from PySide6.QtWidgets import (QFileDialog, QInputDialog, QMainWindow, QMenu, QMessageBox,
+                               QToolBar, QWidget)
 
 from ruth_engine.align.text import text_markup
 from ruth_engine.errors import RuthError
 from workbench import files
-from workbench.autosave import Autosaver, pending_recovery, read_recovery, recovery_path
+from workbench.autosave import (Autosaver, pending_recovery, read_recovery, recovery_path,
+                                set_aside)
 from workbench.docfile import FESTIVAL, RECORDING, SUFFIX, Media, WorkbenchFile
 from workbench.qt.model import QtDocument
 from workbench.qt.recovery import RecoveryBanner
@@ -44,7 +46,8 @@ def open_with_dialog(parent: QWidget, session: Session) -> None:
     if not name:
         return
     path = Path(name)
-    if is_recording(path) and transcript_beside(path) is None:
+    if is_recording(path) and transcript_beside(path) is None and \
+            pending_recovery(path) is None:
         text, ok = QInputDialog.getText(parent, "Transcript", f"What is said in {path.name}?")
         if ok and text.strip():
             files.open_recording(session, path, text_markup(text, "<typed>"), plain=True)
@@ -76,10 +79,65 @@ class FileActions(QObject):
         qdoc.loaded.connect(self._first_speech)
         self._reclean = False
         session.media_changed.connect(self._show_media)
-        session.media_changed.connect(lambda _m: self.autosaver.changed())
-        qdoc.markup.connect(lambda _m: self.autosaver.changed())
+        session.media_changed.connect(lambda _m: self._changed())
+        qdoc.markup.connect(lambda _m: self._changed())
+        qdoc.tiers.connect(lambda _t: self._changed())  # a coded time moved: markup the same
         self.banner.accepted.connect(self.recover)
         self.banner.discarded.connect(self.discard_recovery)
+        self.ask_on_close = True
+        self.close_box: QMessageBox | None = None  # the Save / Discard / Cancel question
+        window.installEventFilter(self)
+        self._retitle()
+
+    # -- unsaved edits --------------------------------------------------------------------
+
+    @property
+    def modified(self) -> bool:
+        """Edits not saved in any file (the title says so with *)."""
+        return self.autosaver.modified
+
+    def _changed(self) -> None:
+        self.autosaver.changed()
+        self._retitle()
+
+    def _retitle(self) -> None:
+        path = self.session.document.path
+        name = path.name if path is not None else "untitled"
+        self.window.setWindowTitle(f"{name}[*] — RUTH Workbench")
+        self.window.setWindowModified(self.modified)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Closing the window (its close button, Ctrl+Q) with unsaved edits asks first."""
+        if watched is self.window and event.type() == QEvent.Type.Close and \
+                self.ask_on_close and not self.may_close():
+            event.ignore()
+            return True
+        return False
+
+    def may_close(self) -> bool:
+        """Save / Discard / Cancel when there are unsaved edits; True when the window may
+        close (saved, or the edits discarded: their recovery file goes too)."""
+        if not self.modified:
+            return True
+        path = self.session.document.path
+        name = path.name if path is not None else "the untitled document"
+        box = QMessageBox(QMessageBox.Icon.Warning, "Unsaved edits",
+                          f"Save the edits of {name} before closing?",
+                          QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
+                          | QMessageBox.StandardButton.Cancel, self.window)
+        box.setInformativeText("Discarded edits cannot be recovered. Until you choose, they "
+                               f"are kept in {self.autosaver.target}.")
+        box.setDefaultButton(QMessageBox.StandardButton.Save)
+        self.close_box = box  # tests answer it
+        answer = box.exec()
+        self.close_box = None
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        if answer == QMessageBox.StandardButton.Discard:
+            self.autosaver.discard()
+            self.autosaver.clean(remove=True)  # nothing left to save
+            return True
+        return False
 
     # -- building -----------------------------------------------------------------------
 
@@ -200,8 +258,11 @@ class FileActions(QObject):
         pending = pending_recovery(path)
         try:
             found = read_recovery(pending) if pending is not None else None
-        except RuthError as exc:
-            self._say(f"A recovery file could not be read, it is kept: {exc}")
+        except (OSError, RuthError) as exc:
+            assert pending is not None
+            kept = set_aside(pending)
+            self._say(f"The recovery file of {path.name} cannot be read ({exc}); it is kept "
+                      f"as {kept}")
             found = None
         self.autosaver.clean(recovery_path(path), remove=found is None)
         self._reclean = True  # an offer taken at once (--recover) sets it back
@@ -210,6 +271,10 @@ class FileActions(QObject):
             self.banner.offer(path, pending)
             self.banner_bar.setVisible(True)
             self.recovery_offered.emit(pending)
+            if is_recording(path) and transcript_beside(path) is None:
+                # an untitled recording: its recovery is all there is of its coding
+                self.recover()
+        self._retitle()
 
     def _first_speech(self, _loaded: object) -> None:
         """The document of a file just opened takes the markup of its tiers with the first
@@ -228,6 +293,8 @@ class FileActions(QObject):
         self.banner_bar.setVisible(False)
         # autosaved again once its speech comes and the document takes the markup
         files.open_document(self.session, doc, self.session.document.path, announce=False)
+        self.autosaver.mark_unsaved()  # until saved or discarded, the recovery file stays
+        self._retitle()
         self._say(f"Recovered the autosaved edits ({recovery.name}); save to keep them")
 
     def discard_recovery(self) -> None:
@@ -237,10 +304,15 @@ class FileActions(QObject):
         self.banner_bar.setVisible(False)
 
     def close(self) -> None:
-        """A clean exit: no recovery file is left (one still on offer stays)."""
+        """The workbench ends: the recovery file goes only when nothing is unsaved (one on
+        offer, or holding edits neither saved nor discarded, stays for the next start)."""
         self._timer.stop()
-        if self.offer is None:
+        self.ask_on_close = False
+        self.window.removeEventFilter(self)
+        if self.offer is None and not self.modified:
             self.autosaver.discard()
+        elif self.modified:
+            self.autosaver.write_now()
 
     # -- commands -----------------------------------------------------------------------
 
@@ -272,10 +344,29 @@ class FileActions(QObject):
         except (OSError, RuthError) as exc:
             self._say(f"Not saved: {exc}")
             return False
+        before = self.autosaver.target  # the untitled (or other) document's recovery goes
         self.autosaver.clean(recovery_path(path))
-        self.window.setWindowTitle(f"{path.name} — RUTH Workbench")
+        if before != self.autosaver.target:
+            before.unlink(missing_ok=True)
+        self.offer = None
+        self.banner_bar.setVisible(False)
+        self._retitle()
         self._say(f"Saved {path}")
         self.saved.emit(path)
+        return True
+
+    def save_copy(self, path: Path) -> bool:
+        """Write the document to ``path`` without making it the document's file."""
+        try:
+            doc = files.snapshot(self.session)
+            if doc is None:
+                raise files.NothingToExport(f"{path}: nothing to save (no annotations)")
+            from workbench.docfile import save_document
+
+            save_document(doc, path)
+        except (OSError, RuthError) as exc:
+            self._say(f"Not saved: {exc}")
+            return False
         return True
 
     def open_recording_dialog(self) -> None:
@@ -283,8 +374,8 @@ class FileActions(QObject):
         if audio is None:
             return
         transcript = transcript_beside(audio)
-        if transcript is not None:
-            self.session.open(audio)
+        if transcript is not None or pending_recovery(audio) is not None:
+            self.session.open(audio)  # with its transcript, or its autosaved coding
             return
         text, ok = QInputDialog.getText(self.window, "Transcript", f"What is said in {audio.name}?")
         if ok and text.strip():

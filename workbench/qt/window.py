@@ -185,7 +185,7 @@ class MainWindow(QMainWindow):
 
     def _retitle(self, *_: object) -> None:
         path = self.qdoc.document.path
-        self.setWindowTitle(f"{path.name if path else 'untitled'} — RUTH Workbench")
+        self.setWindowTitle(f"{path.name if path else 'untitled'}[*] — RUTH Workbench")
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.playback.stop()
