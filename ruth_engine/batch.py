@@ -30,7 +30,8 @@ ANNOTATION_SUFFIXES = (".ruth", ".eaf", ".textgrid", ".txt")
 MARKER = ".ruth-batch.json"
 REPORT = "batch-report.json"
 VIDEO_NAME = "video.mp4"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: codings keep their times, schedules carry coded_actions
+CODING_SUFFIXES = (".eaf", ".textgrid")
 
 Progress = Callable[[int, int], None]
 
@@ -146,8 +147,13 @@ def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None
     from ruth_engine.schedule.rules import load_rules
 
     (folder / MARKER).unlink(missing_ok=True)
-    markup, plain = read_annotation(item.annotation)
-    files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules))
+    if item.annotation.suffix.lower() in CODING_SUFFIXES:  # a coding: its times are kept
+        from ruth_engine.align.coding_files import coded_files
+
+        files, schedule, _ = coded_files(item.audio, item.annotation, load_rules(rules), folder)
+    else:
+        markup, plain = read_annotation(item.annotation)
+        files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules))
     write_files(folder, files)
     if video:
         from ruth_engine.render.video import render_video
@@ -186,3 +192,19 @@ def _tiers_markup(path: Path) -> Markup:
 
     tierset = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
     return tiers_to_markup(tierset)
+
+
+def write_comparison(out: Path, outcomes: list[Outcome]) -> list[str]:
+    """``--compare``: OUT/comparison.csv, every coded facial action of the corpus's finished
+    items against the rules' prediction, and OUT/comparison-summary.csv; the lines to print."""
+    from ruth_engine.compare import COMPARISON_NAME, comparison_files, rows_of, summary_lines
+    from ruth_engine.schedule.io import load_schedule
+
+    rows = []
+    for outcome in outcomes:
+        path = out / outcome.name / "schedule.json"
+        if outcome.status != "failed" and path.is_file():
+            rows += rows_of(outcome.name, load_schedule(path))
+    write_files(out, comparison_files(rows))
+    return summary_lines(rows) + [f"comparison: {out / COMPARISON_NAME} ({len(rows)} coded "
+                                  "actions)"]

@@ -71,6 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_pose_parser(commands)
     _add_convert(commands)
     _add_template(commands)
+    _add_compare(commands)
     return parser
 
 
@@ -403,6 +404,8 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--compare", action="store_true", help="also write OUT_DIR/comparison.csv: "
+                   "every coded facial action of the corpus against the rules' prediction")
     p.set_defaults(run=_batch)
 
 
@@ -413,6 +416,11 @@ def _batch(args: argparse.Namespace) -> int:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
                          Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+    if getattr(args, "compare", False):
+        from ruth_engine.batch import write_comparison
+
+        for line in write_comparison(Path(args.out), outcomes):
+            print(line)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
@@ -420,3 +428,41 @@ def _batch(args: argparse.Namespace) -> int:
     print(f"{counts['done']} done, {counts['skipped']} skipped (finished before), "
           f"{counts['failed']} failed; report: {Path(args.out) / REPORT}")
     return EXIT_FAILED if counts["failed"] else EXIT_OK
+
+
+# -- compare ----------------------------------------------------------------------------
+
+def _add_compare(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("compare", help="a coding's facial actions against the rules' "
+                            "prediction: DIR/comparison.csv",
+                            description="Time the recording by its coding (as `ruth align "
+                            "--textgrid`: the coder's times kept), predict the facial actions "
+                            "by the timing rules, and write DIR/comparison.csv (one row per "
+                            "coded action: coded and predicted times, differences in ms), "
+                            "DIR/comparison-summary.csv (per channel: count, median, IQR) and "
+                            "the schedule. See docs/tiers.md.")
+    p.add_argument("audio", help="the recording")
+    p.add_argument("coding", help="its coding: a TextGrid or an EAF")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--words-tier", metavar="NAME", help="the tier of words")
+    p.set_defaults(run=_compare)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from ruth_engine.align.coding_files import coded_files
+    from ruth_engine.compare import comparison_files, rows_of, summary_lines
+    from ruth_engine.schedule.rules import load_rules
+
+    out, coding = Path(args.out), Path(args.coding)
+    files, schedule, timing = coded_files(Path(args.audio), coding, load_rules(args.rules),
+                                          out, args.words_tier)
+    rows = rows_of(coding.stem, schedule)
+    files |= comparison_files(rows)
+    write_files(out, files)
+    for note in timing.notes:
+        print(f"note: {note}")
+    for line in summary_lines(rows):
+        print(line)
+    print(f"comparison: {out / 'comparison.csv'} ({len(rows)} coded actions)")
+    return EXIT_OK

@@ -73,6 +73,7 @@ def coded_files(audio: Path, coding_path: Path, rules: Rules, out: Path,
     from ruth_engine.align.prosody import with_prosody
     from ruth_engine.align.text import with_pause_tones
     from ruth_engine.pitch import TRACKS_NAME
+    from ruth_engine.schedule.coded import with_coding
     from ruth_engine.schedule.derive import derive_schedule
     from ruth_engine.schedule.io import schedule_to_json
 
@@ -88,7 +89,7 @@ def coded_files(audio: Path, coding_path: Path, rules: Rules, out: Path,
     else:
         validate(markup)
     name, audio_bytes = audio_copy(audio, samples, rate)
-    schedule = derive_schedule(markup, utterance, name, rules)
+    schedule = with_coding(derive_schedule(markup, utterance, name, rules), timing.tiers)
     tracks = {"pitch": pitch_track(samples, rate), "intensity": intensity_track(samples, rate)}
     suffix = Path(coding_file_name(coding_path)).suffix
     coding_name = coding_file_name(coding_path)

@@ -1,0 +1,141 @@
+"""Coded against predicted, as a table: ``ruth compare`` and ``ruth batch --compare``.
+
+One row per coded facial action (``Schedule.coded``, the coder's record) with the action
+RUTH's rules predict for it (``match_actions``, ruth_engine/schedule/coded.py): coded and
+predicted times, and the differences, coded minus predicted, in milliseconds. A short
+summary per channel gives, for each difference, its count, median and interquartile range.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ruth_engine.schedule.coded import Match, match_actions
+from ruth_engine.schedule.model import Schedule
+
+COMPARISON_NAME = "comparison.csv"
+SUMMARY_NAME = "comparison-summary.csv"
+COLUMNS = ("item", "channel", "label", "kind", "tier", "coded_start", "coded_peak",
+           "coded_end", "predicted_label", "predicted_start", "predicted_peak_start",
+           "predicted_peak_end", "predicted_end", "onset_delta_ms", "peak_delta_ms",
+           "offset_delta_ms")
+DELTAS = ("onset", "peak", "offset")
+SUMMARY_COLUMNS = ("channel", "coded", "matched") + tuple(
+    f"{d}_{what}" for d in DELTAS for what in ("n", "median_ms", "iqr_ms"))
+
+
+@dataclass(frozen=True)
+class Row:
+    item: str
+    match: Match
+
+    def values(self) -> dict[str, str]:
+        c, p = self.match.coded, self.match.predicted
+        out = {"item": self.item, "channel": c.channel, "label": c.label, "kind": c.kind,
+               "tier": c.tier, "coded_start": _s(c.start), "coded_peak": _s(c.peak),
+               "coded_end": _s(c.end)}
+        out |= {"predicted_label": p.label if p else "",
+                "predicted_start": _s(p.start if p else None),
+                "predicted_peak_start": _s(p.peak_start if p else None),
+                "predicted_peak_end": _s(p.peak_end if p else None),
+                "predicted_end": _s(p.end if p else None)}
+        for name in DELTAS:
+            out[f"{name}_delta_ms"] = _ms(delta(self.match, name))
+        return out
+
+
+def delta(match: Match, name: str) -> float | None:
+    """A difference of a match in seconds (``onset``, ``peak`` or ``offset``), or None."""
+    return {"onset": match.onset_delta, "peak": match.peak_delta,
+            "offset": match.offset_delta}[name]
+
+
+def _s(value: float | None) -> str:
+    return "" if value is None else repr(float(value))
+
+
+def _ms(seconds: float | None) -> str:
+    return "" if seconds is None else f"{seconds * 1000:.3f}"
+
+
+def rows_of(item: str, schedule: Schedule) -> list[Row]:
+    return [Row(item, m) for m in match_actions(schedule)]
+
+
+def comparison_csv(rows: Iterable[Row]) -> str:
+    out = io.StringIO()
+    writer = csv.DictWriter(out, COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow(row.values())
+    return out.getvalue()
+
+
+@dataclass(frozen=True)
+class Spread:
+    n: int
+    median_ms: float | None
+    iqr_ms: float | None
+
+
+def spread(seconds: Sequence[float]) -> Spread:
+    """Count, median and interquartile range (75th minus 25th percentile, linear) in ms."""
+    if not seconds:
+        return Spread(0, None, None)
+    ms = np.asarray(seconds, dtype=np.float64) * 1000
+    q1, median, q3 = np.percentile(ms, [25, 50, 75])
+    return Spread(len(ms), float(median), float(q3 - q1))
+
+
+def summary(rows: Sequence[Row]) -> list[dict[str, str]]:
+    """Per channel (in the order met): coded count, matched count, spread of each delta."""
+    channels = list(dict.fromkeys(r.match.coded.channel for r in rows))
+    out = []
+    for channel in channels:
+        mine = [r for r in rows if r.match.coded.channel == channel]
+        line = {"channel": channel, "coded": str(len(mine)),
+                "matched": str(sum(r.match.predicted is not None for r in mine))}
+        for name in DELTAS:
+            values = [d for r in mine if (d := delta(r.match, name)) is not None]
+            s = spread(values)
+            line |= {f"{name}_n": str(s.n), f"{name}_median_ms": _fixed(s.median_ms),
+                     f"{name}_iqr_ms": _fixed(s.iqr_ms)}
+        out.append(line)
+    return out
+
+
+def _fixed(value: float | None) -> str:
+    return "" if value is None else f"{value:.1f}"
+
+
+def summary_csv(rows: Sequence[Row]) -> str:
+    out = io.StringIO()
+    writer = csv.DictWriter(out, SUMMARY_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(summary(rows))
+    return out.getvalue()
+
+
+def summary_lines(rows: Sequence[Row]) -> list[str]:
+    """The summary as text: one line per channel."""
+    if not rows:
+        return ["no coded facial actions (brow, smile, jog, *_batons, blinks tiers) to compare"]
+    lines = []
+    for line in summary(rows):
+        parts = [f"{line['channel']}: {line['coded']} coded, {line['matched']} predicted"]
+        for name in DELTAS:
+            if line[f"{name}_n"] != "0":
+                parts.append(f"{name} {line[f'{name}_median_ms']} ms median, "
+                             f"IQR {line[f'{name}_iqr_ms']} ms (n={line[f'{name}_n']})")
+        lines.append("; ".join(parts))
+    return lines
+
+
+def comparison_files(rows: Sequence[Row]) -> dict[str, bytes]:
+    return {COMPARISON_NAME: comparison_csv(rows).encode("utf-8"),
+            SUMMARY_NAME: summary_csv(rows).encode("utf-8")}
