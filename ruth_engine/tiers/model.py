@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
+from ruth_engine.tiers.elan import ElanInfo
 from ruth_engine.tiers.errors import TierError
 
 OnOverlap = Literal["error", "replace"]
@@ -94,6 +95,9 @@ class TierSet:
     xmax: float
     tiers: tuple[Tier, ...] = ()
     name: str = field(default="", compare=False)  # e.g. the file stem; no format keeps it
+    # What an EAF read held besides annotations (media, participants, parent tiers,
+    # vocabularies, ...), written back by save_eaf; kept by with_tier and replace().
+    elan: ElanInfo | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         check_tierset(self)
