@@ -116,7 +116,8 @@ def run(args: argparse.Namespace) -> int:
 
     def done(result: int) -> None:
         code[0] = result
-        QApplication.quit()
+        file_actions.ask_on_close = False  # no question when the program ends by itself
+        QApplication.quit()  # (Qt 6 closes the windows first: the question would block)
     if args.test_transcript is not None and args.file is not None:
         from ruth_engine.align.text import text_markup
         from workbench.files import open_recording
@@ -186,8 +187,10 @@ def arrange_export(wb: Workbench, file_actions: FileActions, out: Path,
 
 
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:
+    taken = file_actions.offer is None  # an untitled recording's, taken at once
     print(f"ruth-workbench: unsaved edits were autosaved to {path}; "
-          + ("recovering them" if take else "the window offers to recover them"), flush=True)
+          + ("recovering them" if take or taken else "the window offers to recover them"),
+          flush=True)
     if take:
         file_actions.recover()
 

@@ -12,9 +12,11 @@ The folder: ``$RUTH_WORKBENCH_STATE_DIR``, else ``$XDG_STATE_HOME/ruth-workbench
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 from workbench.docfile import SUFFIX, WorkbenchFile, document_text, load_document
@@ -93,6 +95,19 @@ class Autosaver:
         self.writes = 0
 
     def _text(self) -> str | None:
+        """What tells one version of the document from another: its file's text, less the
+        times of tiers that only follow Festival's speech (they come again from the markup;
+        a new synthesis is not an edit)."""
+        doc = self._snapshot()
+        if doc is None:
+            return None
+        if doc.tiers is None or doc.coded:
+            return document_text(doc, self.target)
+        labels = json.dumps([(t.name, type(t).__name__, [i.label for i in t.items])
+                             for t in doc.tiers.tiers], ensure_ascii=False)
+        return document_text(replace(doc, tiers=None), self.target) + labels
+
+    def _file_text(self) -> str | None:
         doc = self._snapshot()
         return None if doc is None else document_text(doc, self.target)
 
@@ -147,7 +162,7 @@ class Autosaver:
         if text is None or text == self._clean_text:
             return False
         self.target.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(self.target, text)
+        atomic_write_text(self.target, self._file_text() or "")
         self.writes += 1
         return True
 

@@ -17,6 +17,9 @@ QT_FREE = {"test_workbench_document.py", "test_workbench_clock.py", "test_workbe
            "test_workbench_recording.py"}
 
 os.environ["QT_QPA_PLATFORM"] = "xcb"
+# QtMultimedia says once per process that it found no PipeWire (it uses FFmpeg and
+# PulseAudio here): not a fault of the test that happens to load it first.
+os.environ.setdefault("QT_LOGGING_RULES", "qt.multimedia.symbolsresolver.warning=false")
 os.environ.pop("RUTH_WORKBENCH_VIEWPORT", None)
 # Autosave and recovery files go to a folder of this run, never the user's own.
 os.environ["RUTH_WORKBENCH_STATE_DIR"] = tempfile.mkdtemp(prefix="ruth-workbench-state-")

@@ -1,6 +1,7 @@
 """Recovery after a crash, as a user meets it: the workbench (a child process, real
 Festival) makes an edit, autosaves it, is killed with SIGKILL; the next start offers the
-edit and, told to take it, shows it; a clean exit then leaves no recovery file."""
+edit and, told to take it, shows it; until those edits are saved or discarded, their
+recovery file stays."""
 
 from __future__ import annotations
 
@@ -66,4 +67,5 @@ def test_kill_9_mid_edit_loses_nothing_older_than_a_few_seconds(tmp_path: Path) 
     recovered = read_markup(markup_out)
     assert recovered.words[3].text == "any" and recovered.words[3].value("accent") == "H*"
     assert read_markup(doc).words[3].value("accent") is None  # the file itself untouched
-    assert not recovery.exists(), "a clean exit removes the recovery file"
+    # recovered but neither saved nor discarded (issue 8): the recovery file stays
+    assert recovery.exists(), "recovered edits not yet saved keep their recovery file"

@@ -270,10 +270,10 @@ class FileActions(QObject):
             self.offer = (pending, found)
             self.banner.offer(path, pending)
             self.banner_bar.setVisible(True)
-            self.recovery_offered.emit(pending)
             if is_recording(path) and transcript_beside(path) is None:
                 # an untitled recording: its recovery is all there is of its coding
                 self.recover()
+            self.recovery_offered.emit(pending)
         self._retitle()
 
     def _first_speech(self, _loaded: object) -> None:
@@ -282,6 +282,7 @@ class FileActions(QObject):
         if self._reclean:
             self._reclean = False
             self.autosaver.clean(remove=self.offer is None)
+            self._retitle()
 
     def recover(self) -> None:
         """Take the edits offered: the document as autosaved, still saved under its name."""
