@@ -70,7 +70,22 @@ def schedule_to_tiers(schedule: Schedule, markup: Markup | None = None) -> TierS
     blinks = [Point(_peak_time(schedule, i), "blink") for i, w in enumerate(markup.words)
               if w.has(Channel.BLINK.value)]
     tiers.append(PointTier(BLINKS, tuple(blinks)))
+    if schedule.coded:
+        tiers = [_coded_tier(t, schedule) for t in tiers]
     return TierSet(0.0, schedule.duration, tuple(tiers))
+
+
+def _coded_tier(tier: Tier, schedule: Schedule) -> Tier:
+    """A facial-action tier as the coder set it, where the schedule carries the coding
+    (``Schedule.coded``): the coded intervals and points, times and labels verbatim."""
+    mine = [a for a in schedule.coded if a.tier == tier.name]
+    if tier.name in (WORDS, PHONES, TONES_TIER, BREAKS, REGISTER):
+        return tier
+    if isinstance(tier, IntervalTier):
+        return IntervalTier(tier.name, tuple(Interval(a.start, a.end, a.label) for a in mine
+                                             if a.start is not None and a.end is not None))
+    return PointTier(tier.name, tuple(Point(a.peak, a.label) for a in mine
+                                      if a.peak is not None))
 
 
 def _tone_points(schedule: Schedule) -> tuple[Point, ...]:

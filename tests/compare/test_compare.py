@@ -91,6 +91,12 @@ def test_compare_writes_one_row_per_coded_action_against_the_prediction(
     back = load_textgrid(out / "coding.TextGrid")
     original = load_textgrid(coding)
     assert all(back.get(t.name) == t for t in original.tiers)
+    # schedule -> tiers: the coded actions come back as coded, not where the rules put them
+    converted = tmp_path / "converted.TextGrid"
+    assert main(["convert", str(out / "schedule.json"), str(converted)]) == 0
+    tiers = load_textgrid(converted)
+    for name in ("brow", "jog_batons", "blinks"):
+        assert tiers.get(name) == original.get(name)
 
 
 @pytest.mark.festival

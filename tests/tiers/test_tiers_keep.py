@@ -42,3 +42,16 @@ def test_a_coding_with_phones_of_its_own_keeps_them() -> None:
     coded = TierSet(predicted.xmin, predicted.xmax, (words, mfa))
     assert coded_export(coded, schedule).names == ("words", "Phone", "breaks")
     assert coded_export(coded, None) == coded
+
+
+def test_a_schedule_carrying_its_coding_gives_back_the_coded_action_tiers() -> None:
+    from ruth_engine.schedule.coded import with_coding
+
+    schedule = load_schedule(GOLDEN)
+    predicted = schedule_to_tiers(schedule)
+    brow = IntervalTier("brow", (Interval(0.1234567, 0.9, "1+2"), Interval(1.0, 1.1, "AU9")))
+    blinks = PointTier("blinks", (Point(0.5555, "blink"),))
+    coded = predicted.with_tier(brow).with_tier(blinks)
+    tiers = schedule_to_tiers(with_coding(schedule, coded))
+    assert tiers.get("brow") == brow and tiers.get("blinks") == blinks
+    assert tiers.get("tones") == predicted.get("tones") and tiers.get("smile") == IntervalTier("smile")
