@@ -253,6 +253,7 @@ class Document:
             self.path = path
         self.history.clear()
         self.coded, self._coded_aside = False, None  # its times come from its speech
+        self.times_changed.emit(self.times)
         self.markup_changed.emit(markup)
         tiers = self._retimed(markup)
         if tiers is not None or self.tiers is not None:
@@ -321,6 +322,7 @@ class Document:
             self.path = path
         self.history.clear()
         self.coded, self._coded_aside = False, None
+        self.times_changed.emit(self.times)
         self._base = base
         self._edited(tiers)
         self._base = base or self.markup
@@ -332,7 +334,8 @@ class Document:
         if not checked.valid:
             self.status_changed.emit(f"{len(checked.problems)} problem(s) in the annotation: "
                                      "the last good speech stays")
-        elif checked.markup is not None and checked.markup != self._spoken:
+        elif checked.markup is not None and (checked.markup != self._spoken or self.coded):
+            # (coded times moved with the markup the same: the prediction is timed anew)
             self.markup_edited.emit(checked.markup)
 
     def _set_tiers(self, tiers: TierSet | None, adopt: bool = True) -> Checked:

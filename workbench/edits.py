@@ -170,12 +170,52 @@ class MoveBoundary:
     tiers: tuple[str, ...]
     time: float
     new_time: float
+    # Tiers whose items inside the intervals either side of the boundary (on the first of
+    # ``tiers``) are stretched with them: a word's phones, moved proportionally.
+    inside: tuple[str, ...] = ()
 
     @property
     def text(self) -> str:
         return f"move a boundary on {', '.join(self.tiers)}"
 
     def apply(self, tiers: TierSet) -> TierSet:
+        result = self._boundary(tiers)
+        if self.inside:
+            result = self._stretch(tiers, result)
+        return result
+
+    def _stretch(self, before: TierSet, after: TierSet) -> TierSet:
+        """Items of ``inside`` within the intervals beside the boundary, scaled from the
+        old spans to the new."""
+        first = _interval_tier(before, self.tiers[0])
+        spans: list[tuple[float, float, float, float]] = []  # old a, b -> new a, b
+        for item in first.items:
+            moved = _moved(item, self.time, self.new_time)
+            if moved is not item:
+                spans.append((item.start, item.end, moved.start, moved.end))
+
+        def scaled(t: float) -> float:
+            for a, b, na, nb in spans:
+                if a - SAME_TIME_S <= t <= b + SAME_TIME_S:
+                    return na + (t - a) / (b - a) * (nb - na) if t not in (a, b) else \
+                        (na if t == a else nb)
+            return t
+
+        def within(item: Interval) -> bool:
+            return any(a - SAME_TIME_S <= item.start and item.end <= b + SAME_TIME_S
+                       for a, b, _, _ in spans)
+        result = after
+        for name in self.inside:
+            tier = before.interval_tier(name)
+            if tier is None:
+                continue
+            items = tuple(Interval(scaled(i.start), scaled(i.end), i.label) if within(i) else i
+                          for i in tier.items)
+            if items != tier.items:
+                result = _with(result, IntervalTier(name, items))
+        return result
+
+    def _boundary(self, tiers: TierSet) -> TierSet:
         result, moved = tiers, False
         for name in self.tiers:
             tier = _interval_tier(tiers, name)

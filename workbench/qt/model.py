@@ -23,6 +23,7 @@ class QtDocument(QObject):
     problems = Signal(object)  # tuple[TierProblem, ...]
     history = Signal()  # the undo stack changed
     markup_edited = Signal(object)  # Markup: valid, and not what the speech says
+    times = Signal(str)  # whose times the tiers show (the coder's, or Festival's)
 
     def __init__(self, document: Document, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -37,6 +38,7 @@ class QtDocument(QObject):
         document.problems_changed.connect(self.problems.emit)
         document.history.changed.connect(lambda _: self.history.emit())
         document.markup_edited.connect(self.markup_edited.emit)
+        document.times_changed.connect(self.times.emit)
 
 
 class ReplyBridge(QObject):

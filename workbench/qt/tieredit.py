@@ -30,7 +30,7 @@ from workbench.edits import (AddInterval, AddPoint, Delete, Edit, MoveBoundary, 
 from workbench.qt.model import QtDocument
 from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
-from workbench.tiers import (DERIVED, editable, interval_index_at, item_span, nearest_boundary,
+from workbench.tiers import (DERIVED, WORDS, editable, interval_index_at, item_span, nearest_boundary,
                              nearest_point, span_for_new_interval)
 
 GRAB_PX = 5  # how near a boundary or a point the mouse must be to take it
@@ -269,7 +269,7 @@ class TierEditor(QObject):
             self._drag = None
             if abs(t - drag.time) > 1e-6:
                 edit: Edit = (MovePoint(drag.tiers[0], drag.index, t) if drag.index is not None
-                              else MoveBoundary(drag.tiers, drag.time, t))
+                              else MoveBoundary(drag.tiers, drag.time, t, self._inside(drag)))
                 self.qdoc.document.edit(edit)
         return True
 
@@ -298,6 +298,12 @@ class TierEditor(QObject):
                   for n in names]
         lo, hi = max(a for a, _ in limits) + margin, min(b for _, b in limits) - margin
         return _Drag(names, edge, lo, hi, None, self._preview(edge))
+
+    def _inside(self, drag: _Drag) -> tuple[str, ...]:
+        """A word boundary moves the phones of the words either side with it."""
+        tiers = self.tiers
+        return ("phones",) if drag.tiers and drag.tiers[0] == WORDS and tiers is not None \
+            and tiers.interval_tier("phones") is not None and "phones" not in drag.tiers else ()
 
     def _sharing(self, tiers: TierSet, edge: float) -> tuple[str, ...]:
         return tuple(t.name for t in tiers.tiers if isinstance(t, IntervalTier)

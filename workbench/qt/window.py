@@ -145,6 +145,13 @@ class MainWindow(QMainWindow):
         self.busy_bar.setMaximumWidth(140)
         self.busy_bar.setVisible(self.qdoc.document.busy)
         self.statusBar().addPermanentWidget(self.busy_bar)
+        self.times_label = QLabel()
+        self.times_label.setToolTip("Whose times the tiers show: in recording mode the "
+                                    "coder's, kept as set; in Festival mode those of RUTH's "
+                                    "synthesised speech")
+        self._show_times(self.qdoc.document.times)
+        self.qdoc.times.connect(self._show_times)
+        self.statusBar().addPermanentWidget(self.times_label)
         self.statusBar().addPermanentWidget(QLabel(f"viewport: {type(self.viewport).__name__}"))
 
     def set_footage(self, path: Path | None, offset: float = 0.0) -> None:
@@ -163,6 +170,9 @@ class MainWindow(QMainWindow):
             export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
         self.video_export = export
         return export
+
+    def _show_times(self, times: str) -> None:
+        self.times_label.setText(f"tiers: {times}")
 
     def _set_loop(self, on: bool) -> None:
         self.playback.loop = on

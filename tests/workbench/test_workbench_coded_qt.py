@@ -1,0 +1,152 @@
+"""Coded times are kept (issue 8, item 1), in the window with the real mouse: in recording
+mode a dragged word boundary stays where the coder put it, in the document, the .ruthwb and
+every export, and the phones inside follow proportionally; the speech arriving later never
+retimes the coded tiers (the schedule, the prediction, is derived on them); in Festival
+mode the tiers follow the synthesised speech and the window says so; back in recording
+mode, the recording's coded times come back, never the synthetic ones."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QPoint, QPointF
+
+from ruth_engine.tiers.eaf import load_eaf
+from ruth_engine.tiers.textgrid import load_textgrid
+from workbench import files
+from workbench.docfile import load_document
+from workbench.qt.menus import FileActions
+from workbench_fakes import EXAMPLE
+from recording_fakes import FakeAligner, recording_wav
+
+
+@pytest.fixture
+def coded_bench(workbench, qtbot, tmp_path):  # type: ignore[no-untyped-def]
+    workbench.session.aligner = FakeAligner()
+    actions = FileActions(workbench.window, workbench.session, workbench.qdoc)
+    audio = recording_wav(tmp_path)
+    (tmp_path / "take1.ruth").write_text(EXAMPLE.read_text("utf-8"), "utf-8")
+    with idle(qtbot, workbench):
+        workbench.session.open(audio)
+    qtbot.waitUntil(lambda: workbench.window.timeline.tiers.vb.width() > 100)
+    yield workbench, actions, audio
+    actions.close()
+
+
+def idle(qtbot, wb):  # type: ignore[no-untyped-def]
+    return qtbot.waitSignal(wb.qdoc.busy, check_params_cb=lambda busy: not busy, timeout=10000)
+
+
+def pixel(wb, tier: str, t: float) -> QPoint:  # type: ignore[no-untyped-def]
+    tl = wb.window.timeline
+    row = tl.tier_rows.row_of(tier)
+    return tl.graphics.mapFromScene(tl.tiers.vb.mapViewToScene(QPointF(t, row + 0.5)))
+
+
+def drag(wb, qtbot, a: QPoint, b: QPoint) -> None:  # type: ignore[no-untyped-def]
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    view = wb.window.timeline.graphics.viewport()
+    QTest.mousePress(view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pos=a)
+    for k in range(1, 9):
+        qtbot.wait(15)
+        QTest.mouseMove(view, a + (b - a) * (k / 8))
+    QTest.mouseRelease(view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, pos=b)
+
+
+def words(wb):  # type: ignore[no-untyped-def]
+    return wb.document.tiers.interval_tier("words").items
+
+
+def phones_in(wb, a: float, b: float):  # type: ignore[no-untyped-def]
+    return [p for p in wb.document.tiers.interval_tier("phones").items
+            if a - 1e-9 <= p.start and p.end <= b + 1e-9]
+
+
+def test_a_dragged_word_boundary_is_kept_everywhere_and_its_phones_follow(coded_bench, qtbot, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    wb, actions, audio = coded_bench
+    doc = wb.document
+    assert doc.coded and "coded times" in wb.window.times_label.text()
+    k = next(k for k in range(len(words(wb)) - 1) if words(wb)[k].end == words(wb)[k + 1].start)
+    greater, than = words(wb)[k], words(wb)[k + 1]  # two words that touch
+    old = greater.end
+    phones_before = phones_in(wb, greater.start, than.end)
+    new = round(old - 0.4 * (old - greater.start), 3)  # 40 % into "greater"
+    with idle(qtbot, wb):
+        drag(wb, qtbot, pixel(wb, "words", old), pixel(wb, "words", new))
+    moved = words(wb)[k].end
+    assert abs(moved - new) < 0.01 and words(wb)[k + 1].start == moved
+    # the phones of both words, stretched with them, in the same order and labels
+    phones_after = phones_in(wb, greater.start, than.end)
+    assert [p.label for p in phones_after] == [p.label for p in phones_before]
+    for p, q in zip(phones_before, phones_after):
+        if p.end <= old:
+            expected = greater.start + (p.end - greater.start) * (moved - greater.start) \
+                / (old - greater.start)
+        else:
+            expected = moved + (p.end - old) * (than.end - moved) / (than.end - old)
+        assert abs(q.end - expected) < 1e-9
+    # the speech came: the coded boundary stays, and the prediction is timed on it
+    assert words(wb)[k].end == moved
+    assert doc.loaded.schedule.words[k].end == moved
+    assert doc.loaded.schedule.words[k + 1].start == moved
+    coded = doc.tiers
+    # the .ruthwb and every export keep it
+    saved = tmp_path / "take1.ruthwb"
+    assert actions.save_as(saved)
+    assert load_document(saved).tiers == coded and load_document(saved).coded
+    assert actions.export_file(tmp_path / "out.TextGrid")
+    grid = load_textgrid(tmp_path / "out.TextGrid")
+    assert grid.interval_tier("words").items == coded.interval_tier("words").items
+    assert grid.interval_tier("phones").items == coded.interval_tier("phones").items
+    assert actions.export_file(tmp_path / "out.eaf")
+    eaf_words = load_eaf(tmp_path / "out.eaf").interval_tier("words").items
+    assert abs(eaf_words[k].end - moved) <= 0.0005  # EAF keeps milliseconds
+    # and the document opened again has it, with no speech retiming it
+    with idle(qtbot, wb):
+        wb.session.open(saved)
+    assert doc.tiers == coded and doc.loaded.schedule.words[k].end == moved
+
+
+def test_festival_mode_follows_the_speech_and_recording_mode_gets_the_coded_times_back(coded_bench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    wb, actions, audio = coded_bench
+    doc = wb.document
+    greater = words(wb)[1]
+    new = round(greater.end - 0.3 * (greater.end - greater.start), 3)
+    with idle(qtbot, wb):
+        drag(wb, qtbot, pixel(wb, "words", greater.end), pixel(wb, "words", new))
+    coded = doc.tiers
+    with idle(qtbot, wb):
+        actions.actions["mode_festival"].trigger()
+    assert "Festival" in wb.window.times_label.text() and not doc.coded
+    spoken = doc.loaded.schedule.words
+    assert [(w.start, w.end) for w in words(wb)] == [(w.start, w.end) for w in spoken]
+    assert words(wb)[1].end != coded.interval_tier("words").items[1].end
+    saved_tiers, saved_coded = doc.record_tiers()  # saving now keeps the coding
+    assert saved_tiers == coded and saved_coded
+    with idle(qtbot, wb):
+        actions.actions["mode_recording"].trigger()
+    assert doc.coded and "coded times" in wb.window.times_label.text()
+    assert doc.tiers == coded, "the recording's coded times, never the synthetic ones"
+
+
+def test_a_label_edited_in_festival_mode_keeps_the_coded_times(coded_bench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    from workbench.edits import Relabel
+
+    wb, actions, audio = coded_bench
+    doc = wb.document
+    coded = doc.tiers
+    with idle(qtbot, wb):
+        actions.actions["mode_festival"].trigger()
+    with idle(qtbot, wb):
+        assert doc.edit(Relabel("brow", 0, "4"))
+    with idle(qtbot, wb):
+        actions.actions["mode_recording"].trigger()
+    brow = doc.tiers.interval_tier("brow").items[0]
+    assert brow.label == "4"
+    old = coded.interval_tier("brow").items[0]
+    assert (brow.start, brow.end) == (old.start, old.end)
+    for name in ("words", "phones", "tones", "jog_batons"):
+        assert doc.tiers.get(name) == coded.get(name), name
