@@ -18,7 +18,7 @@ from ruth_engine.markup.validate import phrase_spans
 from ruth_engine.schedule.model import Schedule
 from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
-from ruth_engine.tiers.tobi import LONE_BOUNDARIES, join_edges, read_tone
+from ruth_engine.tiers.tobi import LONE_BOUNDARIES, is_break_index, join_edges, read_tone
 from ruth_engine.vocab import (ACCENTS, ACTION_CODES, BATON_MARK, BOUNDARY_TONES,
                                DEFAULT_REGISTER, INITIAL_TONES, PHRASE_ACCENTS, REGISTERS,
                                Channel, is_baton, underliner_code)
@@ -427,3 +427,29 @@ def _words_over(builder: _Builder, item: Interval, tier: str,
                          f"{kept.label!r} (tolerance {EDGE_TOLERANCE * 1000:.0f} ms)")
             over = over[:-1] if at_end else over[1:]
     return over[0], over[-1]
+
+
+def label_note(tier: str, label: str) -> str | None:
+    """What RUTH does with one label of a tier, where it does not animate it as written
+    (None where it does, or where RUTH does not read the tier): for a label's own display
+    on its tier. The notes of :func:`read_coding` also cover where labels fall."""
+    text = label.strip()
+    if tier == TONES_TIER:
+        notes = [read_tone(part).note for part in text.split()]
+        return "; ".join(n for n in notes if n) or None
+    if tier == BREAKS:
+        return None if is_break_index(text) else (
+            f"{text!r} is not a ToBI break index (0-4, with - or p); kept, not used")
+    if tier == REGISTER:
+        return None if text in REGISTERS else (
+            f"{text!r} is not a register RUTH knows ({', '.join(REGISTERS)}); not animated")
+    for channel in CHANNELS:
+        codes = ACTION_CODES[channel]
+        if tier == channel.value:
+            return None if text in codes else (
+                f"{text!r} is not a {channel.value} code RUTH animates ({', '.join(codes)}); "
+                "not animated")
+        if tier == channel.value + BATON_SUFFIX:
+            return None if underliner_code(text) in codes else (
+                f"{text!r} is not a {channel.value} baton RUTH animates; not animated")
+    return None

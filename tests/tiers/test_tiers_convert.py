@@ -13,7 +13,7 @@ from ruth_engine.markup.model import Attribute, Markup, Word
 from ruth_engine.schedule.io import load_schedule
 from ruth_engine.schedule.model import Phone, Schedule, Syllable, Tone
 from ruth_engine.schedule.model import Word as SWord
-from ruth_engine.tiers.convert import (markup_of, read_coding, schedule_to_tiers, tier_names,
+from ruth_engine.tiers.convert import (label_note, markup_of, read_coding, schedule_to_tiers, tier_names,
                                      tiers_to_markup, words_tier)
 from ruth_engine.tiers.eaf import eaf_text, parse_eaf
 from ruth_engine.tiers.errors import TierError
@@ -279,3 +279,14 @@ def _shown(markup: Markup) -> str:
         return a.name if a.value is None else f"{a.name}={a.value}"
     return " ".join(w.text + (f"[{','.join(map(attr, w.attributes))}]" if w.attributes else "")
                     for w in markup.words)
+
+
+def test_what_ruth_does_with_each_label_for_its_tier() -> None:
+    assert label_note("tones", "L+H*") is None and label_note("tones", "L- %H") is None
+    assert label_note("tones", "X*?") == "uncertain whether accented, and of what type: RUTH animates H*"
+    assert label_note("tones", "%r") == "'%r' marks the start of a pitch-range reset; RUTH does not animate it (kept on the tier)"
+    assert label_note("breaks", "4p") is None and label_note("breaks", "3-") is None
+    assert label_note("breaks", "5") == "'5' is not a ToBI break index (0-4, with - or p); kept, not used"
+    assert label_note("brow", "1+2") is None and label_note("jog_batons", "D") is None
+    assert label_note("brow", "AU9") == "'AU9' is not a brow code RUTH animates (1+2, 4); not animated"
+    assert label_note("register", "HL-H") is None and label_note("my notes", "anything") is None
