@@ -44,6 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="open FILE as the window would (with the recording or the EAF's media "
                    "beside it), wait until it is loaded, write OUT (.TextGrid, .eaf, .ruth, "
                    ".json schedule or .ruthwb, by its extension) and exit")
+    p.add_argument("--animate", choices=("rule", "coded"), default="rule",
+                   help="drive the face by rule (RUTH's prediction, default) or as coded "
+                   "(copy synthesis from the tiers)")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -107,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     from workbench.session import bundled_example
 
     wb = build_workbench(args.voice)
+    wb.document.set_animate(args.animate)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
     wb.window.resize(*args.size)

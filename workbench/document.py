@@ -17,7 +17,7 @@ replaces a newer one, and the previous result stays until the new one is ready.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +25,9 @@ import numpy.typing as npt
 
 from ruth_engine.animate.track import params_at
 from ruth_engine.face.params import FaceParams
+from ruth_engine.errors import ScheduleError
 from ruth_engine.markup.model import Markup
+from ruth_engine.schedule.coded import ANIMATE_MODES, Match, animated, match_actions, with_coding
 from ruth_engine.schedule.model import Schedule
 from ruth_engine.tiers.convert import markup_of
 from ruth_engine.tiers.errors import TierError
@@ -87,6 +89,11 @@ class Document:
         self.coded = False
         self._coded_aside: TierSet | None = None
         self.speech_problems: tuple[TierProblem, ...] = ()  # what the speech source refused
+        # The face driven by rule (the prediction, the paper's mode) or as coded (copy
+        # synthesis from the tiers); the prediction is never written over the coding.
+        self.animate = "rule"
+        self.animate_changed: Event[str] = Event()
+        self._with_coding: tuple[object, object, Schedule] | None = None
         self.times_changed: Event[str] = Event()  # what the tiers' times are (shown)
         self.loaded_changed: Event[Loaded] = Event()
         self.markup_changed: Event[Markup | None] = Event()
@@ -374,10 +381,50 @@ class Document:
         self.selection_changed.emit(span)
 
     def face_at(self, t: float) -> FaceParams:
-        """The face at ``t`` seconds of the current schedule; neutral before any."""
-        if self.loaded is None:
-            return FaceParams()
-        return params_at(self.loaded.schedule, t)
+        """The face at ``t`` seconds of the current schedule, by rule or as coded; neutral
+        before any."""
+        schedule = self.driven_schedule()
+        return FaceParams() if schedule is None else params_at(schedule, t)
+
+    # -- coded against predicted ------------------------------------------------------------
+
+    def set_animate(self, mode: str) -> None:
+        """Drive the face ``"rule"`` (as predicted) or ``"coded"`` (as the tiers say)."""
+        if mode not in ANIMATE_MODES:
+            raise ValueError(f"animate {mode!r}: expected one of {', '.join(ANIMATE_MODES)}")
+        if mode != self.animate:
+            self.animate = mode
+            self.animate_changed.emit(mode)
+            self.cursor_changed.emit(self.cursor)  # the face at the cursor, driven anew
+
+    def coded_schedule(self) -> Schedule | None:
+        """The schedule on screen (its actions the prediction) carrying the coder's actions
+        read from the tiers as they are now."""
+        loaded, tiers = self.loaded, self.tiers
+        if loaded is None:
+            return None
+        if tiers is None:
+            return loaded.schedule
+        cached = self._with_coding
+        if cached is None or cached[0] is not loaded or cached[1] is not tiers:
+            cached = (loaded, tiers, with_coding(loaded.schedule, tiers))
+            self._with_coding = cached
+        return cached[2]
+
+    def driven_schedule(self) -> Schedule | None:
+        """The schedule whose actions drive the face: by rule or as coded."""
+        schedule = self.coded_schedule()
+        if schedule is None or self.animate == "rule":
+            return schedule
+        try:
+            return animated(schedule, "coded")
+        except ScheduleError:  # nothing coded: as coded, the face does nothing
+            return replace(schedule, actions=())
+
+    def comparison(self) -> tuple[Match, ...]:
+        """Each coded action with the predicted action it is compared with."""
+        schedule = self.coded_schedule()
+        return match_actions(schedule) if schedule is not None else ()
 
 
 def summary(loaded: Loaded) -> str:

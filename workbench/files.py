@@ -289,7 +289,8 @@ def _export_schedule(session: Session, path: Path) -> None:
                         subtype="PCM_16")
         atomic_write_bytes(wav, data.getvalue())
         audio = wav.name
-    save_schedule(replace(loaded.schedule, audio=audio), path)
+    coded = session.document.coded_schedule() or loaded.schedule  # coded actions beside
+    save_schedule(replace(coded, audio=audio), path)
 
 
 def with_attribute(markup: Markup, index: int, name: str, value: str | None) -> Markup:

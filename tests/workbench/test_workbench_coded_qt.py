@@ -150,3 +150,47 @@ def test_a_label_edited_in_festival_mode_keeps_the_coded_times(coded_bench, qtbo
     assert (brow.start, brow.end) == (old.start, old.end)
     for name in ("words", "phones", "tones", "jog_batons"):
         assert doc.tiers.get(name) == coded.get(name), name
+
+
+def test_the_face_by_rule_or_as_coded_and_the_comparison_view(coded_bench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    from ruth_engine.schedule.coded import match_actions
+
+    wb, actions, audio = coded_bench
+    doc, window = wb.document, wb.window
+    comparison = window.comparison
+    brow = doc.tiers.interval_tier("brow").items[0]
+    assert doc.animate == "rule" and comparison.actions["rule"].isChecked()
+    predicted = next(a for a in doc.loaded.schedule.actions
+                     if a.channel == "brow" and a.kind == "underliner")
+    by_rule = [doc.face_at(t / 100) for t in range(int(doc.duration * 100))]
+    # the tool bar's "As coded", clicked with the mouse
+    from PySide6.QtWidgets import QToolBar
+
+    bar = next(b for b in window.findChildren(QToolBar) if b.objectName() == "faceBar")
+    button = bar.widgetForAction(comparison.actions["coded"])
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    assert doc.animate == "coded" and comparison.actions["coded"].isChecked()
+    driven = next(a for a in doc.driven_schedule().actions if a.channel == "brow")
+    assert (driven.start, driven.end) == (brow.start, brow.end)  # the coded edges
+    as_coded = [doc.face_at(t / 100) for t in range(int(doc.duration * 100))]
+    assert as_coded != by_rule
+    # the comparison lists every coded action, coded and predicted, deltas in ms
+    matches = match_actions(doc.coded_schedule())
+    table = comparison.table
+    assert table.rowCount() == len(matches) == len(doc.coded_schedule().coded) > 2
+    r = next(i for i, m in enumerate(matches) if m.coded.channel == "brow")
+    assert table.item(r, 3).text() == f"{brow.start:.3f}"
+    assert table.item(r, 6).text() == f"{predicted.start:.3f}"
+    assert table.item(r, 9).text() == f"{(brow.start - predicted.start) * 1000:+.0f}"
+    assert table.item(r, 11).text() == f"{(brow.end - predicted.end) * 1000:+.0f}"
+    # a click on a row puts the cursor on that coded action
+    baton = next(i for i, m in enumerate(matches) if m.coded.peak is not None)
+    rect = table.visualItemRect(table.item(baton, 0))
+    QTest.mouseClick(table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
+    assert abs(doc.cursor - matches[baton].coded.peak) < 1e-9
+    # back to the rules
+    comparison.actions["rule"].trigger()
+    assert [doc.face_at(t / 100) for t in range(int(doc.duration * 100))] == by_rule

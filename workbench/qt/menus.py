@@ -153,7 +153,9 @@ class FileActions(QObject):
         return action
 
     def _menu(self) -> None:
-        menu = self.window.menuBar().addMenu("&File")
+        bar = self.window.menuBar()
+        menu = QMenu("&File", bar)
+        bar.insertMenu(bar.actions()[0] if bar.actions() else None, menu)  # File comes first
         opener = getattr(self.window, "actions_by_name", {}).get("open")
         if opener is not None:  # the tool bar's Open… (Ctrl+O), one action for both, which
             opener.triggered.disconnect()  # now opens every kind, recordings included

@@ -3,6 +3,7 @@ its panels on the right, the transport in the tool bar."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from PySide6.QtCore import Qt
@@ -11,6 +12,7 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, Q
                                QHBoxLayout, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
 from workbench.docfile import RECORDING
+from workbench.qt.coded import Comparison
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.model import QtDocument, SpeechAfterEdits
@@ -71,6 +73,7 @@ class MainWindow(QMainWindow):
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
+        self.comparison = Comparison(self, qdoc)  # by rule | as coded, and coded vs predicted
         self.speech_after_edits = SpeechAfterEdits(
             qdoc, session.resynthesise, parent=self,
             at_once=lambda: session.media.mode == RECORDING and session.recording is not None)
@@ -164,7 +167,11 @@ class MainWindow(QMainWindow):
         that can be cancelled, off the GUI thread; beside the footage when there is footage
         (or as ``side_by_side`` says). The status bar says how it ended."""
         beside = self.footage.path is not None if side_by_side is None else side_by_side
-        export = export_document(self, self.qdoc.document.loaded, Path(path),
+        doc = self.qdoc.document
+        driven = doc.driven_schedule()  # by rule or as coded, as the viewport shows it
+        loaded = doc.loaded if doc.loaded is None or driven is None else \
+            replace(doc.loaded, schedule=driven)
+        export = export_document(self, loaded, Path(path),
                                  self.footage.path if beside else None, self.footage.offset)
         if export is not None:
             export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
