@@ -280,7 +280,8 @@ class Document:
 
     @property
     def markup_valid(self) -> bool:
-        return self.tiers is not None and self.markup is not None and not self.problems
+        return self.tiers is not None and self.markup is not None and \
+            not any(not p.is_note for p in self.problems)
 
     def edit(self, edit: Edit) -> bool:
         """Do ``edit`` (kept for undo); False, with the reason on the status, if it does
@@ -339,7 +340,8 @@ class Document:
         self.speech_problems = ()  # said of an earlier version; asked again below
         checked = self._set_tiers(tiers)
         if not checked.valid:
-            self.status_changed.emit(f"{len(checked.problems)} problem(s) in the annotation: "
+            count = sum(not p.is_note for p in checked.problems)
+            self.status_changed.emit(f"{count} problem(s) in the annotation: "
                                      "the last good speech stays")
         elif checked.markup is not None and (checked.markup != self._spoken or self.coded):
             # (coded times moved with the markup the same: the prediction is timed anew)

@@ -117,17 +117,15 @@ def read_coded(path: Path) -> tuple[TierSet, Markup]:
 
 
 def linked_media(path: Path, tiers: TierSet) -> tuple[Path | None, Path | None]:
-    """The recording and the video an EAF links (its media descriptors), where they exist."""
-    try:
-        from ruth_engine.tiers import eaf
-    except ImportError:  # pragma: no cover
+    """The recording and the video an EAF links (its media descriptors), where they exist
+    (a video with no audio linked: the video is the recording too)."""
+    from ruth_engine.tiers.elan import linked_media as eaf_media
+
+    if path.suffix.lower() != ".eaf":
         return None, None
-    linked = getattr(eaf, "linked_media", None)
-    if linked is None or path.suffix.lower() != ".eaf":
-        return None, None
-    audio, video = linked(tiers, path)
-    return (Path(audio) if audio is not None and Path(audio).exists() else None,
-            Path(video) if video is not None and Path(video).exists() else None)
+    media = eaf_media(tiers.elan, path)
+    audio = media.audio if media.audio is not None else media.video
+    return audio, media.video
 
 
 def recording_beside(annotation: Path) -> Path | None:
@@ -247,6 +245,10 @@ def export(session: Session, path: Path) -> list[str]:
     if doc.loaded is None:
         raise NothingToExport(f"{path}: nothing is loaded yet (wait for the speech)")
     if kind == "schedule":
+        if doc.speech_problems:  # the speech on screen is not of the annotation shown
+            raise NothingToExport(f"{path}: the speech source refused the annotation "
+                                  f"({doc.speech_problems[0].message}); the schedule would "
+                                  "not say what the tiers say")
         _export_schedule(session, path)
         return []
     _export_tiers(session, path, kind)
@@ -259,16 +261,21 @@ def _export_tiers(session: Session, path: Path, kind: str) -> None:
     from ruth_engine.tiers.eaf import save_eaf
     from ruth_engine.tiers.textgrid import save_textgrid
 
+    from ruth_engine.tiers.keep import coded_export
+
     loaded = session.document.loaded
     assert loaded is not None
-    tiers, _coded = session.document.record_tiers()
-    if tiers is None:
-        tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
+    coded, _ = session.document.record_tiers()
+    # the document's tiers as they are (coded times, foreign tiers), phones and breaks from
+    # the speech only where the coding has none
+    tiers = schedule_to_tiers(loaded.schedule, loaded.markup) if coded is None else \
+        coded_export(coded, loaded.schedule, loaded.markup)
     if kind == "textgrid":
         save_textgrid(tiers, path)
     else:
-        media = session.media.recording if session.media.mode == RECORDING else None
-        save_eaf(tiers, path, media=media, vocabularies=coding_vocabularies(tiers))
+        media = session.media
+        save_eaf(tiers, path, media=media.recording, video=shown_footage(media),
+                 vocabularies=coding_vocabularies(tiers))
 
 
 def _export_schedule(session: Session, path: Path) -> None:

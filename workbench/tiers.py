@@ -211,7 +211,7 @@ def follow_speech(current: TierSet | None, spoken: TierSet) -> TierSet:
         return spoken
     tiers = tuple(spoken.get(t.name) or t for t in current.tiers)
     xmax = max([spoken.xmax] + [_last(t) for t in tiers])
-    return TierSet(spoken.xmin, xmax, tiers, spoken.name)
+    return TierSet(spoken.xmin, xmax, tiers, spoken.name, elan=current.elan)
 
 
 def _last(tier: Tier) -> float:
@@ -244,7 +244,7 @@ def restore_coded(shown: TierSet, coded: TierSet) -> TierSet | None:
         else:
             tiers.append(_restored(tier, old, warp))
     xmax = max([coded.xmax] + [_last(t) for t in tiers])
-    return TierSet(coded.xmin, xmax, tuple(tiers), coded.name)
+    return TierSet(coded.xmin, xmax, tuple(tiers), coded.name, elan=coded.elan)
 
 
 def _word_of(words: tuple[Interval, ...], t: float, ends: bool = False) -> int:

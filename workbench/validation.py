@@ -19,50 +19,90 @@ from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, TierSet
 from ruth_engine.tiers.template import Template
 from ruth_engine.vocab import is_baton
-from ruth_engine.tiers.convert import tier_names
+from ruth_engine.tiers.convert import CodingNote, label_note, read_coding, tier_names
+from ruth_engine.tiers.tobi import is_break_index, read_tone
 from workbench.tiers import ATTRIBUTE_TIERS, DERIVED, WORDS, item_span, markup_from_tiers
 
 
 SPOKEN = frozenset(tier_names())  # the tiers RUTH reads; any other is the coder's own
 
 
+PROBLEM, NOTE = "problem", "note"
+
+
 @dataclass(frozen=True)
 class TierProblem:
-    """A problem at ``start``..``end`` (equal for a point) on tier ``tier``."""
+    """A problem at ``start``..``end`` (equal for a point) on tier ``tier``; a ``note``
+    says what RUTH does with a label it does not animate as written (kept, not a fault)."""
 
     tier: str
     start: float
     end: float
     message: str
+    severity: str = PROBLEM
 
     def where(self) -> str:
         at = f"{self.start:.3f} s" if self.end == self.start else \
             f"{self.start:.3f}–{self.end:.3f} s"
         return f"{self.tier} at {at}"
 
+    @property
+    def is_note(self) -> bool:
+        return self.severity == NOTE
+
 
 @dataclass(frozen=True)
 class Checked:
     markup: Markup | None  # None when the tiers cannot be read as markup
-    problems: tuple[TierProblem, ...]
+    problems: tuple[TierProblem, ...]  # problems and notes, all at once
 
     @property
     def valid(self) -> bool:
-        return self.markup is not None and not self.problems
+        return self.markup is not None and not any(not p.is_note for p in self.problems)
 
 
 def check_tiers(tiers: TierSet, template: Template, base: Markup | None = None) -> Checked:
     """The markup of ``tiers`` (attributes no tier shows carried from ``base``) and every
-    problem found, tier problems first."""
+    problem found, all at once: the tiers' own (labels outside a vocabulary, underliners
+    over one word), the reading's (two labels on one word; what RUTH animates instead of a
+    label: notes), and the markup's rules."""
     problems = tier_problems(tiers, template)
     try:
+        coding = read_coding(tiers)
         markup = markup_from_tiers(tiers, base)
-    except TierError as exc:
-        if not problems:
-            problems.append(_conversion_problem(tiers, str(exc)))
+    except TierError as exc:  # no words tier at all
+        problems.append(_conversion_problem(tiers, str(exc)))
         return Checked(None, tuple(problems))
+    problems += _reading(tiers, coding.notes, problems)
     problems += [_placed(p, tiers, markup) for p in check_markup(markup)]
     return Checked(markup, tuple(problems))
+
+
+def _reading(tiers: TierSet, notes: tuple[CodingNote, ...],
+             found: list[TierProblem]) -> list[TierProblem]:
+    """The reading's notes on their items (a second label on one word is a problem: RUTH
+    drops it), and each label RUTH does not animate as written, said on its item."""
+    flagged = {(p.tier, p.start, p.end) for p in found}
+    out: list[TierProblem] = []
+    seen: set[tuple[str, float, float]] = set()
+    for note in notes:
+        key = (note.tier, note.start, note.end)
+        if key in flagged or (key in seen and "already" not in note.message):
+            continue
+        seen.add(key)
+        severity = PROBLEM if "already" in note.message else NOTE
+        out.append(TierProblem(note.tier, note.start, note.end, note.message, severity))
+    for tier in tiers.tiers:
+        if tier.name not in SPOKEN or tier.name in DERIVED:
+            continue
+        for item in tier.items:
+            start, end = item_span(item)
+            if (tier.name, start, end) in flagged | seen:
+                continue
+            message = label_note(tier.name, item.label)
+            if message:
+                out.append(TierProblem(tier.name, start, end, message, NOTE))
+    return out
 
 
 def tier_problems(tiers: TierSet, template: Template) -> list[TierProblem]:
@@ -75,13 +115,25 @@ def tier_problems(tiers: TierSet, template: Template) -> list[TierProblem]:
         for item in tier.items:
             labels = item.label.split() if tier.name == "tones" else [item.label]
             for label in labels:
-                if vocabulary is not None and label not in vocabulary.values:
+                if vocabulary is not None and not _known(tier.name, label, vocabulary.values):
                     problems.append(_on(tier.name, item, f"{label!r} is not in the {tier.name} "
                                         f"vocabulary ({vocabulary.id}): expected one of "
                                         + ", ".join(vocabulary.values)))
         if isinstance(tier, IntervalTier) and tier.name != WORDS and tier.name in SPOKEN:
             problems += _coverage(tiers, tier)
     return problems
+
+
+def _known(tier: str, label: str, values: tuple[str, ...]) -> bool:
+    """A label of the tier's vocabulary; on tones any ToBI label (``H*?`` is ToBI, and
+    not a vocabulary entry), on breaks any break index."""
+    if label in values:
+        return True
+    if tier == "tones":
+        return read_tone(label).kind != "unknown"
+    if tier == "breaks":
+        return is_break_index(label)
+    return False
 
 
 def _coverage(tiers: TierSet, tier: IntervalTier) -> list[TierProblem]:

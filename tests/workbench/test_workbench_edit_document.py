@@ -122,7 +122,7 @@ def test_check_tiers_places_a_conflict_on_its_word() -> None:
     # a second accent on "far"
     both = AddPoint("tones", words[0].start + 0.01, "H*").apply(tiers)
     checked = check_tiers(both, d.template, figure6_markup())
-    assert checked.markup is None and not checked.valid
-    [problem] = checked.problems
-    assert problem.tier == "words" and (problem.start, problem.end) == (words[0].start, words[0].end)
-    assert "has accent" in problem.message
+    assert not checked.valid  # RUTH would animate one of the two: a problem, on its point
+    [problem] = [p for p in checked.problems if "has accent" in p.message]
+    assert not problem.is_note and problem.tier == "tones"
+    assert words[0].start <= problem.start == problem.end < words[0].end

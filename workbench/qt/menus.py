@@ -155,7 +155,10 @@ class FileActions(QObject):
     def _menu(self) -> None:
         bar = self.window.menuBar()
         menu = QMenu("&File", bar)
-        bar.insertMenu(bar.actions()[0] if bar.actions() else None, menu)  # File comes first
+        if bar.actions():
+            bar.insertMenu(bar.actions()[0], menu)  # File comes first
+        else:
+            bar.addMenu(menu)
         opener = getattr(self.window, "actions_by_name", {}).get("open")
         if opener is not None:  # the tool bar's Open… (Ctrl+O), one action for both, which
             opener.triggered.disconnect()  # now opens every kind, recordings included

@@ -79,12 +79,15 @@ class ProblemList(QListWidget):
         self.clear()
         for problem in problems if isinstance(problems, tuple) else ():
             assert isinstance(problem, TierProblem)
-            item = QListWidgetItem(f"{problem.where()}: {problem.message}")
+            note = problem.is_note
+            item = QListWidgetItem(f"{problem.where()}: {'note: ' if note else ''}"
+                                   f"{problem.message}")
             item.setData(Qt.ItemDataRole.UserRole, problem.start)
-            item.setForeground(QBrush(QColor(190, 0, 0)))
+            item.setForeground(QBrush(QColor(160, 95, 0) if note else QColor(190, 0, 0)))
             self.addItem(item)
-        if not self.count():
-            self.addItem(QListWidgetItem("No problems: the markup is valid."))
+        if not any(not p.is_note for p in problems if isinstance(p, TierProblem)) \
+                if isinstance(problems, tuple) else True:
+            self.insertItem(0, QListWidgetItem("No problems: the markup is valid."))
 
     def _go(self, item: QListWidgetItem) -> None:
         start = item.data(Qt.ItemDataRole.UserRole)
@@ -104,8 +107,11 @@ def problem_dock(window: QMainWindow, problems: ProblemList) -> QDockWidget:
     def retitle(found: object) -> None:
         if not shiboken6.isValid(dock):  # the document may outlive its window
             return
-        n = len(found) if isinstance(found, tuple) else 0
-        dock.setWindowTitle(f"Problems ({n})" if n else "Problems")
+        listed = found if isinstance(found, tuple) else ()
+        n = sum(not p.is_note for p in listed)
+        notes = len(listed) - n
+        title = f"Problems ({n})" if n else "Problems"
+        dock.setWindowTitle(title + (f", notes ({notes})" if notes else ""))
     problems.qdoc.problems.connect(retitle)
     window.resizeDocks([dock], [90], Qt.Orientation.Vertical)
     return dock

@@ -29,6 +29,8 @@ BOUNDARY = QColor(40, 70, 160)
 POINT = QColor(170, 40, 40)
 PROBLEM = QColor(225, 20, 20)
 PROBLEM_FILL = QColor(255, 60, 60, 45)
+NOTE = QColor(215, 140, 0)
+NOTE_FILL = QColor(255, 190, 40, 40)
 CHOSEN = QColor(90, 150, 255, 80)
 CURRENT_ROW = QColor(255, 240, 170, 90)
 ENVELOPE_FILL = {"brow": QColor(230, 160, 40, 90), "smile": QColor(60, 170, 90, 90),
@@ -166,9 +168,11 @@ class TierRows:
             row = self.row_of(problem.tier)
             if row is None:
                 continue
-            box = self._box(row, problem.start, problem.end, seconds_per_px, PROBLEM, 2.0,
-                            PROBLEM_FILL, z=15)
-            box.setToolTip(f"{problem.where()}: {problem.message}")
+            note = problem.is_note  # what RUTH does instead of a label: amber, not red
+            box = self._box(row, problem.start, problem.end, seconds_per_px,
+                            NOTE if note else PROBLEM, 1.5 if note else 2.0,
+                            NOTE_FILL if note else PROBLEM_FILL, z=14 if note else 15)
+            box.setToolTip(f"{problem.where()}: {'note: ' if note else ''}{problem.message}")
             self._add(self._problems, box)
             self.problem_boxes.append((problem.tier, box))
 
