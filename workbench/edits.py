@@ -290,6 +290,105 @@ class ReplaceTiers:
         return self.tiers
 
 
+# -- tiers themselves: add, rename, delete, reorder ---------------------------------------
+
+PROTECTED = frozenset({"words"})  # the words hold the markup: never renamed or deleted
+
+
+def _tier_name(name: str, tiers: TierSet) -> str:
+    name = name.strip()
+    if not name:
+        raise EditError("a tier needs a name")
+    if any(c in name for c in '"\n\t'):
+        raise EditError(f"tier name {name!r}: no quotes, tabs or line breaks")
+    if tiers.get(name) is not None:
+        raise EditError(f"there is a tier {name!r} already")
+    return name
+
+
+def _existing(tiers: TierSet, name: str) -> int:
+    if tiers.get(name) is None:
+        raise EditError(f"there is no tier {name!r}")
+    return tiers.names.index(name)
+
+
+@dataclass(frozen=True)
+class AddTier:
+    """A new empty tier (``kind`` interval or point) at ``index`` (None: at the end)."""
+
+    name: str
+    kind: str
+    index: int | None = None
+
+    @property
+    def text(self) -> str:
+        return f"add {self.kind} tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        name = _tier_name(self.name, tiers)
+        if self.kind not in ("interval", "point"):
+            raise EditError(f"a tier is an interval or a point tier, not {self.kind!r}")
+        tier: IntervalTier | PointTier = IntervalTier(name) if self.kind == "interval" \
+            else PointTier(name)
+        at = len(tiers.tiers) if self.index is None else max(0, min(self.index,
+                                                                    len(tiers.tiers)))
+        return replace(tiers, tiers=tiers.tiers[:at] + (tier,) + tiers.tiers[at:])
+
+
+@dataclass(frozen=True)
+class RenameTier:
+    old: str
+    new: str
+
+    @property
+    def text(self) -> str:
+        return f"rename tier {self.old!r} to {self.new!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.old)
+        if self.old in PROTECTED:
+            raise EditError(f"the {self.old!r} tier holds the words RUTH speaks: it keeps its "
+                            "name")
+        name = _tier_name(self.new, tiers)
+        tier = tiers.tiers[k]
+        return replace(tiers, tiers=tiers.tiers[:k] + (replace(tier, name=name),)
+                       + tiers.tiers[k + 1:])
+
+
+@dataclass(frozen=True)
+class DeleteTier:
+    name: str
+
+    @property
+    def text(self) -> str:
+        return f"delete tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.name)
+        if self.name in PROTECTED:
+            raise EditError(f"the {self.name!r} tier holds the words RUTH speaks: it cannot "
+                            "be deleted")
+        return replace(tiers, tiers=tiers.tiers[:k] + tiers.tiers[k + 1:])
+
+
+@dataclass(frozen=True)
+class MoveTier:
+    """Tier ``name`` to position ``index`` (0 the top row)."""
+
+    name: str
+    index: int
+
+    @property
+    def text(self) -> str:
+        return f"move tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.name)
+        rest = tiers.tiers[:k] + tiers.tiers[k + 1:]
+        at = max(0, min(self.index, len(rest)))
+        return replace(tiers, tiers=rest[:at] + (tiers.tiers[k],) + rest[at:])
+
+
 # -- the undo stack --------------------------------------------------------------------
 
 @dataclass(frozen=True)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QObject, QPointF, QRect, Qt, Signal
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QAction, QColor, QFocusEvent, QKeyEvent, QKeySequence, QStandardItem, \
     QStandardItemModel
 from PySide6.QtWidgets import QCompleter, QLineEdit, QWidget
@@ -49,6 +49,10 @@ class TierViewBox(TimeViewBox):
         if self.editor is not None and ev.button() == Qt.MouseButton.LeftButton \
                 and self.editor.click(ev):
             ev.accept()
+            return
+        if self.editor is not None and ev.button() == Qt.MouseButton.RightButton \
+                and self.editor.context(ev):
+            ev.accept()  # the tier's menu, not the plot's
             return
         super().mouseClickEvent(ev)
 
@@ -161,6 +165,7 @@ class TierEditor(QObject):
     """The gestures on the tier rows, turned into the document's edits."""
 
     chosen_changed = Signal()
+    context_requested = Signal(str, QPoint)  # a right click on tier row (name), screen position
 
     def __init__(self, qdoc: QtDocument, plot: pg.PlotItem, rows: TierRows,
                  host: QWidget) -> None:
@@ -254,6 +259,15 @@ class TierEditor(QObject):
             self.edit_label()
         else:
             self.add_at(name, t, None)
+        return True
+
+    def context(self, ev: Any) -> bool:
+        """A right click on a row asks for that tier's menu (workbench.qt.tiermenu)."""
+        name, _t = self._locate(ev.scenePos())
+        if name is None:
+            return False
+        screen = ev.screenPos()
+        self.context_requested.emit(name, QPoint(int(screen.x()), int(screen.y())))
         return True
 
     def drag(self, ev: Any) -> bool:

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, Q
 
 from workbench.docfile import RECORDING
 from workbench.qt.coded import Comparison
+from workbench.qt.tiermenu import TierMenu
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.model import QtDocument, SpeechAfterEdits
@@ -74,6 +75,7 @@ class MainWindow(QMainWindow):
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
         self.comparison = Comparison(self, qdoc)  # by rule | as coded, and coded vs predicted
+        self.tier_menu = TierMenu(self, qdoc, self.timeline.editor)  # add, rename, delete, move
         self.speech_after_edits = SpeechAfterEdits(
             qdoc, session.resynthesise, parent=self,
             at_once=lambda: session.media.mode == RECORDING and session.recording is not None)

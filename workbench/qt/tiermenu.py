@@ -1,0 +1,117 @@
+"""Tier management: add, rename, delete and reorder tiers (interval or point), from the Tier
+menu and from the tier rows' context menu (a right click on a row). Each is one of the
+document's undoable edits (``workbench.edits``: AddTier, RenameTier, DeleteTier, MoveTier);
+the tiers are saved in the document and every export as they are."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from PySide6.QtCore import QObject, QPoint
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QInputDialog, QMainWindow, QMenu, QWidget
+
+from workbench.edits import AddTier, DeleteTier, Edit, MoveTier, RenameTier
+from workbench.qt.model import QtDocument
+from workbench.qt.tieredit import TierEditor
+
+# (name, text, what it does to the chosen tier)
+COMMANDS = (("add_interval", "Add interval tier…"), ("add_point", "Add point tier…"),
+            ("rename", "Rename tier…"), ("delete", "Delete tier"),
+            ("up", "Move tier up"), ("down", "Move tier down"))
+
+Ask = Callable[[QWidget, str, str, str], tuple[str, bool]]
+
+
+def ask_name(parent: QWidget, title: str, label: str, text: str) -> tuple[str, bool]:
+    return QInputDialog.getText(parent, title, label, text=text)
+
+
+class TierMenu(QObject):
+    """The Tier menu and the rows' context menu, acting on the chosen tier."""
+
+    def __init__(self, window: QMainWindow, qdoc: QtDocument, editor: TierEditor,
+                 ask: Ask = ask_name) -> None:
+        super().__init__(window)
+        self.window, self.qdoc, self.editor, self.ask = window, qdoc, editor, ask
+        self.actions: dict[str, QAction] = {}
+        self.menu = window.menuBar().addMenu("&Tier")
+        for name, text in COMMANDS:
+            action = QAction(text, window)
+            action.triggered.connect(lambda _c=False, n=name: self.run(n))
+            self.menu.addAction(action)
+            self.actions[name] = action
+        self.context: QMenu | None = None
+        self.menu.aboutToShow.connect(self._enable)
+        editor.context_requested.connect(self.popup)
+
+    @property
+    def chosen(self) -> str | None:
+        return self.editor.tier
+
+    def _enable(self) -> None:
+        tiers = self.qdoc.document.tiers
+        names = tiers.names if tiers is not None else ()
+        chosen = self.chosen if self.chosen in names else None
+        for name, action in self.actions.items():
+            needs_tier = name not in ("add_interval", "add_point")
+            action.setEnabled(tiers is not None and (chosen is not None or not needs_tier))
+        if chosen is not None:
+            k = names.index(chosen)
+            self.actions["up"].setEnabled(k > 0)
+            self.actions["down"].setEnabled(k < len(names) - 1)
+            self.actions["rename"].setText(f"Rename tier {chosen!r}…")
+            self.actions["delete"].setText(f"Delete tier {chosen!r}")
+        else:
+            self.actions["rename"].setText("Rename tier…")
+            self.actions["delete"].setText("Delete tier")
+
+    def popup(self, tier: str, at: QPoint) -> None:
+        """The context menu of tier row ``tier`` at screen position ``at``."""
+        self.editor.choose(tier, None)
+        self._enable()
+        menu = QMenu(self.window)
+        for name, _ in COMMANDS:
+            menu.addAction(self.actions[name])
+        self.context = menu
+        menu.popup(at)
+
+    def run(self, command: str) -> bool:
+        """Do ``command`` on the chosen tier; False when nothing was done (refused, said on
+        the status bar, or cancelled)."""
+        doc = self.qdoc.document
+        tiers = doc.tiers
+        if tiers is None:
+            doc.status_changed.emit("No tiers yet: open or import an annotation first")
+            return False
+        chosen = self.chosen if self.chosen in tiers.names else None
+        below = tiers.names.index(chosen) + 1 if chosen is not None else None
+        edit: Edit | None = None
+        if command in ("add_interval", "add_point"):
+            kind = "interval" if command == "add_interval" else "point"
+            name, ok = self.ask(self.window, f"Add {kind} tier", f"Name of the new {kind} tier:",
+                                "")
+            if ok and name.strip():
+                edit = AddTier(name.strip(), kind, below)
+        elif chosen is None:
+            doc.status_changed.emit("Choose a tier first (click its row)")
+            return False
+        elif command == "rename":
+            name, ok = self.ask(self.window, "Rename tier", f"New name of tier {chosen!r}:",
+                                chosen)
+            if ok and name.strip() and name.strip() != chosen:
+                edit = RenameTier(chosen, name.strip())
+        elif command == "delete":
+            edit = DeleteTier(chosen)
+        elif command in ("up", "down"):
+            k = tiers.names.index(chosen)
+            edit = MoveTier(chosen, k - 1 if command == "up" else k + 1)
+        if edit is None or not doc.edit(edit):
+            return False
+        after = doc.tiers
+        if isinstance(edit, (AddTier, RenameTier)) and after is not None:
+            self.editor.choose(edit.name if isinstance(edit, AddTier) else edit.new, None)
+        elif isinstance(edit, MoveTier):
+            self.editor.choose(chosen, None)
+        doc.status_changed.emit(f"Done: {edit.text} (Ctrl+Z undoes it)")
+        return True
