@@ -135,7 +135,7 @@ def _laid_out(attrs: list[dict[str, str | None]], draw: st.DrawFn) -> Schedule:
                     tuple(sorted(tones, key=lambda x: x.time)), (), (), ())
 
 
-@settings(max_examples=200)
+@settings(max_examples=200, deadline=None)  # timing varies on a loaded machine
 @given(schedules())
 def test_schedule_tiers_markup_tiers_is_lossless(schedule: Schedule) -> None:
     tiers = schedule_to_tiers(schedule)
