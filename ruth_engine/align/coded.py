@@ -27,8 +27,8 @@ import numpy.typing as npt
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.markup.model import Markup
 from ruth_engine.speech.festival import FestivalProcess
-from ruth_engine.tiers.convert import (PHONE_TIER_NAMES, Coding, CodingNote, read_coding,
-                                       words_tier)
+from ruth_engine.tiers.convert import (PHONE_TIER_NAMES, Coding, CodingNote, is_silence,
+                                       read_coding, spoken_items, words_tier)
 from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, TierSet
 from ruth_engine.timed import TimedPhone, TimedSyllable, TimedUtterance, TimedWord
@@ -75,7 +75,9 @@ def align_coding(samples: npt.NDArray[np.float32], rate: int, tierset: TierSet, 
         chosen = words_tier(tierset, words)
     except TierError as exc:
         raise AlignmentError(f"{source}: {exc}") from exc
-    expanded, timed, spans = _split_untimed(chosen)
+    # silence marks on the words tier are pauses, kept as coded (realigned: the aligner's)
+    silences = () if realign else tuple(i for i in chosen.items if is_silence(i.label))
+    expanded, timed, spans = _split_untimed(replace(chosen, items=spoken_items(chosen)))
     tiers = tierset.with_tier(expanded)
     coding = read_coding(tiers, chosen.name)
     markup = coding.markup
@@ -99,7 +101,9 @@ def align_coding(samples: npt.NDArray[np.float32], rate: int, tierset: TierSet, 
             bare, how = _pinned(found, expanded, timed, spans), "aligned+kept"
             aligned = tuple(i for i, t in enumerate(timed) if not t)
     utterance = with_prosody(markup, replace(bare, duration=duration))
-    out = tierset.with_tier(_words_of(expanded, utterance, timed, realign))
+    words_out = _words_of(expanded, utterance, timed, realign)
+    out = tierset.with_tier(replace(words_out, items=tuple(sorted(
+        words_out.items + silences, key=lambda i: i.start))))
     had = [t for t in out.tiers if isinstance(t, IntervalTier) and t.items
            and t.name.lower() in PHONE_TIER_NAMES]
     if not had or realign:

@@ -229,6 +229,21 @@ _ARPABET = frozenset(
 _ARPABET_VOWELS = frozenset("aa ae ah ao aw ax axr ay eh er ey ih ix iy ow oy uh uw".split())
 
 
+# Labels aligners and corpora put on the words tier for silence and noise: pauses, not words.
+SILENCE_LABELS = frozenset({"sil", "sp", "spn", "pau", "<sil>", "<p:>", "<p>", "#", "_",
+                            "{sil}", "<s>", "</s>", "<unk>"})
+
+
+def is_silence(label: str) -> bool:
+    return label.strip().lower() in SILENCE_LABELS
+
+
+def spoken_items(tier: IntervalTier) -> tuple[Interval, ...]:
+    """The words of a words tier: its intervals but those marking silence (``sil``, ``sp``,
+    ``<p:>``, ...), which are pauses."""
+    return tuple(i for i in tier.items if not is_silence(i.label))
+
+
 def is_phone_label(label: str) -> bool:
     """Whether a label reads as one phone (ARPAbet, with or without a stress digit, an
     aligner's silence, or one IPA/SAMPA symbol) rather than a word."""
@@ -242,7 +257,7 @@ def is_phone_label(label: str) -> bool:
 
 def looks_like_phones(tier: IntervalTier) -> bool:
     """Most labels of the tier are phone symbols (and some are not words at all)."""
-    labels = [i.label.strip() for i in tier.items if i.label.strip()]
+    labels = [i.label.strip() for i in tier.items if i.label.strip() and not is_silence(i.label)]
     if len(labels) < 3:
         return False
     phones = sum(is_phone_label(label) for label in labels)
@@ -273,7 +288,7 @@ def words_tier(tierset: TierSet, name: str | None = None) -> IntervalTier:
                             f"(tiers: {', '.join(tierset.names) or 'none'}; also accepted: "
                             f"{', '.join(WORD_TIER_NAMES[1:])}; or name one with --words-tier)"
                             + why)
-    if not tier.items:
+    if not spoken_items(tier):
         raise TierError(f"the words tier {tier.name!r} has no words in it")
     if looks_like_phones(tier):
         sample = " ".join(i.label for i in tier.items[:8])
@@ -292,7 +307,7 @@ def read_coding(tierset: TierSet, words: str | None = None) -> Coding:
     """The markup RUTH animates from a coding, with a note for each label it animates
     otherwise than written (never raises for a label; TierError without a words tier)."""
     word_tier = words_tier(tierset, words)
-    builder = _Builder(word_tier.items)
+    builder = _Builder(spoken_items(word_tier))
     _read_tones(tierset, builder)
     _read_registers(tierset, builder)
     for channel in CHANNELS:

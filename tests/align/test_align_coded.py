@@ -125,3 +125,24 @@ def test_the_words_tier_by_name(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert "words: tier 'said', 4 words" in capsys.readouterr().out
     assert np.allclose([w.start for w in load_schedule(out / "schedule.json").words],
                        [w.start for w in words.items], rtol=0, atol=0)
+
+
+def test_an_mfa_style_coding_with_silence_marks_and_stress_digits() -> None:
+    """Words with "sil"/"sp" intervals between them and ARPAbet phones with stress digits,
+    as the Montreal Forced Aligner writes them: used as they are, nothing aligned."""
+    samples, rate = read_audio(DATA / "bobby.wav")
+    words = load_textgrid(DATA / "bobby_words.TextGrid").interval_tier("word")
+    phones = load_textgrid(DATA / "bobby_phones.TextGrid").interval_tier("phone")
+    assert words is not None and phones is not None
+    marked = IntervalTier("words", (Interval(0.0, words.items[0].start, "sil"),)
+                          + words.items + (Interval(words.items[-1].end, len(samples) / rate,
+                                                    "sp"),))
+    coding = TierSet(0.0, len(samples) / rate, (marked, IntervalTier("phones", phones.items)))
+    timing = align_coding(samples, rate, coding, aligner=_no_aligner)  # type: ignore[arg-type]
+    assert timing.how == "coded"
+    assert [w.text for w in timing.markup.words] == ["BOBBY", "RIPPED", "THE", "LEDGER"]
+    assert timing.tiers == coding
+    assert [p.phone for p in timing.utterance.phones if p.phone != "pau"][:4] == \
+        ["b", "aa", "b", "iy"]
+    stressed = [s.stress for s in timing.utterance.syllables if s.word == 0]
+    assert stressed == [1, 0]  # BOB-by, from Festival's lexicon
