@@ -17,6 +17,7 @@ import numpy as np
 
 from ruth_engine.schedule.coded import Match, match_actions
 from ruth_engine.schedule.model import Schedule
+from ruth_engine.vocab import BATON_MARK
 
 COMPARISON_NAME = "comparison.csv"
 SUMMARY_NAME = "comparison-summary.csv"
@@ -64,7 +65,24 @@ def _ms(seconds: float | None) -> str:
 
 
 def rows_of(item: str, schedule: Schedule) -> list[Row]:
-    return [Row(item, m) for m in match_actions(schedule)]
+    """One row per coded action, with its predicted action (``match_actions``); a coded
+    underliner over one word, which RUTH animates as a baton (docs/tiers.md), is set
+    against that baton when nothing else was matched to it."""
+    matches = list(match_actions(schedule))
+    used = {id(m.predicted) for m in matches if m.predicted is not None}
+    for k, m in enumerate(matches):
+        c = m.coded
+        if m.predicted is not None or c.kind != "underliner" or c.start is None \
+                or c.end is None:
+            continue
+        start, end = c.start, c.end
+        baton = next((a for a in schedule.actions if id(a) not in used and a.kind == "baton"
+                      and a.channel == c.channel and a.label == c.label + BATON_MARK
+                      and start <= (a.peak_start + a.peak_end) / 2 <= end), None)
+        if baton is not None:
+            used.add(id(baton))
+            matches[k] = Match(c, baton)
+    return [Row(item, m) for m in matches]
 
 
 def comparison_csv(rows: Iterable[Row]) -> str:

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from ruth_engine.cli import main
-from ruth_engine.compare import COLUMNS, spread
+from ruth_engine.compare import COLUMNS, rows_of, spread
 from ruth_engine.schedule.io import load_schedule
 from ruth_engine.schedule.model import Action
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier
@@ -119,3 +119,17 @@ def test_batch_compare_writes_one_table_for_the_corpus(tmp_path: Path) -> None:
     assert summary["brow"]["coded"] == "2" and summary["brow"]["onset_iqr_ms"] == "0.0"
     assert load_schedule(out / "s2" / "take2" / "schedule.json").words[0].start == \
         load_textgrid(DATA / "bobby_words.TextGrid").tiers[0].items[0].start  # type: ignore[union-attr]
+
+
+def test_a_one_word_underliner_is_set_against_the_baton_ruth_animates_for_it() -> None:
+    from ruth_engine.schedule.model import CodedAction, Schedule, Word
+
+    words = (Word("far", 0.0, 0.5, ()), Word("greater", 0.5, 1.0, ()))
+    baton = Action("brow", "1+2*", "baton", 0.1, 0.3, 0.3, 0.6, 1.0, 0, 0)
+    coded = (CodedAction("brow", "1+2", "underliner", "brow", 0.05, None, 0.45),
+             CodedAction("brow", "4", "underliner", "brow", 0.5, None, 0.9))
+    schedule = Schedule("a.wav", 1.0, words, (), (), (), (), (), (baton,), coded=coded)
+    first, second = rows_of("x", schedule)
+    assert first.match.predicted == baton and second.match.predicted is None
+    assert first.values()["onset_delta_ms"] == "-50.000"
+    assert first.values()["offset_delta_ms"] == "-150.000"
