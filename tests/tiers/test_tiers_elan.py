@@ -13,6 +13,7 @@ import xmlschema
 
 from ruth_engine.tiers.eaf import eaf_text, load_eaf, parse_eaf, save_eaf
 from ruth_engine.tiers.elan import linked_media
+from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, TierSet
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -137,3 +138,25 @@ def test_a_tier_of_ruths_own_never_takes_a_type_the_file_defines(tmp_path: Path)
     e = pympi.Elan.Eaf(str(out))
     assert e.get_parameters_for_tier("gesture")["LINGUISTIC_TYPE_REF"] == "ruth-gesture"
     assert e.get_parameters_for_tier("head")["LINGUISTIC_TYPE_REF"] == "gesture"
+
+
+def test_broken_subdivision_chains_fall_back_to_document_order() -> None:
+    text = INTERVIEW.read_text("utf-8")
+    cycle = text.replace('ANNOTATION_ID="a6" ANNOTATION_REF="a3"',
+                         'ANNOTATION_ID="a6" ANNOTATION_REF="a3" PREVIOUS_ANNOTATION="a7"')
+    dangling = text.replace('PREVIOUS_ANNOTATION="a6"', 'PREVIOUS_ANNOTATION="a99"')
+    for broken in (cycle, dangling):
+        assert parse_eaf(broken.encode()).get("morphs") == IntervalTier("morphs", (
+            Interval(0.9, 1.2, "-s"), Interval(1.2, 1.5, "friend")))
+
+
+def test_an_unaligned_slot_without_an_aligned_one_after_it_is_refused() -> None:
+    text = INTERVIEW.read_text("utf-8").replace(
+        '<TIME_SLOT TIME_SLOT_ID="ts9" TIME_VALUE="1500"/>', '<TIME_SLOT TIME_SLOT_ID="ts9"/>')
+    try:
+        parse_eaf(text.encode(), "x.eaf")
+    except TierError as exc:
+        assert "time slot 'ts9' has no TIME_VALUE; only time-aligned annotations can be read" \
+            in str(exc) and str(exc).startswith("x.eaf:")
+    else:
+        raise AssertionError("an unaligned last slot was read")
