@@ -82,6 +82,11 @@ def align_coding(samples: npt.NDArray[np.float32], rate: int, tierset: TierSet, 
     coding = read_coding(tiers, chosen.name)
     markup = coding.markup
     duration = round(len(samples) / rate, 6)
+    last = expanded.items[-1]
+    if last.end > duration + 0.001:
+        raise AlignmentError(f"{source}: the words run to {last.end:.3f} s ({last.label!r}) but "
+                             f"the recording is {duration:.3f} s long; is it the coding of "
+                             "this recording?")
     if festival is None:
         from ruth_engine.speech.synthesize import shared_festival
 

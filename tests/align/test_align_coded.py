@@ -146,3 +146,15 @@ def test_an_mfa_style_coding_with_silence_marks_and_stress_digits() -> None:
         ["b", "aa", "b", "iy"]
     stressed = [s.stress for s in timing.utterance.syllables if s.word == 0]
     assert stressed == [1, 0]  # BOB-by, from Festival's lexicon
+
+
+def test_a_coding_longer_than_the_recording_is_refused(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    coding = TierSet(0.0, 9.0, (IntervalTier("words", (Interval(0.1, 0.5, "bobby"),
+                                                       Interval(8.0, 8.5, "ledger"))),))
+    grid = tmp_path / "long.TextGrid"
+    save_textgrid(coding, grid)
+    assert main(["align", str(DATA / "bobby.wav"), "--textgrid", str(grid), "-o",
+                 str(tmp_path / "out")]) == 2
+    assert "the words run to 8.500 s ('ledger') but the recording is 1.195 s long" in \
+        capsys.readouterr().err
