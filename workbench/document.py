@@ -87,6 +87,7 @@ class Document:
         # coded tiers wait in ``_coded_aside`` until recording mode comes back.
         self.keep_times = False
         self.coded = False
+        self._fill_derived = False  # a coding just opened: its phones/breaks from its speech
         self._coded_aside: TierSet | None = None
         self.speech_problems: tuple[TierProblem, ...] = ()  # what the speech source refused
         # The face driven by rule (the prediction, the paper's mode) or as coded (copy
@@ -172,6 +173,9 @@ class Document:
         if self.keep_times and self.coded and self.tiers is not None:
             # The coder's times stay; the speech gives the prediction behind the rows.
             self._spoken = markup if loaded.markup is not None else None
+            if self._fill_derived:
+                self._fill_derived = False
+                self._add_derived(loaded, markup)
             self._publish_problems()
             self.loaded_changed.emit(loaded)
             self._placed(loaded)
@@ -190,6 +194,29 @@ class Document:
             self.times_changed.emit(self.times)
         self.loaded_changed.emit(loaded)
         self._placed(loaded)
+
+    def _add_derived(self, loaded: Loaded, markup: Markup) -> None:
+        """A coding opened without phones (or breaks) gets them from its first speech, where
+        the template has them: they follow from the rest, and no coded time moves."""
+        assert self.tiers is not None
+        missing = [s.name for s in self.template.tiers
+                   if s.name in ("phones", "breaks") and self.tiers.get(s.name) is None]
+        if not missing:
+            return
+        try:
+            spoken = coding_tiers(loaded.schedule, markup, self.template)
+        except TierError:
+            return
+        tiers = self.tiers
+        for name in missing:
+            tier = spoken.get(name)
+            if tier is None:
+                continue
+            after = "words" if name == "phones" else "tones"
+            at = tiers.names.index(after) + 1 if after in tiers.names else len(tiers.tiers)
+            tiers = replace(tiers, tiers=tiers.tiers[:at] + (tier,) + tiers.tiers[at:],
+                            xmax=max(tiers.xmax, spoken.xmax))
+        self._set_tiers(tiers)
 
     def _placed(self, loaded: Loaded) -> None:
         if self.selection is not None and self.selection[0] >= loaded.duration:
@@ -238,6 +265,7 @@ class Document:
         self.history.clear()
         self._base = base
         self.coded = self.keep_times
+        self._fill_derived = True
         self._coded_aside = None if self.keep_times else tiers
         self._edited(tiers)
         self._base = base or self.markup
