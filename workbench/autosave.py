@@ -12,11 +12,9 @@ The folder: ``$RUTH_WORKBENCH_STATE_DIR``, else ``$XDG_STATE_HOME/ruth-workbench
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from pathlib import Path
 
 from workbench.docfile import SUFFIX, WorkbenchFile, document_text, load_document
@@ -89,23 +87,25 @@ class Autosaver:
                  quiet_s: float = QUIET_S, max_s: float = MAX_S) -> None:
         self._snapshot, self.target, self._clock = snapshot, target, clock
         self.quiet_s, self.max_s = quiet_s, max_s
-        self._clean_text: str | None = None
+        self._clean_text: object = None
         self._first: float | None = None  # first change not yet written
         self._last = 0.0
         self.writes = 0
 
-    def _text(self) -> str | None:
-        """What tells one version of the document from another: its file's text, less the
-        times of tiers that only follow Festival's speech (they come again from the markup;
-        a new synthesis is not an edit)."""
+    def _text(self) -> object:
+        """What tells one version of the document from another (compared, never written):
+        the document less the times of tiers that only follow Festival's speech (they come
+        again from the markup; a new synthesis is not an edit). Values, not text: an edit
+        of a long coding costs a comparison, not a serialisation."""
         doc = self._snapshot()
         if doc is None:
             return None
-        if doc.tiers is None or doc.coded:
-            return document_text(doc, self.target)
-        labels = json.dumps([(t.name, type(t).__name__, [i.label for i in t.items])
-                             for t in doc.tiers.tiers], ensure_ascii=False)
-        return document_text(replace(doc, tiers=None), self.target) + labels
+        tiers: object = doc.tiers
+        if doc.tiers is not None and not doc.coded:
+            tiers = tuple((t.name, type(t).__name__, tuple(i.label for i in t.items))
+                          for t in doc.tiers.tiers)
+        return (doc.markup.words, doc.media, tuple(sorted(doc.settings.items())),
+                doc.recovery_of, tiers, doc.coded)
 
     def _file_text(self) -> str | None:
         doc = self._snapshot()

@@ -83,12 +83,28 @@ def document_text(doc: WorkbenchFile, path: Path) -> str:
         "settings": dict(sorted(doc.settings.items())),
         "markup": format_markup(doc.markup).rstrip("\n").split("\n"),
     }
-    if doc.tiers is not None:
-        data["times"] = "coded" if doc.coded else "speech"
-        data["tiers"] = tiers_json(doc.tiers)
     if doc.recovery_of is not None:
         data["recovery_of"] = str(doc.recovery_of.resolve())
-    return _compact_items(json.dumps(data, indent=2, ensure_ascii=False)) + "\n"
+    if doc.tiers is not None:
+        data["times"] = "coded" if doc.coded else "speech"
+    text = json.dumps(data, indent=2, ensure_ascii=False)
+    if doc.tiers is not None:  # one item a line: long codings stay readable and quick
+        text = text[:-2] + ",\n  \"tiers\": " + _tiers_text(doc.tiers) + "\n}"
+    return text + "\n"
+
+
+def _tiers_text(tiers: TierSet) -> str:
+    def dump(value: Any) -> str:
+        return json.dumps(value, ensure_ascii=False)
+    rows = []
+    for t in tiers.tiers:
+        kind = "interval" if isinstance(t, IntervalTier) else "point"
+        items = ",\n".join("        " + dump([i.start, i.end, i.label] if isinstance(i, Interval)
+                                             else [i.time, i.label]) for i in t.items)
+        rows.append(f'      {{"name": {dump(t.name)}, "kind": "{kind}", "items": ['
+                    + (f"\n{items}\n      ]}}" if items else "]}"))
+    return (f'{{"xmin": {dump(tiers.xmin)}, "xmax": {dump(tiers.xmax)}, "tiers": [\n'
+            + ",\n".join(rows) + "\n  ]}")
 
 
 def tiers_json(tiers: TierSet) -> dict[str, Any]:
@@ -97,15 +113,6 @@ def tiers_json(tiers: TierSet) -> dict[str, Any]:
         {"name": t.name, "kind": "interval" if isinstance(t, IntervalTier) else "point",
          "items": [[i.start, i.end, i.label] if isinstance(i, Interval) else [i.time, i.label]
                    for i in t.items]} for t in tiers.tiers]}
-
-
-_ITEM = re.compile(r'\[\n\s+(-?[0-9.eE+-]+),\n\s+(?:(-?[0-9.eE+-]+),\n\s+)?("(?:[^"\\]|\\.)*")\n\s+\]')
-
-
-def _compact_items(text: str) -> str:
-    """One tier item a line (``[0.12, 0.4, "far"]``), not one number a line."""
-    return _ITEM.sub(lambda m: "[" + ", ".join(g for g in m.groups() if g is not None) + "]",
-                     text)
 
 
 def save_document(doc: WorkbenchFile, path: str | Path) -> None:

@@ -29,6 +29,7 @@ class Workbench:
     def close(self) -> None:
         """Stop playback, close the window, end the loader thread and Festival."""
         self.playback.close()
+        self.window.closing_for_good = True  # the program ends: no unsaved-edits question
         self.window.close()
         self.window.deleteLater()
         self.loader.close()

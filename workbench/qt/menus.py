@@ -109,7 +109,8 @@ class FileActions(QObject):
     def eventFilter(self, watched: QObject, event: QEvent) -> bool:
         """Closing the window (its close button, Ctrl+Q) with unsaved edits asks first."""
         if watched is self.window and event.type() == QEvent.Type.Close and \
-                self.ask_on_close and not self.may_close():
+                self.ask_on_close and not getattr(self.window, "closing_for_good", False) \
+                and not self.may_close():
             event.ignore()
             return True
         return False

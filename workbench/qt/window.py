@@ -59,6 +59,7 @@ class MainWindow(QMainWindow):
         self.qdoc = qdoc
         self.session = session
         self.playback = playback
+        self.closing_for_good = False  # set when the program itself ends (nothing asked)
         self.timeline = TimelineView(qdoc)
         self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
         self.footage = Footage(qdoc, playback, self)
