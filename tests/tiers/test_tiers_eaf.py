@@ -101,7 +101,7 @@ def need(problems: list[str], node: Node, *names: str) -> None:
     problems += [f"<{node.tag}> lacks {n}" for n in names if n not in node.attrs]
 
 
-@settings(max_examples=150)
+@settings(max_examples=150, deadline=None)  # timing varies on a loaded machine
 @given(tiersets(ms_grid=True))
 def test_round_trip_to_the_millisecond(tierset: TierSet) -> None:
     data = eaf_text(tierset).encode("utf-8")

@@ -24,13 +24,13 @@ SAMPLE = TierSet(0.0, 2.5, (
 ))
 
 
-@settings(max_examples=150)
+@settings(max_examples=150, deadline=None)  # timing varies on a loaded machine
 @given(tiersets(min_tiers=1))
 def test_round_trip_through_text(tierset: TierSet) -> None:
     assert parse_textgrid(textgrid_text(tierset)) == tierset
 
 
-@settings(max_examples=25, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(tiersets(min_tiers=1))
 def test_praat_reads_what_we_write_and_we_read_what_praat_writes(tmp_path: Path,
                                                                  tierset: TierSet) -> None:
