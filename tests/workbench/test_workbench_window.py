@@ -42,7 +42,7 @@ def test_the_window_has_every_part(workbench: Workbench, qtbot) -> None:  # type
     assert np.isfinite(w.timeline.pitch_curve.getData()[1]).sum() > 50
     ticks = w.timeline.tiers.getAxis("left")._tickLevels[0]
     assert [name for _, name in ticks] == [t.name for t in workbench.document.template.tiers]
-    assert w.windowTitle() == "figure6.ruth — RUTH Workbench"
+    assert w.windowTitle().replace("[*]", "") == "figure6.ruth — RUTH Workbench"  # [*]: unsaved
     assert "8 words, 3 phrases, 4 actions" in w.statusBar().currentMessage()
     assert "(kal)" not in w.statusBar().currentMessage()  # the fake voice said it
     assert '(far ((register "HL")' in w.markup_text.toPlainText()
