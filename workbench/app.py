@@ -170,11 +170,16 @@ def arrange_export(wb: Workbench, file_actions: FileActions, out: Path,
 
     def loaded(ok: bool) -> None:
         timer.stop()
-        if not ok:
+        tiers_only = out.suffix.lower() in (".textgrid", ".eaf") and wb.document.tiers is not None
+        if not ok and not tiers_only:
             print(f"ruth-workbench: {status[-1] if status else 'loading failed'}",
                   file=sys.stderr)
             done(EXIT_LOAD_FAILED)
             return
+        if not ok:  # the tiers are there as the window shows them, without speech
+            why = status[-1] if status else "the annotation has problems (below)"
+            print(f"ruth-workbench: warning: no speech ({why}); the tiers are written as they "
+                  "are", file=sys.stderr)
         problems = wb.document.problems
         for problem in problems:
             print(f"ruth-workbench: problem: {problem.where()}: {problem.message}",

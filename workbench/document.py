@@ -233,6 +233,9 @@ class Document:
             return "coded times (the recording's, kept as set)"
         if self.keep_times:
             return "times from aligning the recording (waiting)"
+        if self._coded_aside is not None:
+            return ("times of Festival's synthesised speech; the coding's own times are kept "
+                    "(saved, exported, back in recording mode)")
         return "times of Festival's synthesised speech (not a recording's)"
 
     def set_keep_times(self, keep: bool) -> None:

@@ -242,7 +242,7 @@ def export(session: Session, path: Path) -> list[str]:
         atomic_write_text(path, format_markup(doc.markup))
         return [LOST_TO_MARKUP] + [f"the markup breaks a rule of the paper: {p.message}"
                                    for p in check_markup(doc.markup)]
-    if doc.loaded is None:
+    if doc.loaded is None and not (kind in ("textgrid", "eaf") and doc.tiers is not None):
         raise NothingToExport(f"{path}: nothing is loaded yet (wait for the speech)")
     if kind == "schedule":
         if doc.speech_problems:  # the speech on screen is not of the annotation shown
@@ -264,12 +264,15 @@ def _export_tiers(session: Session, path: Path, kind: str) -> None:
     from ruth_engine.tiers.keep import coded_export
 
     loaded = session.document.loaded
-    assert loaded is not None
     coded, _ = session.document.record_tiers()
     # the document's tiers as they are (coded times, foreign tiers), phones and breaks from
-    # the speech only where the coding has none
-    tiers = schedule_to_tiers(loaded.schedule, loaded.markup) if coded is None else \
-        coded_export(coded, loaded.schedule, loaded.markup)
+    # the speech only where the coding has none (and there is speech)
+    if coded is not None:
+        tiers = coded_export(coded, loaded.schedule if loaded else None,
+                             loaded.markup if loaded else None)
+    else:
+        assert loaded is not None
+        tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
     if kind == "textgrid":
         save_textgrid(tiers, path)
     else:

@@ -67,6 +67,13 @@ class Session:
         markup = markup if isinstance(markup, Markup) else self.document.markup
         if markup is None:
             return None
+        doc = self.document
+        if markup is doc.markup and doc.tiers is not None and not doc.markup_valid:
+            problems = [p for p in doc.problems if not p.is_note]
+            if problems:  # the speech source would refuse it: nothing to ask for
+                doc.status_changed.emit(f"{len(problems)} problem(s) in the annotation: "
+                                        f"nothing is spoken ({problems[0].message})")
+                return None
         if self.media.mode == RECORDING and self.recording is not None:
             doc = self.document
             coded = doc.tiers if doc.coded else None

@@ -116,3 +116,27 @@ def test_an_eaf_opens_the_recording_its_media_descriptor_names(tmp_path: Path, e
     assert kept is not None
     for tier in load_eaf(eaf).tiers:  # the document holds what the EAF holds, exactly
         assert kept.get(tier.name) == tier, tier.name
+
+
+def test_an_elan_corpus_file_comes_back_with_its_participants_parents_and_vocabularies(tmp_path: Path, env) -> None:  # type: ignore[no-untyped-def]
+    """An EAF from an ELAN corpus (words only, no prosody, its media not on this machine):
+    nothing can be spoken, and still every tier, participant, parent tier, controlled
+    vocabulary and media descriptor is written back."""
+    import pympi
+
+    source = tmp_path / "interview.eaf"
+    shutil.copy(Path(__file__).resolve().parents[1] / "fixtures" / "eaf" / "interview.eaf",
+                source)
+    out = tmp_path / "out.eaf"
+    run = export(source, out, env)
+    assert "no speech" in run.stderr and "no pitch accent" in run.stderr  # said, not hidden
+    before, after = load_eaf(source), load_eaf(out)
+    assert after.names == before.names
+    for tier in before.tiers:
+        assert after.get(tier.name) == tier, tier.name
+    a, b = pympi.Elan.Eaf(str(source)), pympi.Elan.Eaf(str(out))
+    for name in a.get_tier_names():
+        assert a.tiers[name][2] == b.tiers[name][2], name  # PARTICIPANT, PARENT_REF, ...
+    assert a.controlled_vocabularies.keys() == b.controlled_vocabularies.keys()
+    assert [m["MEDIA_URL"] for m in a.media_descriptors] == \
+        [m["MEDIA_URL"] for m in b.media_descriptors]
