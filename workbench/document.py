@@ -88,6 +88,7 @@ class Document:
         self.keep_times = False
         self.coded = False
         self._fill_derived = False  # a coding just opened: its phones/breaks from its speech
+        self._breaks_follow: bool | None = True  # None: not known until the first speech
         self._coded_aside: TierSet | None = None
         self.speech_problems: tuple[TierProblem, ...] = ()  # what the speech source refused
         # The face driven by rule (the prediction, the paper's mode) or as coded (copy
@@ -176,6 +177,7 @@ class Document:
             if self._fill_derived:
                 self._fill_derived = False
                 self._add_derived(loaded, markup)
+            self._follow_breaks(loaded, markup)
             self._publish_problems()
             self.loaded_changed.emit(loaded)
             self._placed(loaded)
@@ -191,6 +193,7 @@ class Document:
         self._spoken = checked.markup if checked.valid else None
         if self.keep_times and tiers is not None:
             self.coded = True  # the first alignment of a recording: the coding's times
+            self._breaks_follow = True
             self.times_changed.emit(self.times)
         self.loaded_changed.emit(loaded)
         self._placed(loaded)
@@ -217,6 +220,25 @@ class Document:
             tiers = replace(tiers, tiers=tiers.tiers[:at] + (tier,) + tiers.tiers[at:],
                             xmax=max(tiers.xmax, spoken.xmax))
         self._set_tiers(tiers)
+
+    def _follow_breaks(self, loaded: Loaded, markup: Markup) -> None:
+        """The read-only ``breaks`` tier follows the tones (its times the coded word ends)
+        when it came from the speech; a coder's own breaks (an imported 4p, 3-) stay. A
+        coding opened again shows which: breaks that are the rules' follow them."""
+        tiers = self.tiers
+        current = tiers.get("breaks") if tiers is not None else None
+        if current is None or self._breaks_follow is False:
+            return
+        try:
+            spoken = coding_tiers(loaded.schedule, markup, self.template).get("breaks")
+        except TierError:
+            return
+        if spoken is None:
+            return
+        if self._breaks_follow is None:
+            self._breaks_follow = spoken == current
+        elif spoken != current and tiers is not None:
+            self._set_tiers(tiers.with_tier(spoken))
 
     def _placed(self, loaded: Loaded) -> None:
         if self.selection is not None and self.selection[0] >= loaded.duration:
@@ -269,6 +291,7 @@ class Document:
         self._base = base
         self.coded = self.keep_times
         self._fill_derived = True
+        self._breaks_follow = None if tiers.get("breaks") is not None else True
         self._coded_aside = None if self.keep_times else tiers
         self._edited(tiers)
         self._base = base or self.markup

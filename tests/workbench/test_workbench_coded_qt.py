@@ -194,3 +194,23 @@ def test_the_face_by_rule_or_as_coded_and_the_comparison_view(coded_bench, qtbot
     # back to the rules
     comparison.actions["rule"].trigger()
     assert [doc.face_at(t / 100) for t in range(int(doc.duration * 100))] == by_rule
+
+
+def test_the_breaks_from_the_speech_follow_a_tone_added_on_coded_times(coded_bench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    from workbench.edits import AddPoint
+
+    wb, actions, audio = coded_bench
+    doc = wb.document
+    words = doc.tiers.interval_tier("words").items
+    tones = doc.tiers.point_tier("tones").items
+    # a word whose end carries no tone yet: an L- there makes its break a 3
+    k = next(i for i, w in enumerate(words[:-1])
+             if not any(abs(p.time - w.end) < 0.02 for p in tones))
+    breaks = {p.time: p.label for p in doc.tiers.point_tier("breaks").items}
+    assert breaks[words[k].end] == "1"
+    coded_words = doc.tiers.get("words")
+    with idle(qtbot, wb):
+        assert doc.edit(AddPoint("tones", words[k].end - 0.001, "L-"))
+    breaks = {p.time: p.label for p in doc.tiers.point_tier("breaks").items}
+    assert breaks[words[k].end] == "3"  # at the coded word end, exactly
+    assert doc.tiers.get("words") == coded_words  # nothing coded moved
