@@ -76,6 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_template(commands)
     add_interchange_parsers(commands)
     _add_live_and_applications(commands)
+    _add_compare(commands)
     return parser
 
 
@@ -147,9 +148,14 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--text", help="plain transcript: phrases from punctuation, no accents")
     source.add_argument("--markup", metavar="FILE", help="RUTH markup of what is said")
-    source.add_argument("--textgrid", metavar="FILE", help="a TextGrid with a words tier")
+    source.add_argument("--textgrid", metavar="FILE", help="a coding (TextGrid or EAF) with a "
+                        "words tier: its word and phone times are kept, what has none aligned")
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--words-tier", metavar="NAME", help="with --textgrid: the tier of words "
+                   "(default: words, word, orthography, ... or the only interval tier)")
+    p.add_argument("--realign", action="store_true", help="with --textgrid: align every word "
+                   "and phone again instead of keeping the coding's times")
     p.set_defaults(run=_align)
 
 
@@ -427,6 +433,8 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    choices=("gltf", "arkit", "mouth-cues", "bml", "web"),
                    help="also export each item (gltf, arkit, mouth-cues, bml, web; repeatable): "
                    "OUT_DIR/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/")
+    p.add_argument("--compare", action="store_true", help="also write OUT_DIR/comparison.csv: "
+                   "every coded facial action of the corpus against the rules' prediction")
     p.set_defaults(run=_batch)
 
 
@@ -441,6 +449,11 @@ def _batch(args: argparse.Namespace) -> int:
         from ruth_engine.batch import export_finished
 
         outcomes = outcomes + export_finished(Path(args.out), outcomes, args.export)
+    if getattr(args, "compare", False):
+        from ruth_engine.batch import write_comparison
+
+        for line in write_comparison(Path(args.out), outcomes):
+            print(line)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
@@ -448,3 +461,41 @@ def _batch(args: argparse.Namespace) -> int:
     print(f"{counts['done']} done, {counts['skipped']} skipped (finished before), "
           f"{counts['failed']} failed; report: {Path(args.out) / REPORT}")
     return EXIT_FAILED if counts["failed"] else EXIT_OK
+
+
+# -- compare ----------------------------------------------------------------------------
+
+def _add_compare(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("compare", help="a coding's facial actions against the rules' "
+                            "prediction: DIR/comparison.csv",
+                            description="Time the recording by its coding (as `ruth align "
+                            "--textgrid`: the coder's times kept), predict the facial actions "
+                            "by the timing rules, and write DIR/comparison.csv (one row per "
+                            "coded action: coded and predicted times, differences in ms), "
+                            "DIR/comparison-summary.csv (per channel: count, median, IQR) and "
+                            "the schedule. See docs/tiers.md.")
+    p.add_argument("audio", help="the recording")
+    p.add_argument("coding", help="its coding: a TextGrid or an EAF")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--words-tier", metavar="NAME", help="the tier of words")
+    p.set_defaults(run=_compare)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from ruth_engine.align.coding_files import coded_files
+    from ruth_engine.compare import comparison_files, rows_of, summary_lines
+    from ruth_engine.schedule.rules import load_rules
+
+    out, coding = Path(args.out), Path(args.coding)
+    files, schedule, timing = coded_files(Path(args.audio), coding, load_rules(args.rules),
+                                          out, args.words_tier)
+    rows = rows_of(coding.stem, schedule)
+    files |= comparison_files(rows)
+    write_files(out, files)
+    for note in timing.notes:
+        print(f"note: {note}")
+    for line in summary_lines(rows):
+        print(line)
+    print(f"comparison: {out / 'comparison.csv'} ({len(rows)} coded actions)")
+    return EXIT_OK

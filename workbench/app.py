@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -51,6 +51,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--live", action="store_true",
                    help="a live RUTH in a window, driven by commands (what `ruth live` "
                    "opens; `ruth-workbench --live --help` for its options, docs/live.md)")
+    p.add_argument("--export", metavar="OUT", type=Path,
+                   help="open FILE as the window would (with the recording or the EAF's media "
+                   "beside it), wait until it is loaded, write OUT (.TextGrid, .eaf, .ruth, "
+                   ".json schedule or .ruthwb, by its extension) and exit")
+    p.add_argument("--animate", choices=("rule", "coded"), default="rule",
+                   help="drive the face by rule (RUTH's prediction, default) or as coded "
+                   "(copy synthesis from the tiers)")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -58,6 +65,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--test-edit", metavar="INDEX:NAME=VALUE", type=test_edit,
                    help=argparse.SUPPRESS)
     p.add_argument("--test-markup-out", metavar="FILE", type=Path, help=argparse.SUPPRESS)
+    # ... and a recording opened with a typed transcript (an untitled recording).
+    p.add_argument("--test-transcript", metavar="TEXT", help=argparse.SUPPRESS)
     return p
 
 
@@ -136,19 +145,31 @@ def run(args: argparse.Namespace) -> int:
     from workbench.session import bundled_example
 
     wb = build_workbench(args.voice)
+    wb.document.set_animate(args.animate)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
     wb.window.resize(*args.size)
-    if args.screenshot is None:  # a screenshot is always of the default layout and size
+    if args.screenshot is None and args.export is None:  # screenshots: the default layout
         restore_window(wb.window)
-    wb.window.show()
+    if args.export is None:
+        wb.window.show()
     code = [EXIT_OK]
 
     def done(result: int) -> None:
         code[0] = result
-        QApplication.quit()
-    wb.session.open(args.file or bundled_example())
-    if args.screenshot is not None:
+        file_actions.ask_on_close = False  # no question when the program ends by itself
+        QApplication.quit()  # (Qt 6 closes the windows first: the question would block)
+    if args.test_transcript is not None and args.file is not None:
+        from ruth_engine.align.text import text_markup
+        from workbench.files import open_recording
+
+        open_recording(wb.session, args.file, text_markup(args.test_transcript, "<typed>"),
+                       plain=True)
+    else:
+        wb.session.open(args.file or bundled_example())
+    if args.export is not None:
+        arrange_export(wb, file_actions, args.export, done)
+    elif args.screenshot is not None:
         arrange_screenshot(wb, args.screenshot, args.at, args.select, SCREENSHOT_TIMEOUT_S, done)
     else:
         when_loaded(wb, lambda ok: loaded(wb, args, ok))
@@ -164,9 +185,58 @@ def run(args: argparse.Namespace) -> int:
     return code[0]
 
 
+def arrange_export(wb: Workbench, file_actions: FileActions, out: Path,
+                   done: Callable[[int], None]) -> None:
+    """``--export OUT``: once FILE is loaded, write OUT and end (1 if either failed, 3 if
+    nothing came within SCREENSHOT_TIMEOUT_S)."""
+    from PySide6.QtCore import QTimer
+
+    from workbench.qt.screenshot import when_loaded
+
+    status: list[str] = []
+    wb.qdoc.status.connect(status.append)
+    timer = QTimer(wb.window)
+    timer.setSingleShot(True)
+
+    def give_up() -> None:
+        print(f"ruth-workbench: nothing loaded within {SCREENSHOT_TIMEOUT_S:.0f} s",
+              file=sys.stderr)
+        done(EXIT_TIMEOUT)
+    timer.timeout.connect(give_up)
+    timer.start(int(SCREENSHOT_TIMEOUT_S * 1000))
+
+    def loaded(ok: bool) -> None:
+        timer.stop()
+        tiers_only = out.suffix.lower() in (".textgrid", ".eaf") and wb.document.tiers is not None
+        if not ok and not tiers_only:
+            print(f"ruth-workbench: {status[-1] if status else 'loading failed'}",
+                  file=sys.stderr)
+            done(EXIT_LOAD_FAILED)
+            return
+        if not ok:  # the tiers are there as the window shows them, without speech
+            why = status[-1] if status else "the annotation has problems (below)"
+            print(f"ruth-workbench: warning: no speech ({why}); the tiers are written as they "
+                  "are", file=sys.stderr)
+        problems = wb.document.problems
+        for problem in problems:
+            print(f"ruth-workbench: problem: {problem.where()}: {problem.message}",
+                  file=sys.stderr)
+        written = file_actions.save_copy(out) if out.suffix.lower() == ".ruthwb" \
+            else file_actions.export_file(out)
+        if not written:
+            print(f"ruth-workbench: {status[-1] if status else 'not exported'}", file=sys.stderr)
+            done(EXIT_LOAD_FAILED)
+            return
+        print(f"exported: {out} ({wb.document.times})", flush=True)
+        done(EXIT_OK)
+    when_loaded(wb, loaded)
+
+
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:
+    taken = file_actions.offer is None  # an untitled recording's, taken at once
     print(f"ruth-workbench: unsaved edits were autosaved to {path}; "
-          + ("recovering them" if take else "the window offers to recover them"), flush=True)
+          + ("recovering them" if take or taken else "the window offers to recover them"),
+          flush=True)
     if take:
         file_actions.recover()
 

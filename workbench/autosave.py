@@ -24,6 +24,7 @@ STATE_ENV = "RUTH_WORKBENCH_STATE_DIR"
 QUIET_S = 1.0
 MAX_S = 5.0
 Snapshot = Callable[[], WorkbenchFile | None]
+UNSAVED = "\0unsaved"  # a clean text no document has
 
 
 def state_dir() -> Path:
@@ -61,6 +62,21 @@ def read_recovery(path: Path) -> WorkbenchFile:
     return load_document(path)
 
 
+def set_aside(path: Path) -> Path:
+    """Keep a recovery file that cannot be read (truncated, from a newer workbench) under a
+    name no document claims, beside where it was: ``NAME.unreadable-STAMP.ruthwb``. It is
+    never deleted; the caller says where it went."""
+    stamp = time.strftime("%Y%m%dT%H%M%S", time.localtime(path.stat().st_mtime))
+    base = path.name[:-len(SUFFIX)] if path.name.endswith(SUFFIX) else path.name
+    target = path.with_name(f"{base}.unreadable-{stamp}{SUFFIX}")
+    n = 1
+    while target.exists():
+        n += 1
+        target = path.with_name(f"{base}.unreadable-{stamp}-{n}{SUFFIX}")
+    path.rename(target)
+    return target
+
+
 class Autosaver:
     """Writes ``snapshot()`` to ``target`` when it differs from the clean state.
 
@@ -71,18 +87,43 @@ class Autosaver:
                  quiet_s: float = QUIET_S, max_s: float = MAX_S) -> None:
         self._snapshot, self.target, self._clock = snapshot, target, clock
         self.quiet_s, self.max_s = quiet_s, max_s
-        self._clean_text: str | None = None
+        self._clean_text: object = None
         self._first: float | None = None  # first change not yet written
         self._last = 0.0
         self.writes = 0
 
-    def _text(self) -> str | None:
+    def _text(self) -> object:
+        """What tells one version of the document from another (compared, never written):
+        the document less the times of tiers that only follow Festival's speech (they come
+        again from the markup; a new synthesis is not an edit). Values, not text: an edit
+        of a long coding costs a comparison, not a serialisation."""
+        doc = self._snapshot()
+        if doc is None:
+            return None
+        tiers: object = doc.tiers
+        if doc.tiers is not None and not doc.coded:
+            tiers = tuple((t.name, type(t).__name__, tuple(i.label for i in t.items))
+                          for t in doc.tiers.tiers)
+        return (doc.markup.words, doc.media, tuple(sorted(doc.settings.items())),
+                doc.recovery_of, tiers, doc.coded)
+
+    def _file_text(self) -> str | None:
         doc = self._snapshot()
         return None if doc is None else document_text(doc, self.target)
 
     @property
     def pending(self) -> bool:
         return self._first is not None
+
+    @property
+    def modified(self) -> bool:
+        """The document differs from what was last opened or saved."""
+        return self._text() != self._clean_text
+
+    def mark_unsaved(self) -> None:
+        """Nothing of what is shown is saved anywhere (recovered edits of a document that
+        has no file of its own): modified until saved or discarded."""
+        self._clean_text = UNSAVED
 
     def clean(self, target: Path | None = None, remove: bool = True) -> None:
         """The document as it is now is saved (or freshly opened): nothing to recover.
@@ -121,10 +162,11 @@ class Autosaver:
         if text is None or text == self._clean_text:
             return False
         self.target.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(self.target, text)
+        atomic_write_text(self.target, self._file_text() or "")
         self.writes += 1
         return True
 
     def discard(self) -> None:
+        """The edits are thrown away (the user said so): the recovery file goes."""
         self._first = None
         self.target.unlink(missing_ok=True)

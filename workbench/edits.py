@@ -170,12 +170,52 @@ class MoveBoundary:
     tiers: tuple[str, ...]
     time: float
     new_time: float
+    # Tiers whose items inside the intervals either side of the boundary (on the first of
+    # ``tiers``) are stretched with them: a word's phones, moved proportionally.
+    inside: tuple[str, ...] = ()
 
     @property
     def text(self) -> str:
         return f"move a boundary on {', '.join(self.tiers)}"
 
     def apply(self, tiers: TierSet) -> TierSet:
+        result = self._boundary(tiers)
+        if self.inside:
+            result = self._stretch(tiers, result)
+        return result
+
+    def _stretch(self, before: TierSet, after: TierSet) -> TierSet:
+        """Items of ``inside`` within the intervals beside the boundary, scaled from the
+        old spans to the new."""
+        first = _interval_tier(before, self.tiers[0])
+        spans: list[tuple[float, float, float, float]] = []  # old a, b -> new a, b
+        for item in first.items:
+            moved = _moved(item, self.time, self.new_time)
+            if moved is not item:
+                spans.append((item.start, item.end, moved.start, moved.end))
+
+        def scaled(t: float) -> float:
+            for a, b, na, nb in spans:
+                if a - SAME_TIME_S <= t <= b + SAME_TIME_S:
+                    return na + (t - a) / (b - a) * (nb - na) if t not in (a, b) else \
+                        (na if t == a else nb)
+            return t
+
+        def within(item: Interval) -> bool:
+            return any(a - SAME_TIME_S <= item.start and item.end <= b + SAME_TIME_S
+                       for a, b, _, _ in spans)
+        result = after
+        for name in self.inside:
+            tier = before.interval_tier(name)
+            if tier is None:
+                continue
+            items = tuple(Interval(scaled(i.start), scaled(i.end), i.label) if within(i) else i
+                          for i in tier.items)
+            if items != tier.items:
+                result = _with(result, IntervalTier(name, items))
+        return result
+
+    def _boundary(self, tiers: TierSet) -> TierSet:
         result, moved = tiers, False
         for name in self.tiers:
             tier = _interval_tier(tiers, name)
@@ -248,6 +288,105 @@ class ReplaceTiers:
 
     def apply(self, tiers: TierSet) -> TierSet:
         return self.tiers
+
+
+# -- tiers themselves: add, rename, delete, reorder ---------------------------------------
+
+PROTECTED = frozenset({"words"})  # the words hold the markup: never renamed or deleted
+
+
+def _tier_name(name: str, tiers: TierSet) -> str:
+    name = name.strip()
+    if not name:
+        raise EditError("a tier needs a name")
+    if any(c in name for c in '"\n\t'):
+        raise EditError(f"tier name {name!r}: no quotes, tabs or line breaks")
+    if tiers.get(name) is not None:
+        raise EditError(f"there is a tier {name!r} already")
+    return name
+
+
+def _existing(tiers: TierSet, name: str) -> int:
+    if tiers.get(name) is None:
+        raise EditError(f"there is no tier {name!r}")
+    return tiers.names.index(name)
+
+
+@dataclass(frozen=True)
+class AddTier:
+    """A new empty tier (``kind`` interval or point) at ``index`` (None: at the end)."""
+
+    name: str
+    kind: str
+    index: int | None = None
+
+    @property
+    def text(self) -> str:
+        return f"add {self.kind} tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        name = _tier_name(self.name, tiers)
+        if self.kind not in ("interval", "point"):
+            raise EditError(f"a tier is an interval or a point tier, not {self.kind!r}")
+        tier: IntervalTier | PointTier = IntervalTier(name) if self.kind == "interval" \
+            else PointTier(name)
+        at = len(tiers.tiers) if self.index is None else max(0, min(self.index,
+                                                                    len(tiers.tiers)))
+        return replace(tiers, tiers=tiers.tiers[:at] + (tier,) + tiers.tiers[at:])
+
+
+@dataclass(frozen=True)
+class RenameTier:
+    old: str
+    new: str
+
+    @property
+    def text(self) -> str:
+        return f"rename tier {self.old!r} to {self.new!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.old)
+        if self.old in PROTECTED:
+            raise EditError(f"the {self.old!r} tier holds the words RUTH speaks: it keeps its "
+                            "name")
+        name = _tier_name(self.new, tiers)
+        tier = tiers.tiers[k]
+        return replace(tiers, tiers=tiers.tiers[:k] + (replace(tier, name=name),)
+                       + tiers.tiers[k + 1:])
+
+
+@dataclass(frozen=True)
+class DeleteTier:
+    name: str
+
+    @property
+    def text(self) -> str:
+        return f"delete tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.name)
+        if self.name in PROTECTED:
+            raise EditError(f"the {self.name!r} tier holds the words RUTH speaks: it cannot "
+                            "be deleted")
+        return replace(tiers, tiers=tiers.tiers[:k] + tiers.tiers[k + 1:])
+
+
+@dataclass(frozen=True)
+class MoveTier:
+    """Tier ``name`` to position ``index`` (0 the top row)."""
+
+    name: str
+    index: int
+
+    @property
+    def text(self) -> str:
+        return f"move tier {self.name!r}"
+
+    def apply(self, tiers: TierSet) -> TierSet:
+        k = _existing(tiers, self.name)
+        rest = tiers.tiers[:k] + tiers.tiers[k + 1:]
+        at = max(0, min(self.index, len(rest)))
+        return replace(tiers, tiers=rest[:at] + (tiers.tiers[k],) + rest[at:])
 
 
 # -- the undo stack --------------------------------------------------------------------

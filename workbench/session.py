@@ -68,8 +68,17 @@ class Session:
         markup = markup if isinstance(markup, Markup) else self.document.markup
         if markup is None:
             return None
+        doc = self.document
+        if markup is doc.markup and doc.tiers is not None and not doc.markup_valid:
+            problems = [p for p in doc.problems if not p.is_note]
+            if problems:  # the speech source would refuse it: nothing to ask for
+                doc.status_changed.emit(f"{len(problems)} problem(s) in the annotation: "
+                                        f"nothing is spoken ({problems[0].message})")
+                return None
         if self.media.mode == RECORDING and self.recording is not None:
-            return self._request(self.recording.job(markup),
+            doc = self.document
+            coded = doc.tiers if doc.coded else None
+            return self._request(self.recording.job(markup, coded=coded),
                                  f"Timing the markup on {self.recording.path.name}")
         voice = getattr(self.synthesiser, "voice", "")
         return self._request(synthesis_job(markup, self.synthesiser),
@@ -84,6 +93,7 @@ class Session:
     def set_media(self, media: Media, recording: RecordingSource | None) -> None:
         """Where the speech comes from from now on (no request is made)."""
         self.media, self.recording = media, recording
+        self.document.set_keep_times(media.mode == RECORDING and recording is not None)
         set_voice = getattr(self.synthesiser, "set_voice", None)
         if callable(set_voice):
             set_voice(media.voice)

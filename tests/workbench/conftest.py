@@ -14,9 +14,12 @@ import pytest
 HERE = Path(__file__).resolve().parent
 QT_FREE = {"test_workbench_document.py", "test_workbench_clock.py", "test_workbench_loader.py",
            "test_workbench_tiers.py", "test_workbench_files.py", "test_workbench_autosave.py",
-           "test_workbench_recording.py"}
+           "test_workbench_recording.py", "test_workbench_coded.py"}
 
 os.environ["QT_QPA_PLATFORM"] = "xcb"
+# QtMultimedia says once per process that it found no PipeWire (it uses FFmpeg and
+# PulseAudio here): not a fault of the test that happens to load it first.
+os.environ.setdefault("QT_LOGGING_RULES", "qt.multimedia.symbolsresolver.warning=false")
 os.environ.pop("RUTH_WORKBENCH_VIEWPORT", None)
 # Autosave and recovery files go to a folder of this run, never the user's own.
 os.environ["RUTH_WORKBENCH_STATE_DIR"] = tempfile.mkdtemp(prefix="ruth-workbench-state-")

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QObject, QPointF, QRect, Qt, Signal
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QAction, QColor, QFocusEvent, QKeyEvent, QKeySequence, QStandardItem, \
     QStandardItemModel
 from PySide6.QtWidgets import QCompleter, QLineEdit, QWidget
@@ -30,7 +30,7 @@ from workbench.edits import (AddInterval, AddPoint, Delete, Edit, MoveBoundary, 
 from workbench.qt.model import QtDocument
 from workbench.qt.tierplot import TierRows
 from workbench.qt.timeview import TimeViewBox
-from workbench.tiers import (DERIVED, editable, interval_index_at, item_span, nearest_boundary,
+from workbench.tiers import (DERIVED, WORDS, editable, interval_index_at, item_span, nearest_boundary,
                              nearest_point, span_for_new_interval)
 
 GRAB_PX = 6  # how near a boundary or a point the mouse must be to take it, at least ...
@@ -50,6 +50,10 @@ class TierViewBox(TimeViewBox):
         if self.editor is not None and ev.button() == Qt.MouseButton.LeftButton \
                 and self.editor.click(ev):
             ev.accept()
+            return
+        if self.editor is not None and ev.button() == Qt.MouseButton.RightButton \
+                and self.editor.context(ev):
+            ev.accept()  # the tier's menu, not the plot's
             return
         super().mouseClickEvent(ev)
 
@@ -162,6 +166,7 @@ class TierEditor(QObject):
     """The gestures on the tier rows, turned into the document's edits."""
 
     chosen_changed = Signal()
+    context_requested = Signal(str, QPoint)  # a right click on tier row (name), screen position
 
     def __init__(self, qdoc: QtDocument, plot: pg.PlotItem, rows: TierRows,
                  host: QWidget) -> None:
@@ -274,6 +279,15 @@ class TierEditor(QObject):
         doc.set_cursor(start)
         return True
 
+    def context(self, ev: Any) -> bool:
+        """A right click on a row asks for that tier's menu (workbench.qt.tiermenu)."""
+        name, _t = self._locate(ev.scenePos())
+        if name is None:
+            return False
+        screen = ev.screenPos()
+        self.context_requested.emit(name, QPoint(int(screen.x()), int(screen.y())))
+        return True
+
     def drag(self, ev: Any) -> bool:
         if ev.isStart():
             self._drag = self._start_drag(ev)
@@ -287,7 +301,7 @@ class TierEditor(QObject):
             self._drag = None
             if abs(t - drag.time) > 1e-6:
                 edit: Edit = (MovePoint(drag.tiers[0], drag.index, t) if drag.index is not None
-                              else MoveBoundary(drag.tiers, drag.time, t))
+                              else MoveBoundary(drag.tiers, drag.time, t, self._inside(drag)))
                 self.qdoc.document.edit(edit)
         return True
 
@@ -316,6 +330,12 @@ class TierEditor(QObject):
                   for n in names]
         lo, hi = max(a for a, _ in limits) + margin, min(b for _, b in limits) - margin
         return _Drag(names, edge, lo, hi, None, self._preview(edge))
+
+    def _inside(self, drag: _Drag) -> tuple[str, ...]:
+        """A word boundary moves the phones of the words either side with it."""
+        tiers = self.tiers
+        return ("phones",) if drag.tiers and drag.tiers[0] == WORDS and tiers is not None \
+            and tiers.interval_tier("phones") is not None and "phones" not in drag.tiers else ()
 
     def _sharing(self, tiers: TierSet, edge: float) -> tuple[str, ...]:
         return tuple(t.name for t in tiers.tiers if isinstance(t, IntervalTier)

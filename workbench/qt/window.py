@@ -3,6 +3,7 @@ its panels on the right, the transport in the tool bar."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from PySide6.QtCore import Qt
@@ -13,6 +14,8 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QProgressBar, Q
                                QHBoxLayout, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
 from workbench.docfile import RECORDING
+from workbench.qt.coded import Comparison
+from workbench.qt.tiermenu import TierMenu
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.keys import EditorKeys
@@ -71,6 +74,7 @@ class MainWindow(QMainWindow):
         self.qdoc = qdoc
         self.session = session
         self.playback = playback
+        self.closing_for_good = False  # set when the program itself ends (nothing asked)
         self.timeline = TimelineView(qdoc)
         self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
         self.footage = Footage(qdoc, playback, self)
@@ -88,6 +92,8 @@ class MainWindow(QMainWindow):
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
+        self.comparison = Comparison(self, qdoc)  # by rule | as coded, and coded vs predicted
+        self.tier_menu = TierMenu(self, qdoc, self.timeline.editor)  # add, rename, delete, move
         self.speech_after_edits = SpeechAfterEdits(
             qdoc, session.resynthesise, parent=self,
             at_once=lambda: session.media.mode == RECORDING and session.recording is not None)
@@ -154,6 +160,13 @@ class MainWindow(QMainWindow):
         self.busy_bar.setMaximumWidth(140)
         self.busy_bar.setVisible(self.qdoc.document.busy)
         self.statusBar().addPermanentWidget(self.busy_bar)
+        self.times_label = QLabel()
+        self.times_label.setToolTip("Whose times the tiers show: in recording mode the "
+                                    "coder's, kept as set; in Festival mode those of RUTH's "
+                                    "synthesised speech")
+        self._show_times(self.qdoc.document.times)
+        self.qdoc.times.connect(self._show_times)
+        self.statusBar().addPermanentWidget(self.times_label)
         self.statusBar().addPermanentWidget(QLabel(f"viewport: {type(self.viewport).__name__}"))
 
     def set_footage(self, path: Path | None, offset: float = 0.0) -> None:
@@ -166,7 +179,11 @@ class MainWindow(QMainWindow):
         that can be cancelled, off the GUI thread; beside the footage when there is footage
         (or as ``side_by_side`` says). The status bar says how it ended."""
         beside = self.footage.path is not None if side_by_side is None else side_by_side
-        export = export_document(self, self.qdoc.document.loaded, Path(path),
+        doc = self.qdoc.document
+        driven = doc.driven_schedule()  # by rule or as coded, as the viewport shows it
+        loaded = doc.loaded if doc.loaded is None or driven is None else \
+            replace(doc.loaded, schedule=driven)
+        export = export_document(self, loaded, Path(path),
                                  self.footage.path if beside else None, self.footage.offset)
         if export is not None:
             export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
@@ -176,6 +193,9 @@ class MainWindow(QMainWindow):
     def _follow(self, t: float) -> None:
         if self.playback.playing:
             self.timeline.follow(t)
+
+    def _show_times(self, times: str) -> None:
+        self.times_label.setText(f"tiers: {times}")
 
     def _set_loop(self, on: bool) -> None:
         self.playback.loop = on
@@ -198,7 +218,7 @@ class MainWindow(QMainWindow):
 
     def _retitle(self, *_: object) -> None:
         path = self.qdoc.document.path
-        self.setWindowTitle(f"{path.name if path else 'untitled'} — RUTH Workbench")
+        self.setWindowTitle(f"{path.name if path else 'untitled'}[*] — RUTH Workbench")
 
     def dragEnterEvent(self, event: QDragEnterEvent) -> None:
         if dropped_files(event.mimeData()):
