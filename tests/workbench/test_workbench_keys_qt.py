@@ -169,7 +169,7 @@ def test_copy_and_paste_an_annotation(workbench: Workbench, qtbot) -> None:  # t
 
 def test_every_action_is_in_a_menu(workbench: Workbench) -> None:
     menus = [a.text() for a in workbench.window.menuBar().actions()]
-    assert menus[-4:] == ["&Edit", "&View", "&Play", "&Help"]  # File comes first (FileActions)
+    assert menus[-6:] == ["&Edit", "&View", "&Tier", "F&ace", "&Play", "&Help"]  # File first
     listed = {a for m in workbench.window.menus.values() for a in _all(m)}
     for binding in KEYS:
         assert workbench.window.actions_by_name[binding.name] in listed, binding.name

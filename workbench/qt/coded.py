@@ -66,6 +66,7 @@ class Comparison(QObject):
 
     def _switch(self) -> None:
         menu = self.window.menuBar().addMenu("F&ace")
+        self.menu = menu
         bar = QToolBar("Face")
         bar.setObjectName("faceBar")
         bar.setMovable(False)

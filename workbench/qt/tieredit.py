@@ -281,9 +281,10 @@ class TierEditor(QObject):
 
     def context(self, ev: Any) -> bool:
         """A right click on a row asks for that tier's menu (workbench.qt.tiermenu)."""
-        name, _t = self._locate(ev.scenePos())
+        name, t = self._locate(ev.scenePos())
         if name is None:
             return False
+        self.choose(name, self._item_at(name, t))  # the annotation under the mouse, if any
         screen = ev.screenPos()
         self.context_requested.emit(name, QPoint(int(screen.x()), int(screen.y())))
         return True

@@ -68,13 +68,44 @@ class TierMenu(QObject):
 
     def popup(self, tier: str, at: QPoint) -> None:
         """The context menu of tier row ``tier`` at screen position ``at``."""
-        self.editor.choose(tier, None)
+        if self.editor.tier != tier:
+            self.editor.choose(tier, None)
         self._enable()
         menu = QMenu(self.window)
+        keys = getattr(self.window, "actions_by_name", {})
+        item = self.editor.chosen_item()
+        if item is not None:  # the annotation right-clicked: its own commands first
+            menu.addSection(f"{item.label!r} on {tier}")
+            for name in ("edit_label", "cut", "copy"):
+                if name in keys:
+                    menu.addAction(keys[name])
+            delete = menu.addAction("Delete annotation")
+            delete.triggered.connect(lambda _c=False: self.editor.delete())
+            labels = self._label_menu(menu, keys)
+            if labels is not None:
+                menu.addMenu(labels)
+        for name in ("paste", "boundary"):
+            if name in keys:
+                menu.addAction(keys[name])
+        menu.addSection(f"Tier {tier}")
         for name, _ in COMMANDS:
             menu.addAction(self.actions[name])
         self.context = menu
         menu.popup(at)
+
+    def _label_menu(self, parent: QMenu, keys: dict[str, QAction]) -> QMenu | None:
+        """Label with ▸ the tier's vocabulary (the label hotkeys 1 … 9)."""
+        name = self.editor.tier
+        vocabulary = self.qdoc.document.template.vocabularies().get(name or "")
+        if vocabulary is None:
+            return None
+        menu = QMenu("Label with", parent)
+        for k, value in enumerate(vocabulary.values[:9], 1):
+            action = keys.get(f"label_{k}")
+            if action is not None:
+                entry = menu.addAction(f"{value}\t{k}")
+                entry.triggered.connect(action.trigger)
+        return menu
 
     def run(self, command: str) -> bool:
         """Do ``command`` on the chosen tier; False when nothing was done (refused, said on

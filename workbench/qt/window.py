@@ -94,6 +94,8 @@ class MainWindow(QMainWindow):
         self.problem_dock = problem_dock(self, self.problem_list)
         self.comparison = Comparison(self, qdoc)  # by rule | as coded, and coded vs predicted
         self.tier_menu = TierMenu(self, qdoc, self.timeline.editor)  # add, rename, delete, move
+        for menu in (self.tier_menu.menu, self.comparison.menu):  # File Edit View Tier Face Play Help
+            self.menuBar().insertMenu(self.menus["Play"].menuAction(), menu)
         self.speech_after_edits = SpeechAfterEdits(
             qdoc, session.resynthesise, parent=self,
             at_once=lambda: session.media.mode == RECORDING and session.recording is not None)
