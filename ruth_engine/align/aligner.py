@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -10,8 +11,10 @@ import numpy.typing as npt
 
 from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.fit import DEFAULT_FIT, FitThresholds, check_fit
+from ruth_engine.align.languages import ENGLISH, resolve
+from ruth_engine.align.fit import DEFAULT_FIT, FitReport, FitThresholds, assess_fit, check_fit
 from ruth_engine.align.lexicon import lookup, sphinx_phones
+from ruth_engine.align.loop import loop_alignment
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, sphinx_align
 from ruth_engine.audio import read_audio
@@ -35,12 +38,38 @@ def align(audio_path: str | Path, words: Sequence[str] | Markup,
     return align_markup(samples, rate, markup, festival, str(audio_path), limits)
 
 
+@dataclass(frozen=True)
+class Aligned:
+    utterance: TimedUtterance
+    fit: FitReport | None  # None where the aligner has no fit check (Praat's)
+
+
 def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
                  festival: FestivalProcess | None = None, source: str = "<audio>",
                  limits: FitThresholds = DEFAULT_FIT) -> TimedUtterance:
     """As :func:`align`, for samples (n,) already read."""
+    return align_checked(samples, rate, markup, festival, source, limits).utterance
+
+
+def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
+                  festival: FestivalProcess | None = None, source: str = "<audio>",
+                  limits: FitThresholds = DEFAULT_FIT, force: bool = False,
+                  aligner: str = "sphinx", language: str = ENGLISH) -> Aligned:
+    """As :func:`align_markup`, with the fit report; ``force``: a transcript that does
+    not fit is aligned all the same (the report names the words that did not fit).
+
+    ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
+    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
+    """
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
+    if aligner == "praat":
+        return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
+    if aligner != "sphinx":
+        raise AlignmentError(f"aligner {aligner!r}: expected sphinx or praat")
+    if resolve(language) != ENGLISH and not resolve(language).startswith("English"):
+        raise AlignmentError(f"pocketsphinx aligns English only, not {language}: "
+                             f"use the praat aligner")
     spoken = spoken_words(markup)
     parts = [p for s in spoken for p in s.parts]
     owner = [s.markup_index for s in spoken for _ in s.parts]
@@ -49,13 +78,29 @@ def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
 
         festival = shared_festival()
     lexicon = lookup(parts, festival)
-    alignment = sphinx_align(resample(samples, rate), parts,
-                             lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing})
-    check_fit(alignment, parts, source, limits)
+    audio = resample(samples, rate)
+    try:
+        alignment = sphinx_align(audio, parts,
+                                 lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing})
+    except AlignmentError as exc:
+        raise AlignmentError(f"{source}: {exc}") from exc
+    report = assess_fit(alignment, loop_alignment(audio), parts, limits)
+    if not force:
+        check_fit(report, source)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
                           duration)
-    return with_prosody(markup, bare)
+    return Aligned(with_prosody(markup, bare), report)
+
+
+def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language: str,
+           source: str) -> TimedUtterance:
+    from ruth_engine.align.praat import praat_utterance, praat_words
+
+    texts = [w.text for w in markup.words]
+    aligned = praat_words(samples, rate, " ".join(texts), language)
+    duration = round(len(samples) / rate, 6)
+    return with_prosody(markup, praat_utterance(texts, aligned, language, duration, source))
 
 
 def resample(samples: npt.NDArray[np.float32], rate: int) -> npt.NDArray[np.float32]:

@@ -1,10 +1,22 @@
 """Does the transcript fit the recording? pocketsphinx never refuses a wrong transcript.
 
-Its scores are relative to the best senone of each frame (0 is a perfect frame), so they
-measure how much worse the transcript explains each 10 ms than an unconstrained decode of
-the same frame would. Measured on real recordings (docs/alignment.md): right transcripts
-score -7 to -14 per frame over the utterance, their worst word -10 to -43; wrong ones -16
-to -56 over the utterance, and a single wrong content word -50 to -108 on that word.
+The check is relative. The same acoustic model decodes the same audio twice: once forced
+through the transcript, once through a free phone loop with no transcript (:mod:`.loop`).
+Both are scored in the same units, frame by frame; where the transcript is right the two
+score about the same (a voice, accent or microphone the model fits badly lowers both), and
+where a word is wrong the transcript scores far below the loop on that word's frames.
+
+Per word: its score per frame, the loop's score per frame over the same frames, and the
+difference (negative: the transcript explains those frames worse than the loop does).
+A transcript is refused when, against the loop,
+
+- the whole recording scores worse than ``utterance`` per frame, or
+- a word of ``word_min_frames`` frames or more scores worse than ``word`` per frame, or
+- a word's frames together score worse than ``word_total``;
+
+the limits were calibrated on real and synthetic speech, right and wrong transcripts
+(docs/alignment.md, ``benchmarks/align_fit.py``). Where the loop could not be decoded at
+all, absolute limits (``fallback_*``, scores against the best senone of each frame) stand in.
 """
 
 from __future__ import annotations
@@ -13,37 +25,113 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.sphinx import SphinxAlignment
+from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment
 
 
 @dataclass(frozen=True)
 class FitThresholds:
-    utterance: float = -18.0  # least score per frame over the whole recording
-    word: float = -60.0  # least score per frame of any one word
-    word_min_frames: int = 3  # shorter words are too few frames to judge alone
+    utterance: float = -3.0  # least score per frame over the recording, against the loop
+    word: float = -55.0  # least score per frame of a word, against the loop
+    word_total: float = -500.0  # least score of a word's frames together, against the loop
+    word_min_frames: int = 3  # shorter words are too few frames to judge per frame
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
+    fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
+    fallback_word: float = -60.0
 
 
 DEFAULT_FIT = FitThresholds()
 
 
-def check_fit(alignment: SphinxAlignment, words: Sequence[str], source: str,
-              limits: FitThresholds = DEFAULT_FIT) -> None:
-    """Raise AlignmentError, with the numbers, if the transcript does not fit."""
-    problems = []
-    if alignment.score_per_frame < limits.utterance:
-        problems.append(f"the utterance scores {alignment.score_per_frame:.1f} per frame "
-                        f"(a transcript that fits scores above {limits.utterance:.0f})")
+@dataclass(frozen=True)
+class WordFit:
+    index: int  # into the words aligned
+    word: str
+    start: float
+    end: float
+    frames: int
+    score: float  # the transcript's score per frame over the word's frames
+    loop: float | None  # the phone loop's score per frame over the same frames
+    problem: str | None  # why the word does not fit; None where it does
+
+    @property
+    def relative(self) -> float | None:
+        return None if self.loop is None else self.score - self.loop
+
+
+@dataclass(frozen=True)
+class FitReport:
+    score: float  # the transcript's score per frame over the recording
+    loop: float | None  # the loop's; None where no loop was decoded
+    words: tuple[WordFit, ...]
+    problems: tuple[str, ...]  # every reason to refuse, words' included
+
+    @property
+    def fits(self) -> bool:
+        return not self.problems
+
+    @property
+    def misfits(self) -> tuple[WordFit, ...]:
+        return tuple(w for w in self.words if w.problem is not None)
+
+
+def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
+               words: Sequence[str], limits: FitThresholds = DEFAULT_FIT) -> FitReport:
+    """Score every word against the loop and name each that does not fit."""
+    scores = alignment.frame_scores
+    looped = loop.frame_scores if loop is not None else ()
+    n = min(len(scores), len(looped)) if loop is not None else len(scores)
+    total = sum(scores[:n]) / max(n, 1)
+    loop_total = sum(looped[:n]) / max(n, 1) if loop is not None else None
+    problems: list[str] = []
+    if loop_total is not None and total - loop_total < limits.utterance:
+        problems.append(f"the recording scores {total:.1f} per frame with the transcript, "
+                        f"{loop_total:.1f} with the free phone loop: "
+                        f"{loop_total - total:.1f} worse (a transcript that fits is at most "
+                        f"{-limits.utterance:.0f} worse)")
+    elif loop_total is None and alignment.score_per_frame < limits.fallback_utterance:
+        problems.append(f"the recording scores {alignment.score_per_frame:.1f} per frame "
+                        f"(no phone loop could be decoded; a transcript that fits scores "
+                        f"above {limits.fallback_utterance:.0f})")
+    fits = []
     for word in alignment.words:
-        if word.frames >= limits.word_min_frames and word.score_per_frame < limits.word:
-            problems.append(f"word {word.index + 1} {words[word.index]!r} at "
-                            f"{word.start:.2f}-{word.end:.2f} s scores "
-                            f"{word.score_per_frame:.1f} per frame (limit {limits.word:.0f})")
+        a, b = word.first_frame, word.first_frame + word.frames
+        own = sum(scores[a:b]) / max(word.frames, 1)
+        other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
+        problem = _word_problem(word.frames, own, other, limits)
+        label = f"word {word.index + 1} {words[word.index]!r} at {word.start:.2f}-{word.end:.2f} s"
+        if problem is not None:
+            problems.append(f"{label} {problem}")
+        fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
+                            round(own, 2), None if other is None else round(other, 2), problem))
     for phone in alignment.phones:
         if phone.word is not None and phone.end - phone.start > limits.longest_phone_s:
             problems.append(f"phone {phone.phone!r} of {words[phone.word]!r} would last "
                             f"{phone.end - phone.start:.2f} s (at most "
                             f"{limits.longest_phone_s:.1f} s is plausible)")
-    if problems:
+    return FitReport(round(total, 2), None if loop_total is None else round(loop_total, 2),
+                     tuple(fits), tuple(problems))
+
+
+def _word_problem(frames: int, own: float, loop: float | None,
+                  limits: FitThresholds) -> str | None:
+    if loop is None:
+        if frames >= limits.word_min_frames and own < limits.fallback_word:
+            return f"scores {own:.1f} per frame (limit {limits.fallback_word:.0f})"
+        return None
+    worse = loop - own
+    if frames >= limits.word_min_frames and own - loop < limits.word:
+        return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
+                f"{frames * FRAME_S:.2f} s: {worse:.1f} worse (limit {-limits.word:.0f})")
+    if (own - loop) * frames < limits.word_total:
+        return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
+                f"{frames * FRAME_S:.2f} s: {worse * frames:.0f} worse in all "
+                f"(limit {-limits.word_total:.0f})")
+    return None
+
+
+def check_fit(report: FitReport, source: str) -> None:
+    """Raise AlignmentError, with the numbers, if the transcript does not fit."""
+    if report.problems:
         raise AlignmentError(f"{source}: the transcript does not fit the recording: "
-                             + "; ".join(problems))
+                             + "; ".join(report.problems)
+                             + " (--force aligns anyway and marks the words)")

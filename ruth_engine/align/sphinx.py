@@ -45,6 +45,7 @@ class SphinxWord:
     end: float
     score: int  # acoustic score summed over the word's frames (pocketsphinx units)
     frames: int
+    first_frame: int = 0  # index into SphinxAlignment.frame_scores
 
     @property
     def score_per_frame(self) -> float:
@@ -57,6 +58,9 @@ class SphinxAlignment:
     phones: tuple[SphinxPhone, ...]
     score_per_frame: float  # over every frame, pauses included
     fillers: bool  # False: the fallback grammar without optional pauses was needed
+    # The acoustic score of each 10 ms frame of the padded audio (each HMM state's score
+    # spread evenly over its frames), for comparison with the phone loop (:mod:`.loop`).
+    frame_scores: tuple[float, ...] = ()
 
 
 class _NoPath(Exception):
@@ -72,8 +76,12 @@ def _decoder(fillers: bool) -> Any:
     if fillers not in _decoders:
         from pocketsphinx import Decoder
 
+        # lm=None: no language model is needed (loading it costs seconds). bestpath off:
+        # with it the first pass's segmentation comes from a lattice that can give a phone
+        # fewer frames than its HMM has states, and the second pass then fails
+        # ("Alignment failed in frame N"; pocketsphinx PR #500) on correct transcripts.
         _decoders[fillers] = Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL",
-                                     fsgusefiller=fillers)
+                                     fsgusefiller=fillers, lm=None, bestpath=False)
     return _decoders[fillers]
 
 
@@ -83,7 +91,7 @@ def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
 
     ``pronounce`` gives ARPAbet pronunciations for words pocketsphinx's dictionary lacks.
     """
-    pcm = _pcm(samples)
+    pcm = pcm_of(samples)
     duration = len(samples) / SAMPLE_RATE_HZ
     with _lock:
         for fillers in (True, False):  # the state aligner fails now and then with fillers
@@ -99,7 +107,7 @@ def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
         f"{len(words)} words in {duration:.2f} s of audio")
 
 
-def _pcm(samples: npt.NDArray[np.float32]) -> bytes:
+def pcm_of(samples: npt.NDArray[np.float32]) -> bytes:
     pad = np.random.default_rng(0).normal(0.0, PAD_LEVEL, int(PAD_S * SAMPLE_RATE_HZ))
     padded = np.concatenate([pad, samples, pad])
     pcm: bytes = (np.clip(padded, -1.0, 1.0) * 32767).astype("<i2").tobytes()
@@ -109,8 +117,9 @@ def _pcm(samples: npt.NDArray[np.float32]) -> bytes:
 def _add_words(decoder: Any, words: Sequence[str], pronounce: Callable[[list[str]], dict[str, str]]) -> None:
     missing = sorted({w for w in words if decoder.lookup_word(w) is None})
     if missing:
-        for word, phones in pronounce(missing).items():
-            decoder.add_word(word, phones, True)
+        found = sorted(pronounce(missing).items())
+        for k, (word, phones) in enumerate(found):  # the search is rebuilt once, at the last
+            decoder.add_word(word, phones, k == len(found) - 1)
 
 
 def _two_passes(decoder: Any, pcm: bytes, text: str) -> Any:
@@ -136,6 +145,7 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
            n_frames: int) -> SphinxAlignment:
     out_words: list[SphinxWord] = []
     phones: list[SphinxPhone] = []
+    frame_scores = [0.0] * n_frames
     total = 0
     for entry in alignment:
         total += entry.score
@@ -148,8 +158,10 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
                                      f"has {list(words)[len(out_words):][:1]}")
             out_words.append(SphinxWord(len(out_words), _time(entry.start, duration),
                                         _time(entry.start + entry.duration, duration),
-                                        int(entry.score), int(entry.duration)))
+                                        int(entry.score), int(entry.duration), int(entry.start)))
         for phone in entry:
+            for state in phone:
+                _spread(frame_scores, int(state.start), int(state.duration), float(state.score))
             label = phone.name.lower()
             pause = index is None or label == "sil" or label.startswith("+")
             phones.append(SphinxPhone("pau" if pause else label, _time(phone.start, duration),
@@ -158,7 +170,12 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
     if len(out_words) != len(words):
         raise _NoPath
     return SphinxAlignment(tuple(out_words), tuple(p for p in phones if p.end > p.start),
-                           total / max(n_frames, 1), fillers)
+                           total / max(n_frames, 1), fillers, tuple(frame_scores))
+
+
+def _spread(scores: list[float], start: int, frames: int, score: float) -> None:
+    for f in range(max(start, 0), min(start + frames, len(scores))):
+        scores[f] += score / max(frames, 1)
 
 
 def _time(frame: int, duration: float) -> float:
