@@ -71,9 +71,10 @@ def _annotation_of(audio: Path) -> Path | None:
     return next((siblings[s] for s in ANNOTATION_SUFFIXES if s in siblings), None)
 
 
-def fingerprint(item: Item, video: bool, rules: Path | None) -> str:
+def fingerprint(item: Item, video: bool, rules: Path | None, language: str | None = None) -> str:
     """What an item's output depends on: its inputs' bytes and the options."""
-    digest = hashlib.sha256(f"v{FORMAT_VERSION} video={video}".encode())
+    options = f"v{FORMAT_VERSION} video={video}" + (f" language={language}" if language else "")
+    digest = hashlib.sha256(options.encode())
     for path in (item.audio, item.annotation, rules):
         if path is not None:
             digest.update(path.name.encode())
@@ -92,20 +93,23 @@ def is_finished(out: Path, item: Item, key: str) -> bool:
 
 
 def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
-              rules: Path | None = None, progress: Progress | None = None) -> list[Outcome]:
-    """Process every unfinished item; write OUT/batch-report.json; return every outcome."""
+              rules: Path | None = None, progress: Progress | None = None,
+              language: str | None = None) -> list[Outcome]:
+    """Process every unfinished item; write OUT/batch-report.json; return every outcome.
+
+    ``language``: an eSpeak language name for Praat's aligner (None: English, pocketsphinx)."""
     items, outcomes = discover(corpus)
     if not items and not outcomes:
         raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
     out.mkdir(parents=True, exist_ok=True)
     todo = []
     for item in items:
-        key = fingerprint(item, video, rules)
+        key = fingerprint(item, video, rules, language)
         if is_finished(out, item, key):
             outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged"))
         else:
             todo.append((item, key))
-    for outcome in _run_all(todo, out, jobs, video, rules, progress):
+    for outcome in _run_all(todo, out, jobs, video, rules, progress, language):
         outcomes.append(outcome)
     outcomes.sort(key=lambda o: o.name)
     atomic_write_text(out / REPORT, json.dumps([asdict(o) for o in outcomes], indent=1) + "\n")
@@ -113,7 +117,8 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
 
 
 def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
-             rules: Path | None, progress: Progress | None) -> Iterator[Outcome]:
+             rules: Path | None, progress: Progress | None,
+             language: str | None = None) -> Iterator[Outcome]:
     if not todo:
         return
     workers = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
@@ -121,7 +126,8 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
         futures: dict[Future[Outcome], Item] = {
-            pool.submit(process_item, item, key, out, video, rules): item for item, key in todo}
+            pool.submit(process_item, item, key, out, video, rules, language): item
+            for item, key in todo}
         for done, future in enumerate(as_completed(futures), start=1):
             item = futures[future]
             try:
@@ -132,22 +138,25 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
                 progress(done, len(todo))
 
 
-def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None) -> Outcome:
+def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None,
+                 language: str | None = None) -> Outcome:
     """Align one item and write its folder; any RuthError or OSError becomes a failure."""
     try:
-        _process(item, key, out / item.name, video, rules)
+        _process(item, key, out / item.name, video, rules, language)
     except (RuthError, OSError) as exc:
         return Outcome(item.name, "failed", str(exc))
     return Outcome(item.name, "done")
 
 
-def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None) -> None:
-    from ruth_engine.align.command import aligned_files
+def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None,
+             language: str | None = None) -> None:
+    from ruth_engine.align.command import AlignOptions, aligned_files
     from ruth_engine.schedule.rules import load_rules
 
     (folder / MARKER).unlink(missing_ok=True)
     markup, plain = read_annotation(item.annotation)
-    files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules))
+    files, schedule, _ = aligned_files(item.audio, markup, plain, load_rules(rules),
+                                       AlignOptions(language=language))
     write_files(folder, files)
     if video:
         from ruth_engine.render.video import render_video

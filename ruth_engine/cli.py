@@ -128,23 +128,42 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                             "(pocketsphinx; stress from Festival's lexicon) and derive its "
                             "animation schedule. A transcript that does not fit is refused "
                             "(exit 2). See docs/alignment.md.")
-    p.add_argument("audio", help="the recording (WAV, FLAC, OGG, MP3, M4A, or a video)")
+    p.add_argument("audio", nargs="?", help="the recording (WAV, FLAC, OGG, MP3, M4A, or a video)")
     source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--languages", action="store_true",
+                        help="list the languages --language takes (eSpeak's, through Praat)")
     source.add_argument("--text", help="plain transcript: phrases from punctuation, no accents")
     source.add_argument("--markup", metavar="FILE", help="RUTH markup of what is said")
     source.add_argument("--textgrid", metavar="FILE", help="a TextGrid with a words tier")
-    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("-o", "--out", metavar="DIR", help="output folder (required to align)")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--language", metavar="LANG", help="the recording's language, as --languages "
+                   "lists it (default English; other languages use Praat's aligner)")
+    p.add_argument("--aligner", choices=("sphinx", "praat"), help="sphinx: pocketsphinx, "
+                   "English, with the fit check (default for English); praat: Praat's "
+                   "eSpeak-based aligner (default for other languages)")
+    p.add_argument("--force", action="store_true", help="align a transcript that does not fit "
+                   "all the same: each word that did not fit gets a warning and a `fit` attribute")
     p.set_defaults(run=_align)
 
 
 def _align(args: argparse.Namespace) -> int:
     from ruth_engine.align.command import align_outputs
 
+    if args.languages:
+        from ruth_engine.align.languages import languages
+
+        print("\n".join(languages()))
+        return EXIT_OK
+    if args.audio is None or args.out is None:
+        raise AlignmentError("ruth align: give a recording, a transcript and -o DIR")
     files, lines = align_outputs(args)
     write_files(Path(args.out), files)
     for line in lines:
-        print(line)
+        if line.startswith("warning: "):
+            print(f"ruth: {line}", file=sys.stderr)
+        else:
+            print(line)
     return EXIT_OK
 
 
@@ -388,6 +407,8 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    p.add_argument("--language", metavar="LANG", help="the recordings' language (ruth align "
+                   "--languages); default English")
     p.set_defaults(run=_batch)
 
 
@@ -396,8 +417,13 @@ def _batch(args: argparse.Namespace) -> int:
 
     if args.jobs < 0:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
+    if args.language:
+        from ruth_engine.align.languages import resolve
+
+        args.language = resolve(args.language)  # a bad name fails here, not in every item
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
-                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr),
+                         language=args.language)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)

@@ -5,14 +5,17 @@ from __future__ import annotations
 
 import argparse
 import io
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ruth_engine.align.aligner import align_markup
+from ruth_engine.align.aligner import Aligned, align_checked
+from ruth_engine.align.fit import FitReport
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio
-from ruth_engine.markup.model import Markup
+from ruth_engine.align.languages import ENGLISH, resolve
+from ruth_engine.markup.model import Attribute, Markup
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import validate
 from ruth_engine.pitch import TRACKS_NAME, intensity_track, pitch_track, tracks_to_json
@@ -28,10 +31,13 @@ RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
 def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
     """The files to write into ``args.out`` and the lines to print."""
     markup, plain = transcript(args)
-    files, schedule = aligned_files(Path(args.audio), markup, plain, load_rules(args.rules))
+    options = AlignOptions(getattr(args, "aligner", None), getattr(args, "language", None),
+                           bool(getattr(args, "force", False)))
+    files, schedule, warnings = aligned_files(Path(args.audio), markup, plain,
+                                              load_rules(args.rules), options)
     name = schedule.audio
     out = Path(args.out)
-    lines = [f"{len(markup.words)} words, {len(schedule.syllables)} syllables, "
+    lines = [f"warning: {w}" for w in warnings] + [f"{len(markup.words)} words, {len(schedule.syllables)} syllables, "
              f"{len(schedule.phrases)} phrases, {len(schedule.actions)} actions, "
              f"{schedule.duration:.2f} s of recorded speech",
              f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
@@ -39,12 +45,34 @@ def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]
     return files, lines
 
 
-def aligned_files(audio: Path, markup: Markup, plain: bool,
-                  rules: Rules) -> tuple[dict[str, bytes], Schedule]:
+@dataclass(frozen=True)
+class AlignOptions:
+    aligner: str | None = None  # "sphinx" or "praat"; None: sphinx for English, else praat
+    language: str | None = None  # an eSpeak language name; None: English
+    force: bool = False  # align a transcript that does not fit, marking its words
+
+    def resolved(self) -> tuple[str, str]:
+        """(aligner, language) with the defaults filled in."""
+        language = resolve(self.language) if self.language else ENGLISH
+        aligner = self.aligner or ("sphinx" if language.startswith("English") else "praat")
+        return aligner, language
+
+
+def aligned_files(audio: Path, markup: Markup, plain: bool, rules: Rules,
+                  options: AlignOptions = AlignOptions()
+                  ) -> tuple[dict[str, bytes], Schedule, list[str]]:
     """Align ``markup`` (``plain``: made from a bare transcript, phrased by pauses) with
-    the recording; the output files by name (audio copy, schedule, tracks) and the schedule."""
+    the recording; the output files by name (audio copy, schedule, tracks), the schedule
+    and the warnings (with ``force``, one per word that did not fit; the word's ``fit``
+    attribute in the schedule says the same)."""
     samples, rate = read_audio(audio)
-    utterance = align_markup(samples, rate, markup, source=str(audio))
+    aligner, language = options.resolved()
+    aligned = align_checked(samples, rate, markup, source=str(audio), force=options.force,
+                            aligner=aligner, language=language)
+    utterance = aligned.utterance
+    warnings: list[str] = []
+    if aligned.fit is not None and aligned.fit.problems:
+        markup, warnings = marked_misfits(markup, aligned, str(audio))
     if plain:
         markup = with_pause_tones(markup, utterance)
         utterance = with_prosody(markup, utterance)
@@ -53,7 +81,33 @@ def aligned_files(audio: Path, markup: Markup, plain: bool,
     tracks = {"pitch": pitch_track(samples, rate), "intensity": intensity_track(samples, rate)}
     files = {name: audio_bytes, SCHEDULE_NAME: schedule_to_json(schedule).encode("utf-8"),
              TRACKS_NAME: tracks_to_json(tracks).encode("utf-8")}
-    return files, schedule
+    return files, schedule, warnings
+
+
+FIT_ATTRIBUTE = "fit"
+
+
+def marked_misfits(markup: Markup, aligned: Aligned, source: str) -> tuple[Markup, list[str]]:
+    """``markup`` with a ``fit`` attribute on each word that did not fit, and the warnings."""
+    report: FitReport | None = aligned.fit
+    if report is None:
+        return markup, []
+    words = list(markup.words)
+    warnings = [f"{source}: aligned with --force although {p}" for p in report.recording_problems]
+    spoken = _spoken_owner(markup)
+    for fit in report.misfits:
+        owner = spoken[fit.index] if fit.index < len(spoken) else fit.index
+        note = f"does not fit at {fit.start:.2f}-{fit.end:.2f} s: {fit.problem}"
+        kept = tuple(a for a in words[owner].attributes if a.name != FIT_ATTRIBUTE)
+        words[owner] = replace(words[owner], attributes=kept + (Attribute(FIT_ATTRIBUTE, note),))
+        warnings.append(f"{source}: word {owner + 1} {words[owner].text!r} {note}")
+    return replace(markup, words=tuple(words)), warnings
+
+
+def _spoken_owner(markup: Markup) -> list[int]:
+    from ruth_engine.speech.spoken import spoken_words
+
+    return [s.markup_index for s in spoken_words(markup) for _ in s.parts]
 
 
 def transcript(args: argparse.Namespace) -> tuple[Markup, bool]:

@@ -63,7 +63,15 @@ class FitReport:
     score: float  # the transcript's score per frame over the recording
     loop: float | None  # the loop's; None where no loop was decoded
     words: tuple[WordFit, ...]
-    problems: tuple[str, ...]  # every reason to refuse, words' included
+    recording_problems: tuple[str, ...]  # reasons to refuse that are not one word's
+    labels: tuple[str, ...] = ()  # "word 3 'the' at 0.63-0.72 s", one per word
+
+    @property
+    def problems(self) -> tuple[str, ...]:
+        """Every reason to refuse: the recording's, then each word's."""
+        return self.recording_problems + tuple(
+            f"{label} {w.problem}" for label, w in zip(self.labels, self.words)
+            if w.problem is not None)
 
     @property
     def fits(self) -> bool:
@@ -80,7 +88,7 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
     scores = alignment.frame_scores
     looped = loop.frame_scores if loop is not None else ()
     n = min(len(scores), len(looped)) if loop is not None else len(scores)
-    total = sum(scores[:n]) / max(n, 1)
+    total = sum(scores[:n]) / n if n else alignment.score_per_frame
     loop_total = sum(looped[:n]) / max(n, 1) if loop is not None else None
     problems: list[str] = []
     if loop_total is not None and total - loop_total < limits.utterance:
@@ -88,19 +96,19 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
                         f"{loop_total:.1f} with the free phone loop: "
                         f"{loop_total - total:.1f} worse (a transcript that fits is at most "
                         f"{-limits.utterance:.0f} worse)")
-    elif loop_total is None and alignment.score_per_frame < limits.fallback_utterance:
-        problems.append(f"the recording scores {alignment.score_per_frame:.1f} per frame "
+    elif loop_total is None and total < limits.fallback_utterance:
+        problems.append(f"the recording scores {total:.1f} per frame "
                         f"(no phone loop could be decoded; a transcript that fits scores "
                         f"above {limits.fallback_utterance:.0f})")
     fits = []
+    labels = []
     for word in alignment.words:
         a, b = word.first_frame, word.first_frame + word.frames
         own = sum(scores[a:b]) / max(word.frames, 1)
         other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
         problem = _word_problem(word.frames, own, other, limits)
-        label = f"word {word.index + 1} {words[word.index]!r} at {word.start:.2f}-{word.end:.2f} s"
-        if problem is not None:
-            problems.append(f"{label} {problem}")
+        labels.append(f"word {word.index + 1} {words[word.index]!r} at "
+                      f"{word.start:.2f}-{word.end:.2f} s")
         fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
                             round(own, 2), None if other is None else round(other, 2), problem))
     for phone in alignment.phones:
@@ -109,7 +117,7 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
                             f"{phone.end - phone.start:.2f} s (at most "
                             f"{limits.longest_phone_s:.1f} s is plausible)")
     return FitReport(round(total, 2), None if loop_total is None else round(loop_total, 2),
-                     tuple(fits), tuple(problems))
+                     tuple(fits), tuple(problems), tuple(labels))
 
 
 def _word_problem(frames: int, own: float, loop: float | None,

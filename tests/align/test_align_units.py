@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.fit import check_fit
+from ruth_engine.align.fit import assess_fit, check_fit
 from ruth_engine.align.lexicon import LexSyllable, parse_entry, sphinx_phones
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.align.sphinx import SphinxAlignment, SphinxPhone, SphinxWord
@@ -89,12 +89,34 @@ def test_plain_text_phrases_by_punctuation_and_pauses() -> None:
     assert [w.value("tone") for w in paused.words] == [None, "L-", "L-L%"]
 
 
-def test_fit_check_reports_the_numbers() -> None:
-    check_fit(ALIGNMENT, ["they", "discovered", "it"], "x.wav")
-    bad = SphinxAlignment(ALIGNMENT.words[:1] + (SphinxWord(1, 0.3, 0.9, -6000, 60),)
-                          + ALIGNMENT.words[2:], ALIGNMENT.phones, -25.0, True)
+def _with_scores(alignment: SphinxAlignment, scores: list[float]) -> SphinxAlignment:
+    words = tuple(SphinxWord(w.index, w.start, w.end, w.score, w.frames, f)
+                  for w, f in zip(alignment.words, (10, 30, 130)))
+    return SphinxAlignment(words, alignment.phones, alignment.score_per_frame,
+                           alignment.fillers, tuple(scores))
+
+
+def test_fit_is_judged_against_the_phone_loop_per_word_and_utterance() -> None:
+    # 160 frames; words at frames 10-29, 30-89, 130-149 (as ALIGNMENT's times, 10 ms each).
+    loop = _with_scores(ALIGNMENT, [-20.0] * 160)  # a voice the model fits badly
+    same = _with_scores(ALIGNMENT, [-21.0] * 160)  # the transcript: about as good
+    report = assess_fit(same, loop, ["they", "discovered", "it"])
+    assert report.fits and report.loop == -20.0 and report.score == -21.0
+    assert [w.relative for w in report.words] == [-1.0, -1.0, -1.0]
+    check_fit(report, "x.wav")
+    # "discovered" explains its 60 frames 70 worse per frame than the loop does.
+    bad = [-21.0] * 30 + [-90.0] * 60 + [-21.0] * 70
+    report = assess_fit(_with_scores(ALIGNMENT, bad), loop, ["they", "discovered", "it"])
+    assert [w.index for w in report.misfits] == [1]
     with pytest.raises(AlignmentError, match=r"x\.wav: the transcript does not fit the "
-                       r"recording: the utterance scores -25\.0 per frame \(a transcript that "
-                       r"fits scores above -18\); word 2 'discovered' at 0\.30-0\.90 s scores "
-                       r"-100\.0 per frame \(limit -60\)"):
-        check_fit(bad, ["they", "discovered", "it"], "x.wav")
+                       r"recording: the recording scores -46\.9 per frame with the transcript, "
+                       r"-20\.0 with the free phone loop: 26\.9 worse .*; word 2 'discovered' "
+                       r"at 0\.30-0\.90 s scores -90\.0 per frame, the free phone loop -20\.0 "
+                       r"over the same 0\.60 s: 70\.0 worse \(limit 55\)"):
+        check_fit(report, "x.wav")
+
+
+def test_without_a_loop_the_absolute_limits_stand_in() -> None:
+    report = assess_fit(_with_scores(ALIGNMENT, [-25.0] * 160), None, ["they", "discovered", "it"])
+    assert report.loop is None and not report.fits
+    assert "no phone loop could be decoded" in report.problems[0]
