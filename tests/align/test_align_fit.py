@@ -1,0 +1,87 @@
+"""The relative fit check on real and synthetic speech: right transcripts of several
+speakers pass, wrong ones are refused with the word, its time and both scores, and
+``--force`` aligns anyway and marks the words (calibration: benchmarks/align_fit.py)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from ruth_engine.align import AlignmentError, align
+from ruth_engine.cli import main
+from ruth_engine.markup.model import Markup, Word
+from ruth_engine.schedule.io import load_schedule
+from ruth_engine.speech.festival import FestivalProcess
+from ruth_engine.speech.synthesize import synthesize
+
+pytestmark = pytest.mark.festival
+
+DATA = Path(__file__).resolve().parent.parent / "fixtures" / "recordings"
+SENTENCE = "my father found a box of old letters in the attic"
+
+
+def _speech(voice: str, festival: FestivalProcess, path: Path) -> Path:
+    import soundfile
+
+    from ruth_engine.markup.reader import parse_markup
+
+    words = SENTENCE.split()
+    text = " ".join(f'({w} ((accent "H*")))' if w in ("father", "letters") else f"({w})"
+                    for w in words[:-1]) + f' ({words[-1]} ((tone "L-L%")))'
+    speech = synthesize(parse_markup(f"({text})"), voice, festival)
+    soundfile.write(path, speech.samples, speech.sample_rate_hz)
+    return path
+
+
+@pytest.mark.parametrize("voice", ["kal", "ked", "slt"])
+def test_synthetic_voices_fit_and_a_changed_word_is_named(voice: str, festival: FestivalProcess,
+                                                          tmp_path: Path) -> None:
+    wav = _speech(voice, festival, tmp_path / f"{voice}.wav")
+    utterance = align(wav, SENTENCE.split(), festival)
+    assert [w.text for w in utterance.words] == SENTENCE.split()
+    wrong = SENTENCE.replace("box", "table").split()
+    with pytest.raises(AlignmentError) as caught:
+        align(wav, wrong, festival)
+    message = str(caught.value)
+    assert re.search(r"word 5 'table' at \d\.\d\d-\d\.\d\d s scores -\d+\.\d per frame, the "
+                     r"free phone loop -\d+\.\d over the same", message), message
+
+
+@pytest.mark.parametrize("wav, right, wrong", [
+    ("bobby.wav", "bobby ripped the ledger", "bobby ripped the table"),
+    ("mary.wav", "mary rolled the barrel", "mary the barrel"),
+    ("damon_set_test.wav", "damon fried the omelet", "damon fried the house omelet"),
+])
+def test_real_speakers_right_pass_wrong_refused(wav: str, right: str, wrong: str,
+                                                festival: FestivalProcess) -> None:
+    assert len(align(DATA / wav, right.split(), festival).words) == len(right.split())
+    with pytest.raises(AlignmentError, match=rf"{wav}: the transcript does not fit"):
+        align(DATA / wav, wrong.split(), festival)
+
+
+def test_force_aligns_and_marks_the_word(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    args = ["align", str(DATA / "bobby.wav"), "--text", "Bobby rolled the ledger.", "-o", str(out)]
+    assert main(args) == 2 and not out.exists()
+    assert "--force aligns anyway" in capsys.readouterr().err
+    assert main(args + ["--force"]) == 0
+    err = capsys.readouterr().err
+    assert re.search(r"ruth: warning: .*bobby\.wav: word 2 'rolled' does not fit at "
+                     r"\d\.\d\d-\d\.\d\d s: scores", err), err
+    schedule = load_schedule(out / "schedule.json")
+    fits = [w.attr("fit") for w in schedule.words]
+    assert fits[0] is None and fits[2:] == [None, None]
+    assert fits[1] is not None and "phone loop" in fits[1]
+
+
+def test_the_report_scores_every_word_against_the_loop(festival: FestivalProcess) -> None:
+    from ruth_engine.align.aligner import align_checked
+    from ruth_engine.audio import read_audio
+
+    samples, rate = read_audio(DATA / "bobby.wav")
+    markup = Markup(tuple(Word(w) for w in ("bobby", "ripped", "the", "ledger")))
+    report = align_checked(samples, rate, markup, festival).fit
+    assert report is not None and report.fits and report.loop is not None
+    assert [w.word for w in report.words] == ["bobby", "ripped", "the", "ledger"]

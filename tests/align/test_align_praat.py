@@ -1,0 +1,119 @@
+"""Other languages: Praat's eSpeak-based aligner through parselmouth. The recordings are
+made in the test by Praat's own SpeechSynthesizer (eSpeak), whose word TextGrid is the
+reference: words must come back one for one, in order, covering the speech."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+
+from ruth_engine.align import AlignmentError
+from ruth_engine.align.aligner import align_checked
+from ruth_engine.align.languages import languages, resolve, stressed_syllable
+from ruth_engine.align.praat import IPA_TO_ARPABET, arpabet, syllable_groups
+from ruth_engine.align.text import text_markup
+from ruth_engine.cli import main
+from ruth_engine.schedule.io import load_schedule
+from ruth_engine.schedule.visemes import viseme_table
+
+GERMAN = "Der Nordwind und die Sonne stritten sich, wer von ihnen der Stärkere wäre."
+SPANISH = "El viento del norte y el sol discutían sobre cuál de ellos era el más fuerte."
+
+
+def _spoken(text: str, language: str, voice: str = "Male1", rate_wpm: int = 175
+            ) -> tuple[npt.NDArray[np.float32], int, list[tuple[float, float, str]]]:
+    """eSpeak's speech of ``text`` through Praat, and its own word intervals."""
+    import parselmouth
+    from parselmouth.praat import call
+
+    synth = call("Create SpeechSynthesizer", language, voice)
+    call(synth, "Speech output settings", 44100, 0.01, 1.2, 1.0, rate_wpm, "IPA")
+    made = call(synth, "To Sound", text, "yes")  # [TextGrid, Sound]
+    grid = next(o for o in made if isinstance(o, parselmouth.TextGrid))
+    sound = next(o for o in made if isinstance(o, parselmouth.Sound))
+    tier = next(t for t in range(1, int(call(grid, "Get number of tiers")) + 1)
+                if str(call(grid, "Get tier name", t)).lower() == "word")
+    words = []
+    for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1):
+        label = str(call(grid, "Get label of interval", tier, i)).strip()
+        if label:
+            words.append((float(call(grid, "Get start time of interval", tier, i)),
+                          float(call(grid, "Get end time of interval", tier, i)), label))
+    return sound.values[0].astype(np.float32), int(sound.sampling_frequency), words
+
+
+def test_every_listed_language_is_one_praat_takes() -> None:
+    from parselmouth.praat import call
+
+    assert len(languages()) >= 90 and "German" in languages()
+    for name in languages():
+        call("Create SpeechSynthesizer", name, "Male1")
+
+
+def test_language_names_resolve_or_are_refused_with_the_choices() -> None:
+    assert resolve("german") == "German" and resolve("Spanish (spain)") == "Spanish (Spain)"
+    with pytest.raises(AlignmentError, match=r"ambiguous: one of Spanish \(Latin America\), "
+                       r"Spanish \(Spain\)"):
+        resolve("spanish")
+    with pytest.raises(AlignmentError, match="not one eSpeak speaks"):
+        resolve("klingon")
+    assert [stressed_syllable(lang, 3) for lang in ("German", "Spanish (Spain)", "French (France)")] \
+        == [0, 1, 2]
+
+
+def test_ipa_maps_to_phones_with_visemes_and_syllables_form_at_vowels() -> None:
+    _, phones = viseme_table()
+    assert set(IPA_TO_ARPABET.values()) <= set(phones)
+    for label in ("ʀ", "ç", "yː", "aɪ", "tʃ", "ɛ̃", "ˈa", "ʔ", "?"):
+        assert arpabet(label) in phones
+    assert [arpabet(x) for x in ("ç", "ʀ", "aɪ", "tʃ", "yː")] == ["hh", "r", "ay", "ch", "uw"]
+    # "Nordwind": n ɔ ɐ d v ɪ n t -> two syllables, "v" opening the second.
+    assert syllable_groups(["n", "ao", "ah", "d", "v", "ih", "n", "t"]) == [[0, 1, 2, 3], [4, 5, 6, 7]]
+    assert syllable_groups(["s", "t"]) == [[0, 1]]
+
+
+@pytest.mark.parametrize("text, language", [(GERMAN, "German"), (SPANISH, "Spanish (Spain)")])
+def test_words_come_back_in_order_covering_the_speech(text: str, language: str) -> None:
+    # Another voice and a slower rate than the aligner's own synthesis.
+    samples, rate, reference = _spoken(text, language, "Female1", 140)
+    aligned = align_checked(samples, rate, text_markup(text), aligner="praat",
+                            language=language)
+    assert aligned.fit is None
+    utterance = aligned.utterance
+    assert [w.text for w in utterance.words] == [w.strip(",.") for w in text.split()]
+    starts = [w.start for w in utterance.words]
+    assert starts == sorted(starts) and all(w.end > w.start for w in utterance.words)
+    errors = [abs(a - b) for w, (s, e, _) in zip(utterance.words, reference)
+              for a, b in ((w.start, s), (w.end, e))]
+    assert np.median(errors) < 0.05 and max(errors) < 0.25, errors
+    spoken = sum(e - s for s, e, _ in reference)
+    covered = sum(w.end - w.start for w in utterance.words)
+    assert abs(covered - spoken) < 0.15 * spoken
+    assert all(s.stress in (0, 1) for s in utterance.syllables)
+    assert sum(s.stress for s in utterance.syllables) == len(utterance.words)
+
+
+def test_ruth_align_language_and_languages(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    import soundfile
+
+    samples, rate, _ = _spoken(GERMAN, "German")
+    wav = tmp_path / "nordwind.wav"
+    soundfile.write(wav, samples, rate)
+    assert main(["align", "--languages"]) == 0
+    listed = capsys.readouterr().out.splitlines()
+    assert "German" in listed and "Spanish (Spain)" in listed
+    out = tmp_path / "out"
+    assert main(["align", str(wav), "--text", GERMAN, "--language", "german", "-o", str(out)]) == 0
+    schedule = load_schedule(out / "schedule.json")
+    assert [w.text for w in schedule.words][:3] == ["Der", "Nordwind", "und"]
+    assert {p.phone for p in schedule.phones} <= set(viseme_table()[1])
+    assert main(["align", str(wav), "--text", GERMAN, "--language", "german",
+                 "--aligner", "sphinx", "-o", str(tmp_path / "o2")]) == 2
+    assert "pocketsphinx aligns English only" in capsys.readouterr().err
+    assert main(["align", str(wav), "--text", "Der Nordwind", "--language", "klingon",
+                 "-o", str(tmp_path / "o3")]) == 2
+    assert not (tmp_path / "o2").exists() and not (tmp_path / "o3").exists()
