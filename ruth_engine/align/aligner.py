@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -13,10 +13,11 @@ from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.languages import ENGLISH, resolve
 from ruth_engine.align.fit import DEFAULT_FIT, FitReport, FitThresholds, assess_fit, check_fit
-from ruth_engine.align.lexicon import lookup, sphinx_phones
+from ruth_engine.align.chunks import LONG_S, joined, plan, shifted, words_in_part
+from ruth_engine.align.lexicon import Pronunciation, lookup, sphinx_phones
 from ruth_engine.align.loop import loop_alignment
 from ruth_engine.align.prosody import with_prosody
-from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, sphinx_align
+from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, sphinx_align
 from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup, Word
 from ruth_engine.speech.festival import FestivalProcess
@@ -67,7 +68,7 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
         return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
     if aligner != "sphinx":
         raise AlignmentError(f"aligner {aligner!r}: expected sphinx or praat")
-    if resolve(language) != ENGLISH and not resolve(language).startswith("English"):
+    if not resolve(language).startswith("English"):
         raise AlignmentError(f"pocketsphinx aligns English only, not {language}: "
                              f"use the praat aligner")
     spoken = spoken_words(markup)
@@ -79,18 +80,72 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
         festival = shared_festival()
     lexicon = lookup(parts, festival)
     audio = resample(samples, rate)
-    try:
-        alignment = sphinx_align(audio, parts,
-                                 lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing})
-    except AlignmentError as exc:
-        raise AlignmentError(f"{source}: {exc}") from exc
-    report = assess_fit(alignment, loop_alignment(audio), parts, limits)
+    pronounce = _pronouncer(lexicon)
+    if len(audio) > LONG_S * SAMPLE_RATE_HZ:
+        alignment, report = _in_parts(audio, parts, pronounce, source, limits)
+    else:
+        alignment = _sphinx(audio, parts, pronounce, source)
+        report = assess_fit(alignment, loop_alignment(audio), parts, limits)
     if not force:
         check_fit(report, source)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
                           duration)
     return Aligned(with_prosody(markup, bare), report)
+
+
+def _pronouncer(lexicon: dict[str, Pronunciation]) -> Callable[[list[str]], dict[str, str]]:
+    return lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing}
+
+
+def _sphinx(audio: npt.NDArray[np.float32], parts: Sequence[str],
+            pronounce: Callable[[list[str]], dict[str, str]], source: str) -> SphinxAlignment:
+    try:
+        return sphinx_align(audio, parts, pronounce)
+    except AlignmentError as exc:
+        raise AlignmentError(f"{source}: {exc}") from exc
+
+
+def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
+              pronounce: Callable[[list[str]], dict[str, str]], source: str,
+              limits: FitThresholds) -> tuple[SphinxAlignment, FitReport]:
+    """A long recording, aligned part by part (:mod:`.chunks`)."""
+    pieces = plan(audio)
+    aligned: list[SphinxAlignment] = []
+    loops: list[float] = []
+    problems: list[str] = []
+    placed = frames = 0
+    for k, (a, b) in enumerate(pieces):
+        piece = audio[a:b]
+        where = f"{source} at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} s"
+        # At most 8 words a second: the grammar need not hold the whole transcript.
+        rest = list(words[placed:placed + int(8 * (b - a) / SAMPLE_RATE_HZ) + 10])
+        if not rest:
+            raise AlignmentError(f"{where}: the transcript's words are all said before this "
+                                 f"part of the recording")
+        if k == len(pieces) - 1:
+            rest = list(words[placed:])
+        else:
+            try:
+                rest = rest[:words_in_part(piece, rest, pronounce)]
+            except AlignmentError as exc:
+                raise AlignmentError(f"{where}: {exc}") from exc
+        part = _sphinx(piece, rest, pronounce, where)
+        loop = loop_alignment(piece)
+        report = assess_fit(part, loop, rest, limits)
+        problems += [f"(in the part at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} s) {p}"
+                     for p in report.recording_problems]
+        aligned.append(shifted(part, a / SAMPLE_RATE_HZ, placed, frames))
+        loops += list(loop.frame_scores if loop is not None else part.frame_scores)
+        frames += len(part.frame_scores)
+        placed += len(rest)
+    if placed != len(words):
+        raise AlignmentError(f"{source}: the recording ends before the transcript does: "
+                             f"{len(words) - placed} words left, from {words[placed]!r}")
+    whole = joined(aligned)
+    loop_whole = SphinxAlignment((), (), 0.0, True, tuple(loops))
+    report = assess_fit(whole, loop_whole, words, limits)
+    return whole, replace(report, recording_problems=tuple(problems))
 
 
 def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language: str,

@@ -39,8 +39,11 @@ def languages() -> tuple[str, ...]:
 
 def resolve(name: str) -> str:
     """The language called ``name`` (any case; a unique prefix such as "German" or
-    "Spanish (Spain)"; "Spanish" alone is ambiguous and refused with the choices)."""
+    "Spanish (Spain)"; "Spanish" alone is ambiguous and refused with the choices;
+    "English" is English (America), pocketsphinx's)."""
     wanted = name.strip().casefold()
+    if wanted in ("english", "en"):
+        return ENGLISH
     exact = [lang for lang in languages() if lang.casefold() == wanted]
     if exact:
         return exact[0]

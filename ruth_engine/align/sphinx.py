@@ -107,6 +107,34 @@ def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
         f"{len(words)} words in {duration:.2f} s of audio")
 
 
+def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
+                pronounce: Callable[[list[str]], dict[str, str]]) -> int:
+    """How many of ``words``, from the first, are said in ``samples``: one pass through a
+    grammar of the words in order that may end after any of them (0 if none fits)."""
+    if not words:
+        return 0
+    pcm = pcm_of(samples)
+    n = len(words)
+    # From state i: say word i (on to i + 1), or stop (state n is the end).
+    transitions = [(i, i + 1, 0.9 if i < n - 1 else 1.0, w) for i, w in enumerate(words)]
+    transitions += [(i, n, 0.1) for i in range(1, n - 1)]
+    with _lock:
+        decoder = _decoder(True)
+        _add_words(decoder, words, pronounce)
+        try:
+            decoder.add_fsg("ruth_count", decoder.create_fsg("ruth_count", 0, n, transitions))
+            decoder.activate_search("ruth_count")
+            _run(decoder, pcm)
+            hyp = decoder.hyp()
+        except RuntimeError:
+            _decoders.pop(True, None)
+            return 0
+    if hyp is None:
+        return 0
+    said = [_VARIANT.sub("", w).lower() for w in hyp.hypstr.split()]
+    return len([w for w in said if not w.startswith(("<", "+", "["))])
+
+
 def pcm_of(samples: npt.NDArray[np.float32]) -> bytes:
     pad = np.random.default_rng(0).normal(0.0, PAD_LEVEL, int(PAD_S * SAMPLE_RATE_HZ))
     padded = np.concatenate([pad, samples, pad])
