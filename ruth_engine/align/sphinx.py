@@ -116,8 +116,9 @@ def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
     pcm = pcm_of(samples)
     n = len(words)
     # From state i: say word i (on to i + 1), or stop (state n is the end).
-    transitions = [(i, i + 1, 0.9 if i < n - 1 else 1.0, w) for i, w in enumerate(words)]
-    transitions += [(i, n, 0.1) for i in range(1, n - 1)]
+    transitions: list[tuple[int, int, float] | tuple[int, int, float, str]] = [
+        (i, i + 1, 0.9, w) for i, w in enumerate(words)]
+    transitions += [(i, n, 0.1) for i in range(1, n)]
     with _lock:
         decoder = _decoder(True)
         _add_words(decoder, words, pronounce)
