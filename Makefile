@@ -14,7 +14,8 @@ APT_PACKAGES := festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts f
                 libx11-6 libdbus-1-3 libfontconfig1 libfreetype6 libglib2.0-0 libxkbcommon0 \
                 xvfb xauth libxcb-cursor0 libxcb-icccm4 libxcb-image0 libxcb-keysyms1 \
                 libxcb-render-util0 libxcb-render0 libxcb-shape0 libxcb-util1 libxcb-xkb1 \
-                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils
+                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils \
+                pocketsphinx-testdata
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

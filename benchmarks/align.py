@@ -1,67 +1,126 @@
-"""Alignment accuracy and speed on real recordings with reference labels.
+"""Alignment accuracy and speed on real recordings with reference phone labels.
 
-Prints the median absolute phone-boundary error, the share of boundaries within 20 and
-50 ms (goal: median <= 20 ms; the Montreal Forced Aligner reports 10-20 ms on standard
-corpora), the median word-boundary error and the time per second of audio, the model
-load excluded (it is printed apart). Recordings: tests/fixtures/recordings (praatio's
-examples, labelled by its authors).
+For pocketsphinx (the default English aligner), pocketsphinx with its boundaries refined
+on the spectral change (align/refine.py, an experiment), and Praat's eSpeak-based aligner
+("English (America)"), per recording and pooled: the median and 90th-percentile absolute
+phone-onset error, the share of onsets within 20 and 50 ms, the words the fit check
+refused (the transcripts are right, so the goal is none), and the real-time factor
+(seconds of audio per second of work, model loads excluded; printed against a baseline
+measured in the same run: reading the audio and resampling it).
+
+Recordings: tests/fixtures/recordings (praatio's examples, labelled by its authors).
+More with ``--recording WAV TEXTGRID TIER "transcript"`` (repeatable), e.g. parselmouth's
+the_north_wind_and_the_sun.wav with its TextGrid's "phonemes" tier.
+
+Goal on English (issue 10): median <= 10 ms, >= 95% within 50 ms, >= 20x real time.
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from ruth_engine.align import align  # noqa: E402
+from ruth_engine.align import AlignmentError  # noqa: E402
+from ruth_engine.align.aligner import align_checked, resample  # noqa: E402
 from ruth_engine.align.evaluate import boundary_errors, read_reference  # noqa: E402
+from align_refine import refined  # noqa: E402
 from ruth_engine.audio import read_audio  # noqa: E402
-from ruth_engine.timed import TimedPhone  # noqa: E402
+from ruth_engine.markup.model import Markup, Word  # noqa: E402
+from ruth_engine.timed import TimedUtterance  # noqa: E402
 
 DATA = ROOT / "tests" / "fixtures" / "recordings"
-# recording, transcript, phone TextGrid and tier, word TextGrid and tier
 CASES = [
-    ("bobby.wav", "bobby ripped the ledger", "bobby_phones.TextGrid", "phone",
-     "bobby_words.TextGrid", "word"),
-    ("mary.wav", "mary rolled the barrel", "mary.TextGrid", "phone", "mary.TextGrid", "word"),
-    ("damon_set_test.wav", "damon fried the omelet", "damon_set_test.TextGrid", "phons",
-     "damon_set_test.TextGrid", "words"),
+    (DATA / "bobby.wav", DATA / "bobby_phones.TextGrid", "phone", "bobby ripped the ledger"),
+    (DATA / "mary.wav", DATA / "mary.TextGrid", "phone", "mary rolled the barrel"),
+    (DATA / "damon_set_test.wav", DATA / "damon_set_test.TextGrid", "phons",
+     "damon fried the omelet"),
 ]
+Aligner = Callable[[np.ndarray, int, Markup, str], tuple[TimedUtterance, int]]
+
+
+def sphinx(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[TimedUtterance, int]:
+    aligned = align_checked(samples, rate, markup, source=source, force=True)
+    refused = len(aligned.fit.misfits) if aligned.fit is not None else 0
+    return aligned.utterance, refused
+
+
+def sphinx_refined(samples: np.ndarray, rate: int, markup: Markup,
+                   source: str) -> tuple[TimedUtterance, int]:
+    from dataclasses import replace
+
+    utterance, refused = sphinx(samples, rate, markup, source)
+    return replace(utterance, phones=refined(utterance.phones, samples, rate)), refused
+
+
+def praat(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[TimedUtterance, int]:
+    aligned = align_checked(samples, rate, markup, source=source, aligner="praat",
+                            language="English (America)")
+    return aligned.utterance, 0
+
+
+ALIGNERS: dict[str, Aligner] = {"pocketsphinx": sphinx, "pocketsphinx+refine": sphinx_refined,
+                                "praat (eSpeak)": praat}
+
+
+def summary(errors: list[float]) -> str:
+    ms = np.array(errors) * 1000
+    return (f"n={len(ms):3d} median {np.median(ms):5.1f} ms  p90 {np.percentile(ms, 90):5.1f} ms"
+            f"  within 20 ms {100 * np.mean(ms <= 20):3.0f}%  within 50 ms "
+            f"{100 * np.mean(ms <= 50):3.0f}%")
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--recording", nargs=4, action="append", default=[],
+                        metavar=("WAV", "TEXTGRID", "TIER", "TRANSCRIPT"))
+    args = parser.parse_args()
+    cases = CASES + [(Path(w), Path(g), t, text) for w, g, t, text in args.recording]
+    first = cases[0]
     started = time.perf_counter()
-    align(DATA / CASES[0][0], CASES[0][1].split())  # loads pocketsphinx and Festival
-    print(f"first call (model load, Festival start): {time.perf_counter() - started:.2f} s")
-    phone_errors: list[float] = []
-    word_errors: list[float] = []
-    seconds = audio_s = 0.0
-    for wav, text, phone_grid, phone_tier, word_grid, word_tier in CASES:
-        samples, rate = read_audio(DATA / wav)
-        audio_s += len(samples) / rate
+    for aligner in ALIGNERS.values():  # model loads, Festival's start
+        samples, rate = read_audio(first[0])
+        aligner(samples, rate, Markup(tuple(Word(w) for w in first[3].split())), str(first[0]))
+    print(f"first calls (model loads, Festival start): {time.perf_counter() - started:.2f} s")
+    audio_s = baseline_s = 0.0
+    for wav, *_ in cases:
         started = time.perf_counter()
-        utterance = align(DATA / wav, text.split())
-        seconds += time.perf_counter() - started
-        errors = boundary_errors(read_reference(DATA / phone_grid, phone_tier), utterance.phones)
-        words = [TimedPhone(w.text, w.start, w.end, None, i)
-                 for i, w in enumerate(utterance.words)]
-        word_ref = [(s, e, label.lower()) for s, e, label in read_reference(DATA / word_grid, word_tier)
-                    if label.strip()]
-        word_errors += [abs(a[0] - b.start) for a, b in zip(word_ref, words)]
-        word_errors += [abs(a[1] - b.end) for a, b in zip(word_ref, words)]
-        phone_errors += errors
-        print(f"{wav}: {len(errors)} boundaries, median {1000 * statistics.median(errors):.1f} ms")
-    ms = sorted(1000 * e for e in phone_errors)
-    print(f"phone boundaries: {len(ms)}; median {statistics.median(ms):.1f} ms; "
-          f"within 20 ms {100 * sum(e <= 20 for e in ms) / len(ms):.0f}%; "
-          f"within 50 ms {100 * sum(e <= 50 for e in ms) / len(ms):.0f}%; worst {ms[-1]:.0f} ms")
-    print(f"word boundaries: median {1000 * statistics.median(word_errors):.1f} ms")
-    print(f"time per second of audio: {1000 * seconds / audio_s:.0f} ms "
-          f"({seconds:.2f} s for {audio_s:.2f} s)")
+        samples, rate = read_audio(wav)
+        resample(samples, rate)
+        baseline_s += time.perf_counter() - started
+        audio_s += len(samples) / rate
+    print(f"baseline (read + resample): {audio_s / baseline_s:.0f}x real time")
+    for name, aligner in ALIGNERS.items():
+        pooled: list[float] = []
+        refused = 0
+        seconds = 0.0
+        print(f"\n{name}")
+        for wav, grid, tier, text in cases:
+            samples, rate = read_audio(wav)
+            markup = Markup(tuple(Word(w) for w in text.split()))
+            started = time.perf_counter()
+            try:
+                utterance, misfits = aligner(samples, rate, markup, str(wav))
+            except AlignmentError as exc:
+                print(f"  {wav.name}: refused: {exc}")
+                refused += len(markup.words)
+                continue
+            seconds += time.perf_counter() - started
+            refused += misfits
+            errors = boundary_errors(read_reference(grid, tier), utterance.phones)
+            pooled += errors
+            print(f"  {wav.name:34s} {summary(errors)}  words refused {misfits}")
+        print(f"  {'pooled':34s} {summary(pooled)}  words refused {refused}  "
+              f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s)")
 
 
 if __name__ == "__main__":

@@ -24,6 +24,10 @@ REFERENCE_LABELS = {
 
 
 def normalise(label: str) -> str:
+    if label not in REFERENCE_LABELS and not label.isascii():
+        from ruth_engine.align.praat import arpabet
+
+        label = arpabet(label)  # other IPA labels (parselmouth's north wind recording)
     name = REFERENCE_LABELS.get(label, label).rstrip("012").lower()
     return "pau" if name in ("", "sil", "sp") else name
 

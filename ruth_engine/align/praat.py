@@ -29,6 +29,7 @@ SILENCE_DB = -35.0  # Praat's silence threshold, and its shortest silent / sound
 MIN_SILENT_S = 0.1
 MIN_SOUNDING_S = 0.1
 LONGEST_PHONE_S = 1.0
+SYNTH_RATE_HZ = 44100  # the SpeechSynthesizer's own
 
 # IPA (eSpeak's, as Praat writes it) -> the nearest ARPAbet phone of Festival's radio set.
 IPA_TO_ARPABET = {
@@ -91,6 +92,8 @@ def praat_words(samples: npt.NDArray[np.float32], rate: int, text: str,
 
     sound = parselmouth.Sound(np.asarray(samples, dtype=np.float64), sampling_frequency=rate)
     try:
+        if rate != SYNTH_RATE_HZ:  # the synthesiser's and the sound's rates must be equal
+            sound = call(sound, "Resample", SYNTH_RATE_HZ, 50)
         synth = call("Create SpeechSynthesizer", language, "Male1")
         grid = call(sound, "To TextGrid", "sentence", "")
         call(grid, "Set interval text", 1, 1, text)
