@@ -1,0 +1,140 @@
+"""The fit check's confusion table: right transcripts of varied speakers must pass, wrong
+ones (a word dropped, inserted, swapped, changed; a function word changed) be refused.
+
+Recordings: the praatio examples (tests/fixtures/recordings: three speakers), the
+LibriVox and card-game utterances of Debian's pocketsphinx-testdata (make setup installs
+it; /usr/share/pocketsphinx/test/data), five sentences in each Festival voice (kal, ked,
+slt, made here), and any ``--recording WAV "transcript"`` (repeatable; e.g. parselmouth's
+the_north_wind_and_the_sun.wav, a British speaker). Each wrong transcript is made from
+the right one by a fixed rule (below), so the table is the same on every run.
+
+    python benchmarks/align_fit.py [--recording WAV TEXT]... [--details]
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from ruth_engine.align import AlignmentError  # noqa: E402
+from ruth_engine.align.aligner import align_checked  # noqa: E402
+from ruth_engine.audio import read_audio  # noqa: E402
+from ruth_engine.markup.model import Markup, Word  # noqa: E402
+
+FIXTURES = ROOT / "tests" / "fixtures" / "recordings"
+TESTDATA = Path("/usr/share/pocketsphinx/test/data")
+SENTENCES = ["the quick brown fox jumps over the lazy dog",
+             "my father found a box of old letters in the attic",
+             "she walked to the station in the rain", "we were away a year ago",
+             "please call stella and ask her to bring these things from the store"]
+VOICES = {"kal": "kal_diphone", "ked": "ked_diphone", "slt": "cmu_us_slt_arctic_hts"}
+FUNCTION = {"the": "a", "a": "the", "and": "or", "of": "in", "to": "for", "he": "she",
+            "in": "on", "is": "was", "was": "is", "her": "his", "his": "her", "we": "they",
+            "my": "your", "from": "for", "be": "he", "have": "has"}
+KINDS = ["correct", "drop function", "drop content", "insert function", "insert content",
+         "swap", "function changed", "content changed"]
+
+
+def corpus(extra: list[list[str]], folder: Path) -> list[tuple[Path, str]]:
+    cases = [(FIXTURES / "bobby.wav", "bobby ripped the ledger"),
+             (FIXTURES / "mary.wav", "mary rolled the barrel"),
+             (FIXTURES / "damon_set_test.wav", "damon fried the omelet")]
+    cases += [(Path(w), t.lower()) for w, t in extra]
+    if TESTDATA.is_dir():
+        for line in (TESTDATA / "librivox" / "transcription").read_text().splitlines():
+            text, fid = line.replace("<s>", "").replace("</s>", "").rsplit("(", 1)
+            cases.append((TESTDATA / "librivox" / (fid.strip(") ") + ".wav"), " ".join(text.split())))
+        names = (TESTDATA / "cards" / "cards.fileids").read_text().split()
+        for line, fid in zip((TESTDATA / "cards" / "cards.transcription").read_text().splitlines(),
+                             names):
+            text = line.replace("<s>", "").replace("</s>", "").rsplit("(", 1)[0]
+            cases.append((TESTDATA / "cards" / (fid.split("/")[-1] + ".wav"), " ".join(text.split())))
+    else:
+        print(f"({TESTDATA} missing: apt-get install pocketsphinx-testdata for 10 more)")
+    for voice, name in VOICES.items():
+        for i, sentence in enumerate(SENTENCES):
+            wav = folder / f"{voice}_{i}.wav"
+            (folder / "text.txt").write_text(sentence + "\n")
+            subprocess.run(["text2wave", "-eval", f"(voice_{name})", str(folder / "text.txt"),
+                            "-o", str(wav)], check=True, capture_output=True)
+            cases.append((wav, sentence))
+    return cases
+
+
+def variants(text: str) -> dict[str, list[str]]:
+    """The wrong transcripts made from a right one."""
+    w = text.split()
+    out: dict[str, list[str]] = {}
+    content = [i for i, x in enumerate(w) if x not in FUNCTION]
+    functions = [i for i, x in enumerate(w) if x in FUNCTION]
+    c = content[len(content) // 2] if content else 0
+    if len(w) > 1 and functions:
+        out["drop function"] = w[:functions[0]] + w[functions[0] + 1:]
+    if len(w) > 1 and content:
+        out["drop content"] = w[:c] + w[c + 1:]
+    out["insert function"] = w[:c] + ["the"] + w[c:]
+    out["insert content"] = w[:c] + ["house"] + w[c:]
+    for i in range(len(w) - 1):
+        if w[i] != w[i + 1]:
+            out["swap"] = w[:i] + [w[i + 1], w[i]] + w[i + 2:]
+            break
+    if functions:
+        out["function changed"] = [FUNCTION[x] if k == functions[0] else x for k, x in enumerate(w)]
+    if content:
+        other = "table" if w[c] != "table" else "chair"
+        out["content changed"] = [other if k == c else x for k, x in enumerate(w)]
+    return {k: v for k, v in out.items() if v != w}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--recording", nargs=2, action="append", default=[],
+                        metavar=("WAV", "TRANSCRIPT"))
+    parser.add_argument("--details", action="store_true", help="print every transcript's scores")
+    args = parser.parse_args()
+    table: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    audio_s = seconds = 0.0
+    with tempfile.TemporaryDirectory() as folder:
+        cases = corpus(args.recording, Path(folder))
+        for wav, text in cases:
+            samples, rate = read_audio(wav)
+            for kind, words in [("correct", text.split())] + list(variants(text).items()):
+                markup = Markup(tuple(Word(x) for x in words))
+                started = time.perf_counter()
+                try:
+                    fit = align_checked(samples, rate, markup, source=wav.name, force=True).fit
+                    refused = fit is not None and not fit.fits
+                    why = "; ".join(fit.problems)[:150] if fit is not None else ""
+                except AlignmentError as exc:
+                    refused, why = True, str(exc)[:150]
+                if kind == "correct":
+                    seconds += time.perf_counter() - started
+                    audio_s += len(samples) / rate
+                table[kind][0] += refused
+                table[kind][1] += 1
+                if args.details or (kind == "correct" and refused):
+                    print(f"{wav.name:48s} {kind:16s} {'REFUSED' if refused else 'passed '} {why}")
+    print(f"\n{len(cases)} recordings; right transcripts aligned at "
+          f"{audio_s / max(seconds, 1e-9):.1f}x real time (fit check included)\n")
+    print("| transcript | refused | passed |\n|---|---|---|")
+    wrong = [0, 0]
+    for kind in KINDS:
+        refused, total = table[kind]
+        print(f"| {kind} | {refused} | {total - refused} |")
+        if kind != "correct":
+            wrong[0] += refused
+            wrong[1] += total
+    print(f"| **all wrong ones** | **{wrong[0]} ({100 * wrong[0] / max(wrong[1], 1):.0f}%)** | "
+          f"{wrong[1] - wrong[0]} |")
+
+
+if __name__ == "__main__":
+    main()
