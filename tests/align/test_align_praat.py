@@ -117,3 +117,23 @@ def test_ruth_align_language_and_languages(tmp_path: Path,
     assert main(["align", str(wav), "--text", "Der Nordwind", "--language", "klingon",
                  "-o", str(tmp_path / "o3")]) == 2
     assert not (tmp_path / "o2").exists() and not (tmp_path / "o3").exists()
+
+
+def test_ruth_batch_language(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import soundfile
+
+    corpus = tmp_path / "corpus"
+    corpus.mkdir()
+    samples, rate, _ = _spoken(SPANISH, "Spanish (Spain)")
+    soundfile.write(corpus / "viento.wav", samples, rate)
+    (corpus / "viento.txt").write_text(SPANISH + "\n", "utf-8")
+    out = tmp_path / "out"
+    assert main(["batch", str(corpus), "-o", str(out), "--language", "nonsense"]) == 2
+    assert "not one eSpeak speaks" in capsys.readouterr().err and not out.exists()
+    assert main(["batch", str(corpus), "-o", str(out), "--jobs", "1",
+                 "--language", "spanish (spain)"]) == 0
+    schedule = load_schedule(out / "viento" / "schedule.json")
+    assert [w.text for w in schedule.words] == [w.strip(",.") for w in SPANISH.split()]
+    # Penultimate stress: "viento" is vi-EN-to -> two syllables here ("ie" is one nucleus).
+    viento = [s for s in schedule.syllables if s.word == 1]
+    assert [s.stress for s in viento] == [1, 0]
