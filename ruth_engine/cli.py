@@ -125,9 +125,10 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p = commands.add_parser("align", help="align a recording with its transcript: "
                             "DIR/schedule.json, DIR/tracks.json and the audio",
                             description="Find the words, syllables and phones of a recording "
-                            "(pocketsphinx; stress from Festival's lexicon) and derive its "
-                            "animation schedule. A transcript that does not fit is refused "
-                            "(exit 2). See docs/alignment.md.")
+                            "(pocketsphinx; stress from Festival's lexicon; other languages "
+                            "with Praat's aligner) and derive its animation schedule. A "
+                            "transcript that does not fit (scored against a free phone loop) "
+                            "is refused (exit 2; --force aligns anyway). See docs/alignment.md.")
     p.add_argument("audio", nargs="?", help="the recording (WAV, FLAC, OGG, MP3, M4A, or a video)")
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--languages", action="store_true",
