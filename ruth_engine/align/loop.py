@@ -35,8 +35,12 @@ def _allphone() -> Any:
         from pocketsphinx import Decoder, get_model_path
 
         lm = os.path.join(get_model_path(), "en-us", "en-us-phone.lm.bin")
+        # Context-independent phones, language weight 2, phone insertion 10: of the settings
+        # tried on six recordings, the loop whose score came closest to (and most often
+        # above) the right transcript's; narrower beams than the default halve its time.
         _decoder.append(Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL", allphone=lm,
-                                lm=None, allphone_ci=True, lw=2.0, pip=10.0))
+                                lm=None, allphone_ci=True, lw=2.0, pip=10.0,
+                                beam=1e-30, pbeam=1e-30))
     return _decoder[0]
 
 
