@@ -24,6 +24,8 @@ APT_PACKAGES += chromium
 APT_PACKAGES += shared-mime-info desktop-file-utils
 # ruth live and the workbench play sound through PortAudio where there is no PulseAudio.
 APT_PACKAGES += libportaudio2
+# The fit check's calibration benchmark (benchmarks/align_fit.py) reads its recordings.
+APT_PACKAGES += pocketsphinx-testdata
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -10,10 +11,13 @@ import numpy.typing as npt
 
 from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.fit import DEFAULT_FIT, FitThresholds, check_fit
-from ruth_engine.align.lexicon import lookup, sphinx_phones
+from ruth_engine.align.languages import ENGLISH, resolve
+from ruth_engine.align.fit import DEFAULT_FIT, FitReport, FitThresholds, assess_fit, check_fit
+from ruth_engine.align.chunks import LONG_S, joined, plan, shifted, words_in_part
+from ruth_engine.align.lexicon import Pronunciation, lookup, sphinx_phones
+from ruth_engine.align.loop import loop_alignment
 from ruth_engine.align.prosody import with_prosody
-from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, sphinx_align
+from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, sphinx_align
 from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup, Word
 from ruth_engine.speech.festival import FestivalProcess
@@ -35,12 +39,38 @@ def align(audio_path: str | Path, words: Sequence[str] | Markup,
     return align_markup(samples, rate, markup, festival, str(audio_path), limits)
 
 
+@dataclass(frozen=True)
+class Aligned:
+    utterance: TimedUtterance
+    fit: FitReport | None  # None where the aligner has no fit check (Praat's)
+
+
 def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
                  festival: FestivalProcess | None = None, source: str = "<audio>",
                  limits: FitThresholds = DEFAULT_FIT) -> TimedUtterance:
     """As :func:`align`, for samples (n,) already read."""
+    return align_checked(samples, rate, markup, festival, source, limits).utterance
+
+
+def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
+                  festival: FestivalProcess | None = None, source: str = "<audio>",
+                  limits: FitThresholds = DEFAULT_FIT, force: bool = False,
+                  aligner: str = "sphinx", language: str = ENGLISH) -> Aligned:
+    """As :func:`align_markup`, with the fit report; ``force``: a transcript that does
+    not fit is aligned all the same (the report names the words that did not fit).
+
+    ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
+    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
+    """
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
+    if aligner == "praat":
+        return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
+    if aligner != "sphinx":
+        raise AlignmentError(f"aligner {aligner!r}: expected sphinx or praat")
+    if not resolve(language).startswith("English"):
+        raise AlignmentError(f"pocketsphinx aligns English only, not {language}: "
+                             f"use the praat aligner")
     spoken = spoken_words(markup)
     parts = [p for s in spoken for p in s.parts]
     owner = [s.markup_index for s in spoken for _ in s.parts]
@@ -49,13 +79,83 @@ def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
 
         festival = shared_festival()
     lexicon = lookup(parts, festival)
-    alignment = sphinx_align(resample(samples, rate), parts,
-                             lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing})
-    check_fit(alignment, parts, source, limits)
+    audio = resample(samples, rate)
+    pronounce = _pronouncer(lexicon)
+    if len(audio) > LONG_S * SAMPLE_RATE_HZ:
+        alignment, report = _in_parts(audio, parts, pronounce, source, limits)
+    else:
+        alignment = _sphinx(audio, parts, pronounce, source)
+        report = assess_fit(alignment, loop_alignment(audio), parts, limits)
+    if not force:
+        check_fit(report, source)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
                           duration)
-    return with_prosody(markup, bare)
+    return Aligned(with_prosody(markup, bare), report)
+
+
+def _pronouncer(lexicon: dict[str, Pronunciation]) -> Callable[[list[str]], dict[str, str]]:
+    return lambda missing: {w: sphinx_phones(lexicon[w]) for w in missing}
+
+
+def _sphinx(audio: npt.NDArray[np.float32], parts: Sequence[str],
+            pronounce: Callable[[list[str]], dict[str, str]], source: str) -> SphinxAlignment:
+    try:
+        return sphinx_align(audio, parts, pronounce)
+    except AlignmentError as exc:
+        raise AlignmentError(f"{source}: {exc}") from exc
+
+
+def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
+              pronounce: Callable[[list[str]], dict[str, str]], source: str,
+              limits: FitThresholds) -> tuple[SphinxAlignment, FitReport]:
+    """A long recording, aligned part by part (:mod:`.chunks`)."""
+    pieces = plan(audio)
+    aligned: list[SphinxAlignment] = []
+    loops: list[float] = []
+    problems: list[str] = []
+    placed = frames = 0
+    for k, (a, b) in enumerate(pieces):
+        piece = audio[a:b]
+        where = f"{source} at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} s"
+        # At most 8 words a second: the grammar need not hold the whole transcript.
+        rest = list(words[placed:placed + int(8 * (b - a) / SAMPLE_RATE_HZ) + 10])
+        if not rest:
+            raise AlignmentError(f"{where}: the transcript's words are all said before this "
+                                 f"part of the recording")
+        if k == len(pieces) - 1:
+            rest = list(words[placed:])
+        else:
+            try:
+                rest = rest[:words_in_part(piece, rest, pronounce)]
+            except AlignmentError as exc:
+                raise AlignmentError(f"{where}: {exc}") from exc
+        part = _sphinx(piece, rest, pronounce, where)
+        loop = loop_alignment(piece)
+        report = assess_fit(part, loop, rest, limits)
+        problems += [f"(in the part at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} s) {p}"
+                     for p in report.recording_problems]
+        aligned.append(shifted(part, a / SAMPLE_RATE_HZ, placed, frames))
+        loops += list(loop.frame_scores if loop is not None else part.frame_scores)
+        frames += len(part.frame_scores)
+        placed += len(rest)
+    if placed != len(words):
+        raise AlignmentError(f"{source}: the recording ends before the transcript does: "
+                             f"{len(words) - placed} words left, from {words[placed]!r}")
+    whole = joined(aligned)
+    loop_whole = SphinxAlignment((), (), 0.0, True, tuple(loops))
+    report = assess_fit(whole, loop_whole, words, limits)
+    return whole, replace(report, recording_problems=tuple(problems))
+
+
+def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language: str,
+           source: str) -> TimedUtterance:
+    from ruth_engine.align.praat import praat_utterance, praat_words
+
+    texts = [w.text for w in markup.words]
+    aligned = praat_words(samples, rate, " ".join(texts), language)
+    duration = round(len(samples) / rate, 6)
+    return with_prosody(markup, praat_utterance(texts, aligned, language, duration, source))
 
 
 def resample(samples: npt.NDArray[np.float32], rate: int) -> npt.NDArray[np.float32]:
