@@ -92,8 +92,11 @@ def is_finished(out: Path, item: Item, key: str) -> bool:
 
 
 def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
-              rules: Path | None = None, progress: Progress | None = None) -> list[Outcome]:
-    """Process every unfinished item; write OUT/batch-report.json; return every outcome."""
+              rules: Path | None = None, progress: Progress | None = None,
+              cluster: str | None = None) -> list[Outcome]:
+    """Process every unfinished item; write OUT/batch-report.json; return every outcome.
+    ``cluster``: "local" or a Dask scheduler's address (ruth_engine.executor); None: a
+    local process pool."""
     items, outcomes = discover(corpus)
     if not items and not outcomes:
         raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
@@ -105,7 +108,11 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
             outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged"))
         else:
             todo.append((item, key))
-    for outcome in _run_all(todo, out, jobs, video, rules, progress):
+    if cluster is not None:
+        run = _run_on_cluster(todo, out, jobs, video, rules, progress, cluster, corpus)
+    else:
+        run = _run_all(todo, out, jobs, video, rules, progress)
+    for outcome in run:
         outcomes.append(outcome)
     outcomes.sort(key=lambda o: o.name)
     atomic_write_text(out / REPORT, json.dumps([asdict(o) for o in outcomes], indent=1) + "\n")
@@ -130,6 +137,26 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
                 yield Outcome(item.name, "failed", f"{type(exc).__name__}: {exc}")
             if progress is not None:
                 progress(done, len(todo))
+
+
+def _run_on_cluster(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
+                    rules: Path | None, progress: Progress | None, cluster: str,
+                    corpus: Path) -> Iterator[Outcome]:
+    from functools import partial
+
+    from ruth_engine.executor import run_tasks, worker_can_run
+
+    # Workers run elsewhere, in folders of their own: every path absolute.
+    out, rules = out.resolve(), rules.resolve() if rules is not None else None
+    tasks = [(Item(item.name, item.audio.resolve(), item.annotation.resolve()), key, out,
+              video, rules) for item, key in todo]
+    check = partial(worker_can_run, (), (corpus.resolve(), out))
+    for finished in run_tasks(_process_task, tasks, jobs, cluster, check, progress):
+        yield finished.result or Outcome(finished.task[0].name, "failed", finished.error)
+
+
+def _process_task(task: tuple[Item, str, Path, bool, Path | None]) -> Outcome:
+    return process_item(*task)
 
 
 def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None) -> Outcome:

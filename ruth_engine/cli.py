@@ -388,7 +388,14 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    _add_cluster_option(p)
     p.set_defaults(run=_batch)
+
+
+def _add_cluster_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--cluster", metavar="ADDRESS", help="run the items on a Dask cluster: "
+                   "'local' (a LocalCluster of --jobs worker processes here) or a scheduler's "
+                   "address (tcp://host:8786); see docs/corpus-scale.md")
 
 
 def _batch(args: argparse.Namespace) -> int:
@@ -397,7 +404,8 @@ def _batch(args: argparse.Namespace) -> int:
     if args.jobs < 0:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
-                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr),
+                         cluster=args.cluster)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)
