@@ -62,6 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_synth(commands)
     _add_align(commands)
     _add_batch(commands)
+    _add_stimuli(commands)
     _add_check(commands)
     _add_annotate(commands)
     _add_voices(commands)
@@ -413,3 +414,45 @@ def _batch(args: argparse.Namespace) -> int:
     print(f"{counts['done']} done, {counts['skipped']} skipped (finished before), "
           f"{counts['failed']} failed; report: {Path(args.out) / REPORT}")
     return EXIT_FAILED if counts["failed"] else EXIT_OK
+
+
+# -- stimuli ----------------------------------------------------------------------------
+
+def _add_stimuli(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = commands.add_parser("stimuli", help="render a stimulus set: every item in every "
+                            "condition of a design, a manifest and presentation lists",
+                            description="Render every item of DESIGN.toml in every "
+                            "combination of its factors' levels into DIR/<item>/<condition>"
+                            ".mp4, with DIR/manifest.csv and Latin-square lists in "
+                            "DIR/lists/. A bad design is refused (exit 2) before anything "
+                            "renders; finished videos are kept on the next run. Exit 1 if "
+                            "any item failed. See docs/corpus-scale.md.")
+    p.add_argument("design", metavar="DESIGN.toml", help="the design file")
+    p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--jobs", type=int, default=0, metavar="N",
+                   help="processes in parallel (default: one per core)")
+    _add_cluster_option(p)
+    p.set_defaults(run=_stimuli)
+
+
+def _stimuli(args: argparse.Namespace) -> int:
+    from ruth_engine.stimuli.run import LISTS, MANIFEST, run_stimuli
+
+    if args.jobs < 0:
+        raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
+    out = Path(args.out)
+    outcome = run_stimuli(Path(args.design), out, args.jobs, args.cluster,
+                          ProgressBar(sys.stderr))
+    for item, message in outcome.failures:
+        print(f"failed:  {item}: {message}", file=sys.stderr)
+    design = outcome.design
+    total = len(design.items) * len(design.conditions)
+    print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} videos: "
+          f"{outcome.rendered} rendered, {outcome.skipped} kept (finished before), "
+          f"{total - outcome.rendered - outcome.skipped} missing")
+    print(f"manifest: {out / MANIFEST}")
+    if outcome.lists:
+        print(f"lists:    {out / LISTS}/ ({outcome.lists} lists)")
+    elif design.lists is not None:
+        print("lists:    not written: videos are missing (run again to finish them)")
+    return EXIT_FAILED if outcome.failures else EXIT_OK

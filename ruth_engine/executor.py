@@ -90,10 +90,11 @@ def _run_pool(fn: Callable[[T], R], tasks: Sequence[T], jobs: int) -> Iterator[F
 def _run_dask(fn: Callable[[T], R], tasks: Sequence[T], jobs: int, cluster: str,
               check: WorkerCheck | None) -> Iterator[Finished[T, R]]:
     try:
-        import distributed
+        import distributed as dask_distributed
     except ImportError as exc:
         raise ClusterError(f"--cluster needs Dask: pip install 'ruth-workbench[cluster]' "
                            f"(dask and distributed) ({exc})") from exc
+    distributed: Any = dask_distributed  # partly typed: its calls are checked at run time
     with ExitStack() as stack:
         client = stack.enter_context(_client(distributed, cluster, jobs))
         check_workers(client, check)

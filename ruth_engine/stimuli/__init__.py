@@ -1,0 +1,1 @@
+"""``ruth stimuli``: stimulus sets for perception experiments (docs/corpus-scale.md)."""
