@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 import tomllib
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,7 @@ LIST_KEYS = ("scheme", "seed")
 RENDER_KEYS = ("size", "fps")
 _HEADER = re.compile(r"^\s*\[\s*([A-Za-z0-9_.\-]+)\s*\]")
 _TOML_AT = re.compile(r"\(at line (\d+), column (\d+)\)")
+_TOML_END = re.compile(r"\(at end of document\)")
 
 
 def load_design(path: str | Path) -> Design:
@@ -37,9 +39,10 @@ def load_design(path: str | Path) -> Design:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         at = _TOML_AT.search(str(exc))
-        line, column = (int(at.group(1)), int(at.group(2))) if at else (1, 1)
+        end = (max(len(text.splitlines()), 1), 1)  # "at end of document"
+        line, column = (int(at.group(1)), int(at.group(2))) if at else end
         raise DesignError([Problem(str(source), line, column, "",
-                                   f"not valid TOML: {_TOML_AT.sub('', str(exc)).strip()}")]) from exc
+                                   f"not valid TOML: {_TOML_END.sub('', _TOML_AT.sub('', str(exc))).strip()}")]) from exc
     return _Reader(source, text, data).design()
 
 
@@ -63,13 +66,31 @@ class _Lines:
                 return number
         return 1
 
+    def entry(self, start: int, strings: tuple[str, ...],
+              used: Counter[tuple[int, tuple[str, ...]]]) -> int:
+        """The line at or after ``start`` of the next array entry written with all of
+        ``strings`` (``used`` counts the entries already found on each line)."""
+        if not strings:
+            return start
+        for number in range(max(start, 1), len(self.lines) + 1):
+            text = self.lines[number - 1]
+            if all(_quoted_in(s, text) for s in strings):
+                written = max(text.count(f'"{strings[0]}"'), text.count(f"'{strings[0]}'"))
+                if used[(number, strings)] < written:
+                    used[(number, strings)] += 1
+                    return number
+        return start
+
     def value(self, start: int, value: str) -> int:
         """The first line at or after ``start`` that holds ``value`` as a TOML string."""
-        quoted = (f'"{value}"', f"'{value}'")
         for number in range(max(start, 1), len(self.lines) + 1):
-            if any(q in self.lines[number - 1] for q in quoted):
+            if _quoted_in(value, self.lines[number - 1]):
                 return number
         return start
+
+
+def _quoted_in(value: str, text: str) -> bool:
+    return f'"{value}"' in text or f"'{value}'" in text
 
 
 class _Reader:
@@ -106,10 +127,9 @@ class _Reader:
                          "{ audio = \"x.wav\", coding = \"x.eaf\" }")
             return []
         items: list[Item] = []
-        cursor = line
+        cursor, used = line, Counter[tuple[int, tuple[str, ...]]]()
         for entry in entries:
-            first = _first_string(entry)
-            cursor = self.at.value(cursor, first) if first else cursor
+            cursor = self.at.entry(cursor, _strings(entry), used)
             item = self.item(entry, cursor)
             if item is not None:
                 items.append(item)
@@ -277,13 +297,13 @@ class _Reader:
                          f"design has {len(items)}: add items, or drop [lists]")
 
 
-def _first_string(entry: Any) -> str:
-    """The first string an item's entry holds: what marks its line in the text."""
+def _strings(entry: Any) -> tuple[str, ...]:
+    """The strings an item's entry holds: what marks its line in the text."""
     if isinstance(entry, str):
-        return entry
+        return (entry,)
     if isinstance(entry, dict):
-        return next((v for v in entry.values() if isinstance(v, str)), "")
-    return ""
+        return tuple(v for v in entry.values() if isinstance(v, str))
+    return ()
 
 
 def _check_markup(path: Path) -> None:

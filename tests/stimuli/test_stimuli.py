@@ -1,0 +1,93 @@
+"""`ruth stimuli` end to end on a small design: Festival, alignment, video, manifest, lists."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import av
+import numpy as np
+import pytest
+
+from stimuli_checks import check_stimuli
+
+pytestmark = pytest.mark.festival
+
+ITEMS = ["bobby", "mary", "rec-bobby", "rec-bobby-markup"]
+CONDITIONS = ["brow-on_jog-on", "brow-on_jog-off", "brow-off_jog-on", "brow-off_jog-off"]
+
+
+def ruth(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "ruth_engine", *args], capture_output=True,
+                          text=True, timeout=600)
+
+
+def test_a_design_renders_reproducibly_and_resumes(design_file: Path, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    first = ruth("stimuli", str(design_file), "-o", str(out), "--jobs", "2")
+    assert first.returncode == 0, first.stderr
+    assert "4 items x 4 conditions = 16 videos: 16 rendered, 0 kept" in first.stdout
+    rows = check_stimuli(out, ITEMS, CONDITIONS)
+    assert list(rows[0]) == ["item", "condition", "file", "duration_s", "sha256", "brow", "jog"]
+    assert {(r["condition"], r["brow"], r["jog"]) for r in rows} == {
+        ("brow-on_jog-on", "on", "on"), ("brow-on_jog-off", "on", "off"),
+        ("brow-off_jog-on", "off", "on"), ("brow-off_jog-off", "off", "off")}
+    by_file = {r["file"]: r for r in rows}
+    # The conditions differ in the face only: one speech, four faces.
+    sounds = {c: _sound(out / f"bobby/{c}.mp4") for c in CONDITIONS}
+    assert all(np.array_equal(sounds[c], sounds[CONDITIONS[0]]) for c in CONDITIONS)
+    assert len({by_file[f"bobby/{c}.mp4"]["sha256"] for c in CONDITIONS}) == 4
+
+    again = ruth("stimuli", str(design_file), "-o", str(out))
+    assert "0 rendered, 16 kept (finished before)" in again.stdout, again.stderr
+
+    (out / "mary" / "brow-off_jog-on.mp4").unlink()  # a lost file is made again, alone
+    (out / "bobby" / "brow-on_jog-on.mp4").write_bytes(b"damaged")
+    third = ruth("stimuli", str(design_file), "-o", str(out))
+    assert "2 rendered, 14 kept" in third.stdout, third.stderr
+    assert check_stimuli(out, ITEMS, CONDITIONS) == rows  # the same bytes again
+
+    elsewhere = tmp_path / "elsewhere"
+    fresh = ruth("stimuli", str(design_file), "-o", str(elsewhere), "--jobs", "1")
+    assert fresh.returncode == 0, fresh.stderr
+    assert (elsewhere / "manifest.csv").read_bytes() == (out / "manifest.csv").read_bytes()
+    for path in sorted((out / "lists").glob("*.csv")):
+        assert (elsewhere / "lists" / path.name).read_bytes() == path.read_bytes()
+
+
+def _sound(path: Path) -> np.ndarray:
+    with av.open(str(path)) as container:
+        return np.concatenate([f.to_ndarray().ravel() for f in container.decode(audio=0)])
+
+
+def test_a_bad_design_is_refused_before_anything_renders(design_file: Path,
+                                                         tmp_path: Path) -> None:
+    text = design_file.read_text().replace('jog = ["on", "off"]', 'jog = ["on", "of"]')
+    design_file.write_text(text)
+    out = tmp_path / "out"
+    result = ruth("stimuli", str(design_file), "-o", str(out))
+    assert result.returncode == 2
+    assert f"{design_file}:7:1: factor 'jog' has no level 'of'" in result.stderr
+    assert not out.exists()
+
+
+def test_an_item_that_fails_is_reported_and_the_rest_go_on(design_file: Path,
+                                                           tmp_path: Path) -> None:
+    # A transcript that does not fit its recording fails at alignment; the run goes on.
+    (design_file.parent / "wrong.txt").write_text("Mary rolled the barrel and the ledger\n")
+    design_file.write_text("""items = ["bobby.ruth", "mary.ruth",
+         { audio = "bobby.wav", coding = "wrong.txt", name = "wrong" },
+         { audio = "bobby.wav", coding = "bobby.TextGrid", name = "rec" }]
+factors = { brow = ["on", "off"] }
+lists = { seed = 1 }
+render = { size = "96x72", fps = 10 }
+""")
+    out = tmp_path / "out"
+    result = ruth("stimuli", str(design_file), "-o", str(out), "--jobs", "2")
+    assert result.returncode == 1
+    assert "failed:  wrong: " in result.stderr and "does not fit the recording" in result.stderr
+    assert "4 items x 2 conditions = 8 videos: 6 rendered, 0 kept (finished before), " \
+           "2 missing" in result.stdout
+    assert "lists:    not written" in result.stdout
+    assert not (out / "wrong").exists() and not (out / "lists").exists()
