@@ -10,7 +10,7 @@ import av
 import numpy as np
 import pytest
 
-from stimuli_checks import check_stimuli
+from stimuli_support import check_stimuli
 
 pytestmark = pytest.mark.festival
 
