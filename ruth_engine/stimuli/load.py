@@ -282,6 +282,11 @@ class _Reader:
                     self.problem(item.line, f"item {item.name!r} has no coding with times "
                                  "(an .eaf or .TextGrid beside a recording), so it has no "
                                  f"coded timing (factor timing, line {named['timing'].line})")
+                elif not _coded_actions(item):
+                    self.problem(item.line, f"item {item.name!r}: its coding holds no facial "
+                                 "actions (brow, smile, jog, blinks tiers), so `timing = "
+                                 f"coded` would show none (factor timing, line "
+                                 f"{named['timing'].line})")
         if "voice" in named:
             for item in items:
                 if item.is_recording:
@@ -304,6 +309,17 @@ def _strings(entry: Any) -> tuple[str, ...]:
     if isinstance(entry, dict):
         return tuple(v for v in entry.values() if isinstance(v, str))
     return ()
+
+
+def _coded_actions(item: Item) -> int:
+    from ruth_engine.schedule.coded import animatable, coded_actions
+    from ruth_engine.tiers.eaf import load_eaf
+    from ruth_engine.tiers.textgrid import load_textgrid
+
+    assert item.coding is not None
+    coding = item.coding
+    tiers = load_eaf(coding) if coding.suffix.lower() == ".eaf" else load_textgrid(coding)
+    return sum(animatable(a) for a in coded_actions(tiers))
 
 
 def _check_markup(path: Path) -> None:

@@ -21,6 +21,7 @@ from ruth_engine.errors import RuthError
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.schedule.model import Schedule
 from ruth_engine.stimuli.design import Condition, Item
+from ruth_engine.tiers.model import TierSet
 
 STATE = ".ruth-stimuli"  # OUT/.ruth-stimuli/<item>/<condition>.json: one per finished video
 
@@ -78,9 +79,10 @@ def condition_schedule(schedule: Schedule, condition: Condition) -> Schedule:
 
 
 def timed_schedule(schedule: Schedule, mode: str) -> Schedule:
-    if mode == "rule":
-        return schedule
-    raise RuthError(f"timing {mode!r} is not available in this version of RUTH")
+    """``rule``: the rules' prediction; ``coded``: the coder's actions (copy synthesis)."""
+    from ruth_engine.schedule.coded import animated
+
+    return animated(schedule, mode)
 
 
 def render_item(task: ItemTask) -> ItemResult:
@@ -127,14 +129,24 @@ def _speech(item: Item, voice: str, tmp: Path) -> tuple[Schedule, Path]:
         return derive_schedule(markup, speech.utterance, audio.name, voice=speech.voice), audio
     from ruth_engine.align.command import aligned_files
     from ruth_engine.batch import read_annotation
+    from ruth_engine.schedule.coded import with_coding
     from ruth_engine.schedule.rules import default_rules
 
     assert item.audio is not None and item.coding is not None
     markup, plain = read_annotation(item.coding)
     files, schedule = aligned_files(item.audio, markup, plain, default_rules())
+    if item.has_coding:
+        schedule = with_coding(schedule, _tiers(item.coding))
     audio = tmp / schedule.audio
     audio.write_bytes(files[schedule.audio])
     return schedule, audio
+
+
+def _tiers(coding: Path) -> TierSet:
+    from ruth_engine.tiers.eaf import load_eaf
+    from ruth_engine.tiers.textgrid import load_textgrid
+
+    return load_eaf(coding) if coding.suffix.lower() == ".eaf" else load_textgrid(coding)
 
 
 def _render(task: ItemTask, job: Job, schedule: Schedule, audio: Path) -> Rendered:

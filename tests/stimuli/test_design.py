@@ -29,6 +29,8 @@ def folder(tmp_path: Path) -> Path:
     (tmp_path / "bad.ruth").write_text(BAD)
     shutil.copy(RECORDINGS / "mary.wav", tmp_path / "mary.wav")
     shutil.copy(RECORDINGS / "mary.TextGrid", tmp_path / "mary.TextGrid")
+    shutil.copy(RECORDINGS / "bobby.wav", tmp_path / "bobby.wav")
+    shutil.copy(RECORDINGS.parent / "stimuli" / "bobby.TextGrid", tmp_path / "bobby.TextGrid")
     return tmp_path
 
 
@@ -65,7 +67,7 @@ seed = 1
 
 
 def test_recordings_with_codings_and_every_factor(folder: Path) -> None:
-    loaded = load_design(design(folder, """items = [{ audio = "mary.wav", coding = "mary.TextGrid", name = "m" }]
+    loaded = load_design(design(folder, """items = [{ audio = "bobby.wav", coding = "bobby.TextGrid", name = "m" }]
 [factors]
 smile = ["off"]
 blink = ["on", "off"]
@@ -163,3 +165,12 @@ def test_toml_syntax_errors_carry_line_and_column(folder: Path) -> None:
     with pytest.raises(DesignError) as caught:
         load_design(design(folder, 'items = ["a.ruth"]\n[factors]\nbrow = [on, off]\n'))
     assert (caught.value.problems[0].line, caught.value.problems[0].column) == (3, 9)
+
+
+def test_coded_timing_needs_facial_actions_in_the_coding(folder: Path) -> None:
+    problems = refusal(folder, """items = [{ audio = "mary.wav", coding = "mary.TextGrid" }]
+factors = { timing = ["rule", "coded"] }
+""")
+    assert problems == ["1: item 'mary': its coding holds no facial actions (brow, smile, jog, "
+                        "blinks tiers), so `timing = coded` would show none (factor timing, "
+                        "line 2)"]

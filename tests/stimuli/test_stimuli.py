@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import subprocess
 import sys
 from pathlib import Path
@@ -91,3 +92,24 @@ render = { size = "96x72", fps = 10 }
            "2 missing" in result.stdout
     assert "lists:    not written" in result.stdout
     assert not (out / "wrong").exists() and not (out / "lists").exists()
+
+
+def test_rule_and_coded_timing_of_a_coded_recording(design_file: Path, tmp_path: Path) -> None:
+    design_file.write_text("""items = [{ audio = "bobby.wav", coding = "bobby.TextGrid" }]
+[factors]
+timing = ["rule", "coded"]
+blink = ["on", "off"]
+[render]
+size = "96x72"
+fps = 10
+""")
+    out = tmp_path / "out"
+    result = ruth("stimuli", str(design_file), "-o", str(out))
+    assert result.returncode == 0, result.stderr
+    rows = {r["condition"]: r for r in csv.DictReader((out / "manifest.csv").open())}
+    assert sorted(rows) == ["timing-coded_blink-off", "timing-coded_blink-on",
+                            "timing-rule_blink-off", "timing-rule_blink-on"]
+    assert len({r["sha256"] for r in rows.values()}) == 4  # four faces
+    sounds = [_sound(out / r["file"]) for r in rows.values()]
+    assert all(np.array_equal(s, sounds[0]) for s in sounds)  # one speech
+    assert not (out / "lists").exists()  # the design asks for none
