@@ -120,7 +120,7 @@ def test_output_other_than_mp4_is_refused_for_now(folder: Path) -> None:
 
 def test_coded_timing_needs_a_coding_and_voice_a_synthesised_item(folder: Path) -> None:
     problems = refusal(folder, """items = ["a.ruth",
-  { audio = "mary.wav", coding = "mary.TextGrid" }]
+  { audio = "bobby.wav", coding = "bobby.TextGrid", name = "mary" }]
 [factors]
 timing = ["rule", "coded"]
 voice = ["kal", "slt"]
