@@ -56,13 +56,16 @@ class _Lines:
         current = ""
         own = re.compile(rf"^\s*[\"']?{re.escape(key)}[\"']?\s*=")
         dotted = re.compile(rf"^\s*{re.escape(table)}\.{re.escape(key)}\s*=") if table else None
+        inline = re.compile(rf"^\s*{re.escape(table)}\s*=\s*\{{(.*,)?\s*[\"']?"
+                            rf"{re.escape(key)}[\"']?\s*=") if table else None
         for number, line in enumerate(self.lines, start=1):
             header = _HEADER.match(line)
             if header:
                 current = header.group(1)
             elif current == table and own.match(line):
                 return number
-            elif current == "" and dotted is not None and dotted.match(line):
+            elif current == "" and table and any(
+                    p is not None and p.match(line) for p in (dotted, inline)):
                 return number
         return 1
 
