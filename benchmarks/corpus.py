@@ -82,13 +82,15 @@ def _empty(i: int) -> int:
 
 def cluster_overheads(corpus: Path, out: Path) -> dict[str, float]:
     """LocalCluster start-up (with the worker check) and Dask's round trip per task."""
+    import dask
     from distributed import Client, LocalCluster
 
-    from ruth_engine.executor import check_workers, worker_can_run
+    from ruth_engine.executor import WORKER_CONFIG, check_workers, worker_can_run
 
     started = time.perf_counter()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with dask.config.set(WORKER_CONFIG), LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+            dashboard_address=None) as cluster, Client(cluster) as client:
         check_workers(client, partial(worker_can_run, (), (str(corpus), str(out))))
         startup = time.perf_counter() - started
         started = time.perf_counter()

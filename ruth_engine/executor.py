@@ -36,6 +36,7 @@ WorkerCheck = Callable[[], str]
 LOCAL = "local"
 CONNECT_TIMEOUT_S = 20.0
 WORKERS_TIMEOUT_S = 60.0
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 
 
 class ClusterError(RuthError):
@@ -115,9 +116,15 @@ def _run_dask(fn: Callable[[T], R], tasks: Sequence[T], jobs: int, cluster: str,
 
 def _client(distributed: Any, cluster: str, jobs: int) -> Any:
     if cluster == LOCAL:
+        import dask
+
         n = jobs or os.cpu_count() or 1
-        local = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                         host="127.0.0.1", dashboard_address=None)
+        # The workers' statistical profiler samples every thread's stack 100 times a
+        # second, holding the GIL: about a fifth more CPU per task (docs/corpus-scale.md).
+        with dask.config.set(WORKER_CONFIG):
+            local = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
+                                             processes=True, host="127.0.0.1",
+                                             dashboard_address=None)
         return _OwnedClient(distributed.Client(local), local)
     if "://" not in cluster:
         raise ClusterError(f"--cluster {cluster!r}: expected 'local' or a Dask scheduler's "
