@@ -36,7 +36,17 @@ WorkerCheck = Callable[[], str]
 LOCAL = "local"
 CONNECT_TIMEOUT_S = 20.0
 WORKERS_TIMEOUT_S = 60.0
-WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+# Dask's own housekeeping, made rarer: every wake-up of a worker's event loop takes the
+# GIL from the task's thread, and on a busy machine each hand-over waits for the OS to
+# schedule a thread again. With Dask's defaults (a 20 ms tick, a profiler sampling every
+# 10 ms, monitors every 0.1-0.5 s) a LocalCluster ran items at half the pool's speed on
+# 2 loaded cores; with these it matches the pool (docs/corpus-scale.md).
+WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 class ClusterError(RuthError):
@@ -119,8 +129,6 @@ def _client(distributed: Any, cluster: str, jobs: int) -> Any:
         import dask
 
         n = jobs or os.cpu_count() or 1
-        # The workers' statistical profiler samples every thread's stack 100 times a
-        # second, holding the GIL: about a fifth more CPU per task (docs/corpus-scale.md).
         with dask.config.set(WORKER_CONFIG):
             local = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
                                              processes=True, host="127.0.0.1",

@@ -41,8 +41,9 @@ def load_design(path: str | Path) -> Design:
         at = _TOML_AT.search(str(exc))
         end = (max(len(text.splitlines()), 1), 1)  # "at end of document"
         line, column = (int(at.group(1)), int(at.group(2))) if at else end
+        what = _TOML_END.sub("", _TOML_AT.sub("", str(exc))).strip()
         raise DesignError([Problem(str(source), line, column, "",
-                                   f"not valid TOML: {_TOML_END.sub('', _TOML_AT.sub('', str(exc))).strip()}")]) from exc
+                                   f"not valid TOML: {what}")]) from exc
     return _Reader(source, text, data).design()
 
 

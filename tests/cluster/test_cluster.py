@@ -89,7 +89,7 @@ class Cluster:
                 if probe.connect_ex(("127.0.0.1", self.port)) == 0:
                     return
             time.sleep(0.2)
-        raise AssertionError(f"the scheduler did not open port {self.port}: {self.log('scheduler')}")
+        raise AssertionError(f"no scheduler on port {self.port}: {self.log('scheduler')}")
 
     def start_worker(self, name: str, env: dict[str, str] | None = None) -> Path:
         """A worker of its own process (no nanny), with a temporary folder of its own."""
@@ -212,5 +212,6 @@ def test_no_scheduler_there(tmp_path: Path, corpus: Path,
 
     monkeypatch.setattr(executor, "CONNECT_TIMEOUT_S", 2.0)
     address = f"tcp://127.0.0.1:{_free_port()}"
-    with pytest.raises(executor.ClusterError, match=f"cannot reach the Dask scheduler at {address}"):
+    with pytest.raises(executor.ClusterError, match=f"cannot reach the Dask scheduler at "
+                       f"{address}"):
         run_batch(corpus, tmp_path / "out", cluster=address)

@@ -39,7 +39,8 @@ fps = 10
 """
 
 # One synthesised item and one recording in two conditions (the cluster tests).
-SMALL_DESIGN = """items = ["bobby.ruth", { audio = "bobby.wav", coding = "bobby.TextGrid", name = "rec" }]
+SMALL_DESIGN = """items = ["bobby.ruth",
+         { audio = "bobby.wav", coding = "bobby.TextGrid", name = "rec" }]
 factors = { brow = ["on", "off"] }
 lists = { seed = 2 }
 render = { size = "96x72", fps = 10 }

@@ -67,7 +67,8 @@ seed = 1
 
 
 def test_recordings_with_codings_and_every_factor(folder: Path) -> None:
-    loaded = load_design(design(folder, """items = [{ audio = "bobby.wav", coding = "bobby.TextGrid", name = "m" }]
+    loaded = load_design(design(folder, """items = [
+    { audio = "bobby.wav", coding = "bobby.TextGrid", name = "m" }]
 [factors]
 smile = ["off"]
 blink = ["on", "off"]
