@@ -446,13 +446,17 @@ def _add_stimuli(commands: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 
 def _stimuli(args: argparse.Namespace) -> int:
+    from ruth_engine.stimuli.design import DesignError
     from ruth_engine.stimuli.run import LISTS, MANIFEST, run_stimuli
 
     if args.jobs < 0:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     out = Path(args.out)
-    outcome = run_stimuli(Path(args.design), out, args.jobs, args.cluster,
-                          ProgressBar(sys.stderr))
+    try:
+        outcome = run_stimuli(Path(args.design), out, args.jobs, args.cluster,
+                              ProgressBar(sys.stderr))
+    except DesignError as exc:  # every problem on a line of its own, as `ruth check`
+        return _report(exc)
     for item, message in outcome.failures:
         print(f"failed:  {item}: {message}", file=sys.stderr)
     design = outcome.design

@@ -116,5 +116,5 @@ class Design:
 
 
 def design_problem(path: Path, line: int, message: str, token: str = "",
-                   expected: tuple[str, ...] = ()) -> Problem:
-    return Problem(str(path), max(line, 1), 1, token, message, expected)
+                   expected: tuple[str, ...] = (), column: int = 1) -> Problem:
+    return Problem(str(path), max(line, 1), column, token, message, expected)

@@ -70,6 +70,16 @@ class _Lines:
                 return number
         return 1
 
+    def column(self, line: int, token: str) -> int:
+        """Where ``token`` (quoted, else bare) starts on the line; 1 if it is not there."""
+        if not token or not 1 <= line <= len(self.lines):
+            return 1
+        text = self.lines[line - 1]
+        for written in (f'"{token}"', f"'{token}'", token):
+            if written in text:
+                return text.index(written) + 1
+        return 1
+
     def entry(self, start: int, strings: tuple[str, ...],
               used: Counter[tuple[int, tuple[str, ...]]]) -> int:
         """The line at or after ``start`` of the next array entry written with all of
@@ -105,7 +115,8 @@ class _Reader:
 
     def problem(self, line: int, message: str, token: str = "",
                 expected: tuple[str, ...] = ()) -> None:
-        self.problems.append(design_problem(self.source, line, message, token, expected))
+        self.problems.append(design_problem(self.source, line, message, token, expected,
+                                            self.at.column(line, token)))
 
     def design(self) -> Design:
         for key in self.data:
@@ -118,7 +129,7 @@ class _Reader:
         if not self.problems:
             self.fit(items, factors, lists)
         if self.problems:
-            raise DesignError(self.problems)
+            raise DesignError(sorted(self.problems, key=lambda p: (p.line, p.column)))
         return Design(self.source, tuple(items), tuple(factors), lists, size, fps)
 
     # -- items ---------------------------------------------------------------------------

@@ -109,7 +109,7 @@ def test_an_item_that_does_not_check_is_refused_with_the_design_line(folder: Pat
   "missing.ruth",
 ]
 """)
-    assert problems[0].startswith("3: item 'bad' does not check: ")
+    assert problems[0].startswith("3: item 'bad' does not check: ")  # sorted by line
     assert "bad.ruth:1:" in problems[0]  # the item's own problem, with its own line
     assert problems[1].startswith("4: no such file: ")
 
@@ -151,8 +151,8 @@ scheme = "random"
 [render]
 size = "641x480"
 """)
-    assert problems[0].startswith("2: unknown key 'colour'")
-    assert problems[1].startswith("1: two items are called 'a'")
+    assert problems[0].startswith("1: two items are called 'a'")
+    assert problems[1].startswith("2: unknown key 'colour'")
     assert problems[2].startswith("4: unknown list scheme 'random'")
     assert problems[3].startswith("6: size must be")
 

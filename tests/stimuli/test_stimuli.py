@@ -69,7 +69,7 @@ def test_a_bad_design_is_refused_before_anything_renders(design_file: Path,
     out = tmp_path / "out"
     result = ruth("stimuli", str(design_file), "-o", str(out))
     assert result.returncode == 2
-    assert f"{design_file}:7:1: factor 'jog' has no level 'of'" in result.stderr
+    assert f"{design_file}:7:14: factor 'jog' has no level 'of'" in result.stderr
     assert not out.exists()
 
 
