@@ -234,8 +234,8 @@ class _Reader:
                     good = False
                     message = f"factor {name!r} has no level {level!r}"
                     if name == "output":
-                        message += (": only mp4 video is written so far (the web export "
-                                    "comes with `ruth batch --export`)")
+                        message += (": ruth stimuli writes mp4 video only so far (a web "
+                                    "page of an item's schedule: `ruth export web`)")
                     self.problem(self.at.value(line, level), message, level,
                                  FACTOR_LEVELS[name])
             if len(set(levels)) != len(levels):

@@ -116,7 +116,7 @@ def test_an_item_that_does_not_check_is_refused_with_the_design_line(folder: Pat
 
 def test_output_other_than_mp4_is_refused_for_now(folder: Path) -> None:
     problems = refusal(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "web"]\n')
-    assert problems[0].startswith("3: factor 'output' has no level 'web': only mp4")
+    assert problems[0].startswith("3: factor 'output' has no level 'web': ruth stimuli writes mp4")
 
 
 def test_coded_timing_needs_a_coding_and_voice_a_synthesised_item(folder: Path) -> None:
