@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import shutil
 import statistics
@@ -90,7 +91,8 @@ def cluster_overheads(corpus: Path, out: Path) -> dict[str, float]:
     started = time.perf_counter()
     with dask.config.set(WORKER_CONFIG), LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-            dashboard_address=None) as cluster, Client(cluster) as client:
+            dashboard_address=None, silence_logs=logging.CRITICAL) as cluster, \
+            Client(cluster) as client:
         check_workers(client, partial(worker_can_run, (), (str(corpus), str(out))))
         startup = time.perf_counter() - started
         started = time.perf_counter()

@@ -17,6 +17,7 @@ extra); docs/corpus-scale.md describes setting up workers.
 
 from __future__ import annotations
 
+import logging
 import multiprocessing
 import os
 from collections.abc import Callable, Iterator, Sequence
@@ -129,10 +130,13 @@ def _client(distributed: Any, cluster: str, jobs: int) -> Any:
         import dask
 
         n = jobs or os.cpu_count() or 1
+        # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
+        # off the user's terminal; the tasks' failures come back as results.
         with dask.config.set(WORKER_CONFIG):
             local = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
                                              processes=True, host="127.0.0.1",
-                                             dashboard_address=None)
+                                             dashboard_address=None,
+                                             silence_logs=logging.CRITICAL)
         return _OwnedClient(distributed.Client(local), local)
     if "://" not in cluster:
         raise ClusterError(f"--cluster {cluster!r}: expected 'local' or a Dask scheduler's "
