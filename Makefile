@@ -14,11 +14,14 @@ APT_PACKAGES := festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts f
                 libx11-6 libdbus-1-3 libfontconfig1 libfreetype6 libglib2.0-0 libxkbcommon0 \
                 xvfb xauth libxcb-cursor0 libxcb-icccm4 libxcb-image0 libxcb-keysyms1 \
                 libxcb-render-util0 libxcb-render0 libxcb-shape0 libxcb-util1 libxcb-xkb1 \
-                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils \
-                libpipewire-0.3-0 chromium
-# libpipewire-0.3-0: QtMultimedia (6.12) loads it at start and warns when it is missing, and a
-# Qt warning fails the workbench's tests.
-# chromium: the web export's test plays the page headless.
+                libxkbcommon-x11-0 libpulse0 libva-drm2 libva2 pulseaudio pulseaudio-utils
+# QtMultimedia (6.12) loads libpipewire at start and warns when it is missing, and a Qt warning
+# fails the workbench's tests.
+APT_PACKAGES += libpipewire-0.3-0
+# The web export's test plays the page in headless Chromium.
+APT_PACKAGES += chromium
+# ruth-workbench --install-desktop: the MIME and desktop databases, and their checker.
+APT_PACKAGES += shared-mime-info desktop-file-utils
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -48,10 +51,11 @@ apt-packages:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	@[ -x $(BIN)/python ] || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -c constraints.txt -e '.[gui,test]'
+	$(BIN)/ruth-workbench --install-desktop >/dev/null
 	@touch $(STAMP)
 
 # The main job: Figure 6 into out/, then the workbench on it. With no display it says how

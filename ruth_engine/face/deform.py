@@ -10,10 +10,13 @@ and moves about the neck pivot, the effect fading down the neck by ``head_weight
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import NDArray
 
-from ruth_engine.face.model import HeadModel
+from ruth_engine.face.build.layout import JAW_OPEN_DEG, TONGUE_OUT_JAW_DEG
+from ruth_engine.face.model import HeadModel, Part
 from ruth_engine.face.params import DEFORMATIONS, FaceParams
 from ruth_engine.face.rigid import axis_angle, euler, rotate_weighted
 
@@ -40,9 +43,30 @@ def key_weights(model: HeadModel, values: F64) -> F64:
     return w
 
 
+_JAW = DEFORMATIONS.index("jaw")
+_TONGUE_UP = DEFORMATIONS.index("tongue_up")
+_TONGUE_OUT = DEFORMATIONS.index("tongue_out")
+
+
+def effective_values(params: FaceParams) -> F64:
+    """The deformation values the keys are driven by (len(DEFORMATIONS),): the parameters,
+    except that the tongue cannot both curl up to the palate and come out between the teeth,
+    so ``tongue_out`` takes over from ``tongue_up`` (tongue_up * max(0, 1 - 2 tongue_out));
+    and the jaw opens no further than its own full opening, however much of it tongue_out
+    (which parts the jaw a little to let the tongue through) has already used. Every other
+    deformation acts alone; with these rules any combination of extremes keeps the tongue,
+    teeth and lips apart (tests/face/test_extremes.py)."""
+    values = np.array(params.deformation_values())
+    out = values[_TONGUE_OUT]
+    values[_TONGUE_UP] *= max(0.0, 1.0 - 2.0 * out)
+    used = TONGUE_OUT_JAW_DEG / JAW_OPEN_DEG * min(1.0, 4.0 * out)
+    values[_JAW] = min(values[_JAW], 1.0 - used)
+    return values
+
+
 def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
     """Positions and (unnormalised) normals after the keyed deformations only."""
-    w = key_weights(model, np.array(params.deformation_values()))
+    w = key_weights(model, effective_values(params))
     active = np.nonzero(w > 0.0)[0]
     pos = model.positions.copy()
     nrm = model.normals.copy()
@@ -51,6 +75,42 @@ def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
         pos += np.tensordot(wa, model.key_offsets[active], axes=1)
         nrm += np.tensordot(wa, model.key_normal_offsets[active], axes=1)
     return pos, nrm
+
+
+# How far the lids follow the eyes' vertical turn (the upper lid rides with the gaze, the lower
+# one less), so looking down lowers the upper lid and looking up lifts it: no staring sclera
+# above the iris, no lid over the pupil.
+LID_FOLLOW_UPPER = 0.75
+LID_FOLLOW_LOWER = 0.35
+
+
+@lru_cache(maxsize=4)
+def lid_groups(model: HeadModel) -> tuple[tuple[int, NDArray[np.int64], bool], ...]:
+    """The four lid shells as (eye 0 or 1, vertex indices, is the upper lid): the connected
+    pieces of the LID part, told apart by side and by where their front lies."""
+    lids = np.nonzero(model.part == Part.LID)[0]
+    if len(lids) == 0:
+        return ()
+    label = np.arange(model.n_vertices)
+    tri = model.triangles[np.all(np.isin(model.triangles, lids), axis=1)].astype(np.int64)
+    while True:  # propagate the smallest label across triangles until nothing changes
+        low = label[tri].min(axis=1)
+        new = label.copy()
+        for k in range(3):
+            np.minimum.at(new, tri[:, k], low)
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    groups = []
+    for root in np.unique(label[lids]):
+        idx = lids[label[lids] == root]
+        eye = 0 if model.positions[idx, 0].mean() < 0 else 1
+        c = model.eye_centres[eye]
+        front = idx[model.positions[idx, 2] > c[2] + 0.08]
+        upper = bool(len(front) and model.positions[front, 1].mean() > c[1])
+        groups.append((eye, idx, upper))
+    return tuple(groups)
 
 
 def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
@@ -62,6 +122,15 @@ def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
         c = model.eye_centres[e]
         pos[sel] = (pos[sel] - c) @ rot.T + c
         nrm[sel] = nrm[sel] @ rot.T
+    if params.eye_pitch == 0.0:
+        return
+    rots = {upper: euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32)
+            for upper, follow in ((True, LID_FOLLOW_UPPER), (False, LID_FOLLOW_LOWER))}
+    for e, idx, upper in lid_groups(model):
+        lid_rot = rots[upper]
+        c = model.eye_centres[e]
+        pos[idx] = (pos[idx] - c) @ lid_rot.T + c
+        nrm[idx] = nrm[idx] @ lid_rot.T
 
 
 def move_head(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> tuple[F32, F32]:

@@ -72,7 +72,7 @@ def _vec(dx: F | float, dy: F | float, dz: F | float, n: int) -> F:
 def jaw_weight(m: Masks) -> F:
     w = m.low_wide * smoothstep(-0.3, 0.25, m.z) * smoothstep(-1.15, -0.8, m.y) * m.skin
     w = np.where(m.part(Part.TEETH, lid=3), 1.0, w)
-    w = np.where(m.part(Part.TONGUE), 0.92, w)
+    w = np.where(m.part(Part.TONGUE), 1.0, w)  # the tongue rides on the jaw with the lower teeth
     return w
 
 
@@ -86,21 +86,35 @@ def rotate_x(v: F, pivot: tuple[float, float, float], angle: F) -> F:
     return res
 
 
+# How much the corners of the lower lip lag the jaw at each key: at a small opening the
+# corners stay together and the lips part in the middle (a release opens from the centre).
+CORNER_LAG = {0.25: 0.75, 0.5: 0.4, 0.75: 0.12, 1.0: 0.0}
+
+
+def corner_weight(m: Masks) -> F:
+    """1 on the lower lip towards its corners, fading into the cheek and the chin."""
+    au = np.abs(m.u)
+    w: F = (smoothstep(0.3, 0.95, au) * np.exp(-((np.maximum(au - 1.0, 0.0) / 0.35) ** 2))
+            * np.exp(-((m.dy / 0.07) ** 2)) * m.low * m.face)
+    return w
+
+
 def jaw(m: Masks) -> Keys:
     w = jaw_weight(m)
-    return [(t, rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(L.JAW_OPEN_DEG * t)) - m.a.v)
-            for t in (0.25, 0.5, 0.75, 1.0)]
+    cw = corner_weight(m)
+    return [(t, rotate_x(m.a.v, L.JAW_HINGE, w * (1 - lag * cw) * math.radians(L.JAW_OPEN_DEG * t))
+             - m.a.v) for t, lag in CORNER_LAG.items()]
 
 
 def stretch(m: Masks) -> Keys:
     n = len(m.x)
     thin = -0.25 * m.dy * np.exp(-((m.dy / 0.06) ** 2))
-    return [(1.0, _vec(0.05 * m.u * m.mouth, thin * m.mouth, -0.02 * m.corner * m.mouth, n))]
+    return [(1.0, _vec(0.075 * m.u * m.mouth, thin * m.mouth, -0.03 * m.corner * m.mouth, n))]
 
 
 def lower_corners(m: Masks) -> Keys:
     n = len(m.x)
-    dy = (-0.032 * m.corner + 0.01 * (1 - np.minimum(m.corner, 1)) * m.low) * m.mouth
+    dy = (-0.032 * m.corner + 0.003 * (1 - np.minimum(m.corner, 1)) * m.low) * m.mouth
     return [(1.0, _vec(0.0, dy, -0.005 * m.corner * m.mouth, n))]
 
 
@@ -108,7 +122,8 @@ def round_upper(m: Masks) -> Keys:
     n = len(m.x)
     flat = 1 - np.minimum(m.corner, 1)
     dx = (-0.4 * m.up - 0.2 * m.low) * m.x * m.mouth
-    dz = 0.05 * m.upper_lip * (1 - 0.5 * np.minimum(m.corner, 1))
+    # the lips push forward (seen in profile), the upper more than the lower
+    dz = (0.08 * m.upper_lip + 0.035 * m.lower_lip) * (1 - 0.5 * np.minimum(m.corner, 1))
     return [(1.0, _vec(dx, 0.022 * m.upper_lip * flat, dz, n))]
 
 
@@ -120,7 +135,7 @@ def raise_upper(m: Masks) -> Keys:
 
 def pout_lower(m: Masks) -> Keys:
     n = len(m.x)
-    return [(1.0, _vec(0.0, -0.012 * m.lower_lip, 0.06 * m.lower_lip, n))]
+    return [(1.0, _vec(0.0, -0.012 * m.lower_lip, 0.08 * m.lower_lip, n))]
 
 
 def lower_lower(m: Masks) -> Keys:
@@ -131,8 +146,11 @@ def lower_lower(m: Masks) -> Keys:
 
 def tuck_lower(m: Masks) -> Keys:
     n = len(m.x)
+    # back under the upper incisors (their edges are 0.02 below the mouth line and 0.13
+    # behind the lips' front), the top of the lip rolled in against them
     w = m.lower_lip * (1 - 0.5 * np.minimum(m.corner, 1))
-    return [(1.0, _vec(0.0, 0.014 * w, -0.07 * w, n))]
+    roll = smoothstep(-0.06, 0.0, m.dy) * w
+    return [(1.0, _vec(0.0, -0.004 * w - 0.008 * roll, -0.095 * w - 0.025 * roll, n))]
 
 
 def tongue_up(m: Masks) -> Keys:
@@ -141,21 +159,28 @@ def tongue_up(m: Masks) -> Keys:
     return [(0.5, _vec(0.0, 0.07 * e ** 1.5, -0.015 * e, n)), (1.0, _vec(0.0, 0.12 * e ** 1.5, -0.04 * e, n))]
 
 
-TONGUE_OUT_JAW_DEG = 6.0  # the jaw drops a little so the tongue passes between the teeth
+TONGUE_OUT_JAW_DEG = L.TONGUE_OUT_JAW_DEG  # the jaw drops a little so the tongue passes between the teeth
+# Per key: how far the tip rises (it comes to the gap between the incisors' edges, ahead of
+# them, so it shows between the teeth in a front view) and how far the tongue comes forward.
+# The jaw opens first (fully by the first key), so the tongue never meets closed teeth.
+TONGUE_OUT_LIFT = {0.25: 0.085, 0.5: 0.105, 1.0: 0.125}
+TONGUE_OUT_FORWARD = {0.25: 0.04, 0.5: 0.145, 1.0: 0.235}
 
 
 def tongue_out(m: Masks) -> Keys:
     """The tongue slides forward between the teeth, flattening; the jaw parts a little with it
-    (two keys, so the jaw follows its arc and the tongue clears the teeth all the way)."""
+    (three keys, so the jaw follows its arc and the tongue clears the teeth all the way)."""
     t = m.part(Part.TONGUE)
     e = m.a.extra * t
     n = len(m.x)
     w = jaw_weight(m)
     keys = []
-    for k in (0.5, 1.0):
-        opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 1.6 * k)))
-        slide = _vec(-0.1 * m.x * e, (0.05 * e - 0.2 * (m.y - (L.MOUTH_Y - 0.1)) * t) * k,
-                     (0.16 * t + 0.06 * e) * k, n)
+    for k in TONGUE_OUT_LIFT:
+        opened = rotate_x(m.a.v, L.JAW_HINGE, w * math.radians(TONGUE_OUT_JAW_DEG * min(1.0, 4.0 * k)))
+        # narrower and flatter as it comes out, so it passes between the rows of teeth
+        slide = _vec(-0.35 * m.x * t * k,
+                     TONGUE_OUT_LIFT[k] * e - 0.4 * (m.y - (L.MOUTH_Y - 0.1)) * t * k,
+                     TONGUE_OUT_FORWARD[k] * (0.7 * t + 0.3 * e), n)
         keys.append((k, opened - m.a.v + slide))
     return keys
 
@@ -203,12 +228,33 @@ def smile(m: Masks) -> Keys:
     n = len(m.x)
     wide = np.exp(-((m.ax / 0.42) ** 4)) * np.exp(-((m.dy / 0.24) ** 2)) * smoothstep(0.3, 0.7, m.z) * m.face
     cs = smoothstep(0.0, 1.0, m.ax / 0.17)
-    part_lips = 0.012 * m.upper_lip - 0.014 * m.lower_lip
-    mouth = _vec(0.035 * m.sgn * cs * wide, 0.07 * cs ** 2 * wide + part_lips, -0.03 * cs * wide, n)
+    # The corners go out, up and back, the upper and the lower lip alike: a smile never parts
+    # closed lips (the jaw and the speech deformations open them).
+    mouth = _vec(0.035 * m.sgn * cs * wide, 0.07 * cs ** 2 * wide, -0.03 * cs * wide, n)
     cheek = _gauss2(m.ax, m.y, 0.33, -0.28, 0.17, 0.14) * m.face * smoothstep(0.3, 0.6, m.z)
     cheeks = _vec(0.0, 0.025 * cheek, 0.012 * cheek, n)
     (_, lid_half), (_, lid_full) = _lid_keys(m, False, [0.3, 0.6], [0.5, 1.0])
     return [(0.5, 0.6 * mouth + 0.3 * cheeks + lid_half), (1.0, mouth + cheeks + lid_full)]
+
+
+SLIT_GAP = 0.0105  # a little more than the slit's half-height (0.009): the lips press at rest
+SLIT_REACH = 0.025  # how far above and below the mouth line the seal reaches
+
+
+def seal(m: Masks) -> F:
+    """Offsets (n, 3) that close the slit between the lips: the rest mouth is sealed.
+
+    The skin is meshed with a thin slit between the lips (so that the one surface runs into
+    the mouth and the jaw can open it); here each lip's side of the slit moves to the mouth
+    line and a little past it, so the lips meet and press. The shift fades within a few
+    millimetres of the mouth line (the lips' outer surfaces barely move) and along the slit
+    to nothing at the corners, where the slit ends. The deformation keys are computed on
+    the unsealed geometry, whose masks tell the lips apart, and added to the sealed rest."""
+    u2 = np.clip(1.0 - (m.x / (L.MOUTH_HALF_WIDTH + 0.005)) ** 2, 0.0, 1.0)
+    gap = SLIT_GAP * np.sqrt(u2)
+    near = m.skin * smoothstep(0.5, 0.62, m.z)
+    dy = -np.sign(m.dy) * gap * np.exp(-((m.dy / SLIT_REACH) ** 2)) * near
+    return _vec(0.0, dy, 0.0, len(m.x))
 
 
 MAKERS: dict[str, Callable[[Masks], Keys]] = {
@@ -221,7 +267,10 @@ MAKERS: dict[str, Callable[[Masks], Keys]] = {
 
 def all_keys(a: Assembly) -> tuple[tuple[str, ...], list[int], list[float], F]:
     """Every key of every deformation: (names, deformation index, value, offsets)."""
-    m = Masks(a)
+    return all_keys_of(Masks(a))
+
+
+def all_keys_of(m: Masks) -> tuple[tuple[str, ...], list[int], list[float], F]:
     kdef: list[int] = []
     kval: list[float] = []
     offs: list[F] = []
