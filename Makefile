@@ -97,6 +97,7 @@ bench: setup
 	$(BIN)/python benchmarks/align.py
 	$(BIN)/python benchmarks/workbench.py
 	$(BIN)/python benchmarks/live.py
+	$(BIN)/python benchmarks/corpus.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis tools/node/node_modules
