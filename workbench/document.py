@@ -376,6 +376,13 @@ class Document:
             return True
         return self.edit(ReplaceTiers(tiers, what))
 
+    def set_template(self, template: Template) -> None:
+        """Another template (a tier's vocabulary chosen anew): the tiers checked again
+        against it, every problem and note listed anew; no time or label moves."""
+        self.template = template
+        if self.tiers is not None:
+            self._set_tiers(self.tiers)
+
     def set_tiers(self, tiers: TierSet, path: Path | None = None,
                   base: Markup | None = None) -> None:
         """A new annotation from tiers (not undoable); its speech is asked for when valid.

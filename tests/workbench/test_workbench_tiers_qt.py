@@ -101,3 +101,33 @@ def test_a_tier_name_taken_or_empty_is_refused(bench) -> None:  # type: ignore[n
     assert not menu.run("add_point")
     assert "there is a tier 'smile' already" in wb.window.statusBar().currentMessage()
     assert not menu.run("rename")
+
+
+def test_set_vocabulary_from_the_context_menu_checks_kept_and_reopened(bench, qtbot, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Tier ▸ Set vocabulary…: the coder's own list for the brow tier; a label outside it is
+    a problem at once, free labels take any; saved in the .ruthwb and applied on reopening."""
+    from workbench.qt.tiermenu import FREE, OWN
+
+    wb, actions, answers = bench
+    menu_of = wb.window.tier_menu
+    picks: list[tuple[str, bool]] = []
+    menu_of.pick = lambda *_a: picks.pop(0)
+    doc = wb.document
+    assert not [p for p in doc.problems if not p.is_note]
+    picks.append((OWN, True))
+    answers.append(("4, 1+2?", True))  # the coder's own labels: "1+2" is no longer one
+    right_click_row(wb, "brow")
+    click_menu_item(qtbot, menu_of.context, "Set vocabulary")
+    assert doc.template.vocabularies()["brow"].values == ("4", "1+2?")
+    brow_problems = [p for p in doc.problems if "brow" in str(p) and not p.is_note]
+    assert brow_problems, doc.problems
+    path = tmp_path / "own.ruthwb"
+    assert actions.save_as(path)
+    assert load_document(path).settings["vocabulary:brow"] == "values:4|1+2?"
+    picks.append((FREE, True))
+    assert menu_of.run("vocabulary")
+    assert "brow" not in doc.template.vocabularies()
+    assert not [p for p in doc.problems if "brow" in str(p) and not p.is_note]
+    with qtbot.waitSignal(wb.qdoc.busy, check_params_cb=lambda b: not b, timeout=10000):
+        wb.session.open(path)
+    assert doc.template.vocabularies()["brow"].values == ("4", "1+2?")  # the file's choice

@@ -11,6 +11,8 @@ from PySide6.QtCore import QObject, QPoint
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QInputDialog, QMainWindow, QMenu, QWidget
 
+from ruth_engine.tiers.vocabulary import Vocabulary
+from workbench import vocabularies
 from workbench.edits import AddTier, DeleteTier, Edit, MoveTier, RenameTier
 from workbench.qt.model import QtDocument
 from workbench.qt.tieredit import TierEditor
@@ -18,22 +20,30 @@ from workbench.qt.tieredit import TierEditor
 # (name, text, what it does to the chosen tier)
 COMMANDS = (("add_interval", "Add interval tier…"), ("add_point", "Add point tier…"),
             ("rename", "Rename tier…"), ("delete", "Delete tier"),
-            ("up", "Move tier up"), ("down", "Move tier down"))
+            ("up", "Move tier up"), ("down", "Move tier down"),
+            ("vocabulary", "Set vocabulary…"))
 
 Ask = Callable[[QWidget, str, str, str], tuple[str, bool]]
+Pick = Callable[[QWidget, str, str, list[str], int], tuple[str, bool]]
+FREE, OWN = "(none: free labels)", "The coder's own list…"
 
 
 def ask_name(parent: QWidget, title: str, label: str, text: str) -> tuple[str, bool]:
     return QInputDialog.getText(parent, title, label, text=text)
 
 
+def pick_item(parent: QWidget, title: str, label: str, items: list[str],
+              current: int) -> tuple[str, bool]:
+    return QInputDialog.getItem(parent, title, label, items, current, False)
+
+
 class TierMenu(QObject):
     """The Tier menu and the rows' context menu, acting on the chosen tier."""
 
     def __init__(self, window: QMainWindow, qdoc: QtDocument, editor: TierEditor,
-                 ask: Ask = ask_name) -> None:
+                 ask: Ask = ask_name, pick: Pick = pick_item) -> None:
         super().__init__(window)
-        self.window, self.qdoc, self.editor, self.ask = window, qdoc, editor, ask
+        self.window, self.qdoc, self.editor, self.ask, self.pick = window, qdoc, editor, ask, pick
         self.actions: dict[str, QAction] = {}
         self.menu = window.menuBar().addMenu("&Tier")
         for name, text in COMMANDS:
@@ -107,6 +117,48 @@ class TierMenu(QObject):
                 entry.triggered.connect(action.trigger)
         return menu
 
+    def choose_vocabulary(self, tier: str) -> bool:
+        """Tier ▸ Set vocabulary…: none (free labels), one the template defines, or the
+        coder's own list; kept in the document's settings (workbench.vocabularies)."""
+        doc = self.qdoc.document
+        template = doc.template
+        current = template.vocabularies().get(tier)
+        ids = list(vocabularies.known(template))
+        choices = [FREE] + [f"{i}: {vocabularies.known(template)[i].description}" for i in ids]
+        choices.append(OWN)
+        at = 1 + ids.index(current.id) if current is not None and current.id in ids else \
+            (len(choices) - 1 if current is not None else 0)
+        chosen, ok = self.pick(self.window, "Set vocabulary", f"Labels of tier {tier!r}:",
+                               choices, at)
+        if not ok:
+            return False
+        vocabulary: Vocabulary | None
+        if chosen == FREE:
+            vocabulary = None
+        elif chosen == OWN:
+            text, ok = self.ask(self.window, "Own vocabulary",
+                                f"The labels of {tier!r}, in coding order, separated by commas:",
+                                ", ".join(current.values) if current is not None else "")
+            if not ok:
+                return False
+            vocabulary = vocabularies.custom(tier, text.split(","))
+            if not vocabulary.entries:
+                doc.status_changed.emit("No labels given: the vocabulary is unchanged")
+                return False
+        else:
+            vocabulary = vocabularies.known(template)[chosen.split(":", 1)[0]]
+        self.set_vocabulary(tier, vocabulary)
+        return True
+
+    def set_vocabulary(self, tier: str, vocabulary: Vocabulary | None) -> None:
+        doc = self.qdoc.document
+        settings = getattr(self.window, "session").settings
+        settings[vocabularies.PREFIX + tier] = vocabularies.setting_of(vocabulary, doc.template)
+        doc.set_template(vocabularies.with_vocabulary(doc.template, doc.tiers, tier, vocabulary))
+        what = "free labels" if vocabulary is None else ", ".join(vocabulary.values[:8]) + \
+            (" …" if len(vocabulary.values) > 8 else "")
+        doc.status_changed.emit(f"Tier {tier}: {what}")
+
     def run(self, command: str) -> bool:
         """Do ``command`` on the chosen tier; False when nothing was done (refused, said on
         the status bar, or cancelled)."""
@@ -132,6 +184,8 @@ class TierMenu(QObject):
                                 chosen)
             if ok and name.strip() and name.strip() != chosen:
                 edit = RenameTier(chosen, name.strip())
+        elif command == "vocabulary":
+            return self.choose_vocabulary(chosen)
         elif command == "delete":
             edit = DeleteTier(chosen)
         elif command in ("up", "down"):

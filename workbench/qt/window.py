@@ -19,6 +19,7 @@ from workbench.qt.tiermenu import TierMenu
 from workbench.qt.export import VideoExport, export_document
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.keys import EditorKeys
+from workbench import vocabularies
 from workbench.qt.layout import make_docks
 from workbench.qt.pitchrange import pitch_range
 from workbench.qt.menus import open_path
@@ -30,6 +31,7 @@ from workbench.qt.playback import Playback
 from workbench.qt.timeline import TimelineView
 from workbench.qt.viewport import GLViewport, ImageViewport, make_viewport
 from workbench.session import Session
+from workbench.tiers import default_template
 
 class AspectBox(QWidget):
     """Holds one widget at the 4:3 of RUTH's video frames, centred in whatever space it gets."""
@@ -108,8 +110,7 @@ class MainWindow(QMainWindow):
         qdoc.busy.connect(self.busy_bar.setVisible)
         playback.state.connect(self._show_playing)
         self.setAcceptDrops(True)
-        session.opened.connect(
-            lambda _path: self.timeline.set_pitch_range(*pitch_range(session.settings)))
+        session.opened.connect(self._opened)
         self._retitle()
         self._show_time()
 
@@ -191,6 +192,13 @@ class MainWindow(QMainWindow):
             export.finished.connect(lambda ok, message: self.statusBar().showMessage(message))
         self.video_export = export
         return export
+
+    def _opened(self, _path: object) -> None:
+        """The document's own settings: its pitch range and the vocabularies it chose."""
+        self.timeline.set_pitch_range(*pitch_range(self.session.settings))
+        doc = self.qdoc.document
+        doc.set_template(vocabularies.applied(default_template(), doc.tiers,
+                                              self.session.settings))
 
     def _follow(self, t: float) -> None:
         if self.playback.playing:
