@@ -186,3 +186,57 @@ def test_the_cheat_sheet_in_the_docs_is_the_bindings() -> None:
     text = DOCS.read_text("utf-8")
     for keys, what in cheat_sheet():
         assert f"| {keys} | {what} |" in text, keys
+
+
+def test_shift_tab_plays_what_the_window_shows(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    open_example(workbench, qtbot)
+    tl = workbench.window.timeline
+    tl.wave.setXRange(2.0, 3.0, padding=0)
+    workbench.document.set_cursor(0.5)  # outside the window: Shift+Tab plays the window anyway
+    key(workbench, Qt.Key.Key_Backtab, Qt.KeyboardModifier.ShiftModifier)
+    assert workbench.playback.playing
+    assert 2.0 - 1e-6 <= workbench.playback.clock.now() <= 3.0
+    workbench.playback.stop()
+
+
+def test_cut_takes_the_annotation_away_and_paste_puts_it_back(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    open_example(workbench, qtbot)
+    nod = points(workbench, "jog_batons")[1]
+    click(workbench, "jog_batons", nod.time)
+    ctrl = Qt.KeyboardModifier.ControlModifier
+    key(workbench, Qt.Key.Key_X, ctrl)
+    assert nod not in points(workbench, "jog_batons")
+    workbench.document.set_cursor(nod.time)
+    key(workbench, Qt.Key.Key_V, ctrl)
+    assert nod in points(workbench, "jog_batons")
+
+
+def test_find_and_find_next_walk_the_labels(workbench: Workbench, qtbot, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    open_example(workbench, qtbot)
+    monkeypatch.setattr("workbench.qt.keys.QInputDialog.getText", lambda *a, **k: ("L+H", True))
+    key(workbench, Qt.Key.Key_F, Qt.KeyboardModifier.ControlModifier)
+    editor, doc = workbench.window.timeline.editor, workbench.document
+    first = (editor.tier, editor.index, doc.cursor)
+    assert editor.tier == "tones" and "L+H" in editor.chosen_item().label
+    key(workbench, Qt.Key.Key_F3)
+    assert doc.cursor > first[2] and "L+H" in editor.chosen_item().label
+    assert "Found 'L+H'" in workbench.window.statusBar().currentMessage()
+
+
+def test_a_right_click_on_an_annotation_offers_its_commands(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    open_example(workbench, qtbot)
+    brow = interval(workbench, "brow", 0)
+    tl = workbench.window.timeline
+    QTest.mouseClick(tl.graphics.viewport(), Qt.MouseButton.RightButton,
+                     pos=pixel(workbench, "brow", (brow.start + brow.end) / 2))
+    menu = workbench.window.tier_menu.context
+    assert menu is not None
+    qtbot.waitUntil(menu.isVisible)
+    texts = [a.text() for a in menu.actions()]
+    assert "Edit label" in texts and "Delete annotation" in texts and "Copy annotation" in texts
+    labels = next(a.menu() for a in menu.actions() if a.menu() is not None)
+    assert [a.text().split("\t")[0] for a in labels.actions()][:2] == list(
+        workbench.document.template.vocabularies()["brow"].values[:2])
+    delete = next(a for a in menu.actions() if a.text() == "Delete annotation")
+    QTest.mouseClick(menu, Qt.MouseButton.LeftButton, pos=menu.actionGeometry(delete).center())
+    assert workbench.document.tiers.interval_tier("brow").items == ()
