@@ -168,6 +168,10 @@ def _check(args: argparse.Namespace) -> int:
         spoken_words(markup)  # what Festival could not be asked to say
     except MarkupError as exc:
         problems += exc.problems
+    from ruth_engine.markup.spelling import misspelled_attributes
+
+    for warning in misspelled_attributes(markup):
+        print(f"warning: {warning}", file=sys.stderr)
     if problems:
         return _report(MarkupError(sorted(problems, key=lambda p: (p.line, p.column))))
     print(f"{args.markup}: OK: {len(markup.words)} words, {len(phrase_spans(markup))} phrases")

@@ -54,6 +54,7 @@ def spell_number(digits: str) -> list[str]:
 
 def _spell_integer(digits: str) -> list[str]:
     # Leading zeros (codes like "007") are read digit by digit.
-    if len(digits) > 1 and digits[0] == "0":
+    # So are numbers of 16 digits and more (without int(): Python refuses 4301 digits).
+    if len(digits) > 1 and digits[0] == "0" or len(digits) > 15:
         return [_ONES[int(d)] for d in digits]
     return number_words(int(digits))

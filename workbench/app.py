@@ -110,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     def done(result: int) -> None:
         code[0] = result
         QApplication.quit()
+    warn_state_dir(wb)
     wb.session.open(args.file or bundled_example())
     if args.screenshot is not None:
         arrange_screenshot(wb, args.screenshot, args.at, args.select, SCREENSHOT_TIMEOUT_S, done)
@@ -125,6 +126,16 @@ def run(args: argparse.Namespace) -> int:
         file_actions.close()
         wb.close()
     return code[0]
+
+
+def warn_state_dir(wb: Workbench) -> None:
+    """A state folder that cannot be used turns autosave off, with a warning: never a crash."""
+    from workbench.autosave import state_dir_problem
+
+    problem = state_dir_problem()
+    if problem is not None:
+        print(f"ruth-workbench: warning: {problem}", file=sys.stderr, flush=True)
+        wb.session.document.status_changed.emit(f"Warning: {problem}")
 
 
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:

@@ -33,6 +33,20 @@ def state_dir() -> Path:
     return Path(base) / "ruth-workbench"
 
 
+def state_dir_problem(folder: Path | None = None) -> str | None:
+    """Why the state folder cannot hold recovery files (autosave is then off), or None."""
+    folder = folder or state_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".probe-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        return (f"the state folder {folder} cannot be used ({exc.strerror or exc}): edits "
+                f"are not autosaved; set {STATE_ENV} to a writable folder")
+    return None
+
+
 def recovery_path(document: Path | None, folder: Path | None = None) -> Path:
     """The recovery file of ``document`` (one per document path; one for untitled)."""
     folder = folder or state_dir()
@@ -75,6 +89,7 @@ class Autosaver:
         self._first: float | None = None  # first change not yet written
         self._last = 0.0
         self.writes = 0
+        self.failure: str | None = None  # why the last write failed, if it did
 
     def _text(self) -> str | None:
         doc = self._snapshot()
@@ -95,7 +110,7 @@ class Autosaver:
         self._clean_text = self._text()
         self._first = None
         if remove:
-            self.target.unlink(missing_ok=True)
+            _remove(self.target)
 
     def changed(self) -> None:
         now = self._clock()
@@ -120,11 +135,25 @@ class Autosaver:
         self._first = None
         if text is None or text == self._clean_text:
             return False
-        self.target.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(self.target, text)
+        try:
+            self.target.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_text(self.target, text)
+        except OSError as exc:  # an unusable state folder: say so once, keep editing
+            self.failure = (f"autosave failed: {self.target.parent} cannot hold the recovery "
+                            f"file ({exc.strerror or exc}); set {STATE_ENV} to a writable "
+                            "folder")
+            return False
+        self.failure = None
         self.writes += 1
         return True
 
     def discard(self) -> None:
         self._first = None
-        self.target.unlink(missing_ok=True)
+        _remove(self.target)
+
+
+def _remove(path: Path) -> None:
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass  # a state folder that cannot be used (e.g. below a file) holds no recovery file

@@ -17,12 +17,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
+from ruth_engine.bounds import MAX_TIME_S
 from ruth_engine.errors import MarkupError, RuthError
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import parse_markup
 from ruth_engine.markup.writer import format_markup
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
+from ruth_engine.tiers.template import available_templates
 
 FORMAT = "ruth-workbench"
 VERSION = 1
@@ -30,6 +32,8 @@ SUFFIX = ".ruthwb"
 FESTIVAL, RECORDING = "festival", "recording"
 MODES = (FESTIVAL, RECORDING)
 DEFAULT_TEMPLATE = "ruth-coding"
+MAX_DOCUMENT_CHARS = 50_000_000
+MAX_OFFSET_S = MAX_TIME_S
 Setting = str | int | float | bool | None
 
 
@@ -105,11 +109,7 @@ def load_document(path: str | Path) -> WorkbenchFile:
 
 def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
     """A document from its JSON ``text``; relative media paths are taken from ``base``."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise DocumentFileError(source, exc.lineno, f"not JSON: {exc.msg} at column "
-                                f"{exc.colno}; expected a {FORMAT} document") from exc
+    data = _json(text, source)
     reader = _Reader(text, source)
     top = reader.table(data, "the document")
     if top.get("format") != FORMAT:
@@ -129,16 +129,44 @@ def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
                          Path(recovery_of) if isinstance(recovery_of, str) else None)
 
 
+def _json(text: str, source: str) -> Any:
+    """Strict JSON: NaN and Infinity refused, numbers and nesting bounded."""
+    if len(text) > MAX_DOCUMENT_CHARS:
+        raise DocumentFileError(source, 0, f"the file has {len(text)} characters; a "
+                                f"{FORMAT} document has at most {MAX_DOCUMENT_CHARS}")
+
+    def constant(name: str) -> Any:
+        raise ValueError(f"{name} is not a number JSON allows")
+
+    try:
+        return json.loads(text, parse_constant=constant)
+    except json.JSONDecodeError as exc:
+        raise DocumentFileError(source, exc.lineno, f"not JSON: {exc.msg} at column "
+                                f"{exc.colno}; expected a {FORMAT} document") from exc
+    except RecursionError:
+        raise DocumentFileError(source, 0, f"the JSON is nested too deeply; expected a {FORMAT} "
+                                "document (a few levels)") from None
+    except ValueError as exc:  # NaN/Infinity, or a number of 4301+ digits
+        raise DocumentFileError(source, 0, f"not a number this workbench reads ({exc}); "
+                                f"expected a {FORMAT} document") from None
+
+
 def _media(top: dict[str, Any], reader: _Reader, base: Path) -> Media:
     mode = reader.choice(top, "mode", MODES, FESTIVAL)
     voice = reader.choice(top, "voice", tuple(sorted(VOICES)), DEFAULT_VOICE)
     template = top.get("template", DEFAULT_TEMPLATE)
     if not isinstance(template, str) or not template:
         reader.fail("template", f"expected a template name, found {template!r}")
+    known = available_templates()
+    if template not in known:
+        reader.fail("template", f"\"template\": {template[:80]!r} is not a corpus template; "
+                    f"expected one of {', '.join(known)} (a name, not a path)")
     media = reader.table(top.get("media", {}), "media")
     offset = media.get("footage_offset_s", 0.0)
-    if not isinstance(offset, (int, float)) or isinstance(offset, bool) or offset != offset:
-        reader.fail("footage_offset_s", f"expected seconds (a number), found {offset!r}")
+    if not isinstance(offset, (int, float)) or isinstance(offset, bool) \
+            or not -MAX_OFFSET_S <= offset <= MAX_OFFSET_S:
+        reader.fail("footage_offset_s", f"expected seconds (a number from {-MAX_OFFSET_S:g} to "
+                    f"{MAX_OFFSET_S:g}), found {offset!r}")
     found = Media(mode, voice, reader.path(media, "recording", base),
                   reader.path(media, "footage", base), float(offset), template)
     if found.mode == RECORDING and found.recording is None:

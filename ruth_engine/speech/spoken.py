@@ -16,6 +16,7 @@ from ruth_engine.errors import MarkupError, Problem
 from ruth_engine.markup.model import Markup, Word
 from ruth_engine.numbers import spell_number
 
+MAX_WORD_CHARS = 100  # the longest English words have about 45 letters
 _ALLOWED = re.compile(r"[a-z0-9'.,\-]+")
 _PART = re.compile(r"[a-z']+|[0-9]+(?:,[0-9]{3})*(?:\.[0-9]+)?")
 POS_VALUE = re.compile(r"[a-z$]{1,6}")  # Festival's part-of-speech tags: nn, vb, jj, ...
@@ -45,6 +46,10 @@ def spoken_words(markup: Markup) -> tuple[SpokenWord, ...]:
 
 
 def _parts(word: Word, source: str) -> tuple[tuple[str, ...], Problem | None]:
+    if len(word.text) > MAX_WORD_CHARS:
+        return (), Problem(source, word.line, word.column, word.text[:20] + "...",
+                           f"word of {len(word.text)} characters cannot be spoken: at most "
+                           f"{MAX_WORD_CHARS}")
     plain = _plain(word.text)
     parts: list[str] = []
     if _ALLOWED.fullmatch(plain):

@@ -19,14 +19,15 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree import ElementTree as ET
-from xml.parsers import expat
 
+from ruth_engine.bounds import MAX_TIME_S, OutOfBounds, whole_number
 from ruth_engine.fileio import atomic_write_bytes
 from ruth_engine.tiers.errors import TierError, TierFormatError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
 from ruth_engine.tiers.vocabulary import Vocabulary
 
 POINT_MS = 1
+MAX_MS = int(MAX_TIME_S * 1000)
 POINT_SUFFIX = "-points"
 XMIN_PROPERTY, XMAX_PROPERTY = "ruth:xmin", "ruth:xmax"
 SCHEMA_URL = "http://www.mpi.nl/tools/elan/EAFv3.0.xsd"
@@ -217,29 +218,51 @@ class Node:
 
 
 def parse_xml(data: bytes, source: str) -> Node:
-    """The document element of ``data``; TierFormatError with the line if it is not XML."""
-    parser = expat.ParserCreate()
+    """The document element of ``data``; TierFormatError with the line if it is not XML.
+
+    Read with defusedxml: an entity declaration (the "billion laughs" bomb, XXE) or an
+    external reference is an error naming the file and line, never expanded or fetched.
+    """
+    import defusedxml.sax
+    from defusedxml.common import DefusedXmlException
+    from xml.sax import SAXParseException
+    from xml.sax.handler import ContentHandler
+    from xml.sax.xmlreader import AttributesImpl, Locator
+
     stack: list[Node] = [Node("", {}, 0)]
+    where: list[Locator] = []
 
-    def start(tag: str, attrs: dict[str, str]) -> None:
-        node = Node(tag, attrs, parser.CurrentLineNumber)
-        stack[-1].children.append(node)
-        stack.append(node)
+    class Builder(ContentHandler):
+        def setDocumentLocator(self, locator: Locator) -> None:
+            where.append(locator)
 
-    def end(tag: str) -> None:
-        stack.pop()
+        def startElement(self, name: str, attrs: AttributesImpl) -> None:
+            node = Node(name, dict(attrs), where[0].getLineNumber() if where else 0)
+            stack[-1].children.append(node)
+            stack.append(node)
 
-    def chars(text: str) -> None:
-        stack[-1].text += text
+        def endElement(self, name: str) -> None:
+            stack.pop()
 
-    parser.StartElementHandler, parser.EndElementHandler = start, end
-    parser.CharacterDataHandler = chars
+        def characters(self, content: str) -> None:
+            stack[-1].text += content
+
     try:
-        parser.Parse(data, True)
-    except expat.ExpatError as exc:
-        raise TierFormatError(source, f"not well-formed XML ({expat.errors.messages[exc.code]},"
-                              f" column {exc.offset + 1}); expected an ELAN .eaf file",
-                              exc.lineno) from exc
+        defusedxml.sax.parseString(data, Builder(), forbid_dtd=False, forbid_entities=True,
+                                   forbid_external=True)
+    except SAXParseException as exc:
+        raise TierFormatError(source, f"not well-formed XML ({exc.getMessage()}, column "
+                              f"{exc.getColumnNumber() + 1}); expected an ELAN .eaf file",
+                              exc.getLineNumber()) from exc
+    except DefusedXmlException as exc:
+        line = where[0].getLineNumber() if where else None
+        name = getattr(exc, "name", None) or getattr(exc, "sysid", None) or ""
+        raise TierFormatError(source, f"the XML's DOCTYPE declares an entity or refers to an "
+                              f"external file ({type(exc).__name__}: {name!r}); that is refused, "
+                              "never expanded or fetched (expected an ELAN .eaf file, which "
+                              "has neither)", line) from exc
+    if not stack[0].children:
+        raise TierFormatError(source, "no XML element in the file; expected an ELAN .eaf file")
     return stack[0].children[0]
 
 
@@ -281,9 +304,11 @@ def _time_slots(doc: _Doc) -> dict[str, int | None]:
     slots: dict[str, int | None] = {}
     for node in orders[0].all("TIME_SLOT"):
         value = node.attrs.get("TIME_VALUE")
-        if value is not None and not value.strip().isdigit():
-            raise doc.fail(node, f"TIME_VALUE {value!r} is not a whole number of milliseconds")
-        slots[doc.attr(node, "TIME_SLOT_ID")] = None if value is None else int(value)
+        try:
+            ms = None if value is None else whole_number(value, "TIME_VALUE", MAX_MS)
+        except OutOfBounds as exc:
+            raise doc.fail(node, f"{exc} of milliseconds") from None
+        slots[doc.attr(node, "TIME_SLOT_ID")] = ms
     return slots
 
 

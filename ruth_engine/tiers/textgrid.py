@@ -18,6 +18,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+from ruth_engine.bounds import MAX_COUNT, OutOfBounds, seconds, whole_number
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.tiers.errors import TierError, TierFormatError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
@@ -147,13 +148,19 @@ class _Reader:
         token = self._next(what)
         if token.kind != "num":
             raise self._fail(token, what + " (a number)")
-        return float(token.text)
+        try:
+            return seconds(float(token.text), what)
+        except OutOfBounds as exc:
+            raise TierFormatError(self.source, str(exc), token.line) from None
 
     def count(self, what: str) -> int:
         token = self._next(what)
-        if token.kind != "num" or not token.text.isdigit():
+        if token.kind != "num":
             raise self._fail(token, what + " (a whole number)")
-        return int(token.text)
+        try:
+            return whole_number(token.text, what, MAX_COUNT)
+        except OutOfBounds as exc:
+            raise TierFormatError(self.source, str(exc), token.line) from None
 
     def flag(self, what: str) -> str:
         token = self._next(what)

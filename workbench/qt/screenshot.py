@@ -42,7 +42,10 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
 
     def loaded(ok: bool) -> None:
         if not ok:
-            print(f"ruth-workbench: {status[-1] if status else 'loading failed'}", file=sys.stderr)
+            # A file that cannot even be read says so before this was wired: the window's
+            # status bar has the reason then.
+            reason = status[-1] if status else wb.window.statusBar().currentMessage()
+            print(f"ruth-workbench: {reason or 'loading failed'}", file=sys.stderr)
             done(1)
             return
         place(wb, at, select)
