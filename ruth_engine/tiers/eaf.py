@@ -237,7 +237,7 @@ def parse_xml(data: bytes, source: str) -> Node:
             where.append(locator)
 
         def startElement(self, name: str, attrs: AttributesImpl) -> None:
-            node = Node(name, dict(attrs), where[0].getLineNumber() if where else 0)
+            node = Node(name, dict(attrs), (where[0].getLineNumber() or 0) if where else 0)
             stack[-1].children.append(node)
             stack.append(node)
 
@@ -252,7 +252,7 @@ def parse_xml(data: bytes, source: str) -> Node:
                                    forbid_external=True)
     except SAXParseException as exc:
         raise TierFormatError(source, f"not well-formed XML ({exc.getMessage()}, column "
-                              f"{exc.getColumnNumber() + 1}); expected an ELAN .eaf file",
+                              f"{(exc.getColumnNumber() or 0) + 1}); expected an ELAN .eaf file",
                               exc.getLineNumber()) from exc
     except DefusedXmlException as exc:
         line = where[0].getLineNumber() if where else None
