@@ -21,6 +21,7 @@ from pathlib import Path
 
 from ruth_engine.errors import CorpusError, RuthError
 from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.lifetime import die_with_parent
 from ruth_engine.markup.model import Markup
 
 AUDIO_SUFFIXES = (".wav", ".flac", ".ogg", ".aif", ".aiff", ".mp3", ".m4a", ".mp4", ".mov",
@@ -47,10 +48,61 @@ class Outcome:
     name: str
     status: str  # "done", "skipped" (finished before, inputs unchanged) or "failed"
     message: str = ""
+    output: str = ""  # the item's output folder (below OUT_DIR), "" if it has none
 
 
 def discover(corpus: Path) -> tuple[list[Item], list[Outcome]]:
-    """The items of a corpus, and an outcome for each recording without an annotation."""
+    """The items of a corpus, and an outcome for each recording without an annotation or
+    whose output would collide with another's (both refused, before anything runs)."""
+    items, refused = _discover(corpus)
+    items, colliding = refuse_collisions(items)
+    return items, refused + colliding
+
+
+def refuse_collisions(items: list[Item]) -> tuple[list[Item], list[Outcome]]:
+    """Items that would write the same output (``take.wav`` and ``take.flac`` both into
+    OUT/take/, or an item's folder where another writes a file), each refused with a
+    message naming every input concerned; the others are kept."""
+    claims: dict[str, list[Item]] = {}
+    for item in items:
+        claims.setdefault(item.name, []).append(item)
+    taken = {REPORT: "the batch report"}  # paths below OUT that are files
+    for item in items:
+        taken |= {f"{item.name}/{name}": f"a file of {item.audio}" for name in _files_of(item)}
+    refused: dict[Path, str] = {}
+    for name, group in claims.items():
+        if len(group) > 1:
+            inputs = ", ".join(str(i.audio) for i in group)
+            for item in group:
+                refused[item.audio] = (f"{inputs} would all be written to {name}/: rename "
+                                       "all but one (nothing was run for them)")
+            continue
+        parts = name.split("/")
+        clash = next((p for p in ("/".join(parts[:n]) for n in range(1, len(parts) + 1))
+                      if p in taken), None)
+        if clash is not None:
+            refused[group[0].audio] = (f"{group[0].audio}: its output folder {name}/ would "
+                                       f"take the place of {taken[clash]} ({clash}): rename "
+                                       "it (nothing was run for it)")
+    kept = [i for i in items if i.audio not in refused]
+    # named with their suffixes, so that the report has each input once ("take.wav", "take.flac")
+    outcomes = [Outcome(i.name + i.audio.suffix, "failed", refused[i.audio]) for i in items
+                if i.audio in refused]
+    return kept, outcomes
+
+
+def _files_of(item: Item) -> tuple[str, ...]:
+    """The names of the files an item writes into its folder."""
+    from ruth_engine.align.command import RESERVED, SCHEDULE_NAME
+    from ruth_engine.audio import SOUNDFILE_SUFFIXES
+    from ruth_engine.pitch import TRACKS_NAME
+
+    audio = item.audio.name if (item.audio.suffix.lower() in SOUNDFILE_SUFFIXES
+                                and item.audio.name not in RESERVED) else item.audio.stem + ".wav"
+    return (audio, SCHEDULE_NAME, TRACKS_NAME, VIDEO_NAME, MARKER)
+
+
+def _discover(corpus: Path) -> tuple[list[Item], list[Outcome]]:
     if not corpus.is_dir():
         raise CorpusError(f"{corpus}: no such corpus folder")
     items, orphans = [], []
@@ -102,7 +154,8 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
     for item in items:
         key = fingerprint(item, video, rules)
         if is_finished(out, item, key):
-            outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged"))
+            outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged",
+                                    item.name))
         else:
             todo.append((item, key))
     for outcome in _run_all(todo, out, jobs, video, rules, progress):
@@ -119,7 +172,8 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
     workers = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
     # "spawn": each worker starts clean (no Festival pipes or GL state inherited).
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                             initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
         futures: dict[Future[Outcome], Item] = {
             pool.submit(process_item, item, key, out, video, rules): item for item, key in todo}
         for done, future in enumerate(as_completed(futures), start=1):
@@ -138,7 +192,7 @@ def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | Non
         _process(item, key, out / item.name, video, rules)
     except (RuthError, OSError) as exc:
         return Outcome(item.name, "failed", str(exc))
-    return Outcome(item.name, "done")
+    return Outcome(item.name, "done", output=item.name)
 
 
 def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None) -> None:
