@@ -15,6 +15,7 @@ import queue
 import shutil
 import subprocess
 import threading
+import time
 from collections import deque
 from importlib import resources
 from pathlib import Path
@@ -24,6 +25,8 @@ from ruth_engine.errors import FestivalError
 
 RUTH_SCM = Path(str(resources.files("ruth_engine") / "data" / "ruth.scm"))
 START_TIMEOUT_S = 20.0
+STALL_S = 5.0  # no reply line and no CPU time used for this long: Festival is hung
+POLL_S = 0.25
 INSTALL_HINT = "install it with `make setup` (Debian: apt-get install festival festlex-cmu ...)"
 
 Reply = list[list[str]]  # the fields after "RUTH<TAB>id<TAB>", one list per line
@@ -32,8 +35,9 @@ Reply = list[list[str]]  # the fields after "RUTH<TAB>id<TAB>", one list per lin
 class FestivalProcess:
     """Talks to one Festival child; restarts it after any failure."""
 
-    def __init__(self, executable: str = "festival") -> None:
+    def __init__(self, executable: str = "festival", stall_s: float | None = None) -> None:
         self.executable = executable
+        self.stall_s = STALL_S if stall_s is None else stall_s
         self._proc: subprocess.Popen[bytes] | None = None
         self._lines: queue.Queue[str | None] = queue.Queue()
         self._stderr: deque[str] = deque(maxlen=40)
@@ -124,12 +128,24 @@ class FestivalProcess:
             self._fail(f"Festival died before it could take a request ({exc})")
 
     def _collect(self, request_id: str, timeout_s: float) -> Reply:
+        """The reply to ``request_id``. A watchdog on progress: Festival that writes nothing
+        for :data:`STALL_S` while it uses no CPU (stopped, or blocked) is hung, and is
+        stopped then; ``timeout_s`` only bounds a Festival that keeps computing."""
         reply: Reply = []
+        deadline = time.monotonic() + timeout_s
+        watch = _Progress(self._proc.pid if self._proc is not None else None)
         while True:
             try:
-                line = self._lines.get(timeout=timeout_s)
+                line = self._lines.get(timeout=POLL_S)
             except queue.Empty:
-                self._fail(f"Festival did not answer within {timeout_s:.0f} s and was stopped")
+                if time.monotonic() > deadline:
+                    self._fail(f"Festival did not answer within {timeout_s:.0f} s and was stopped")
+                stalled = watch.stalled_s()
+                if stalled >= self.stall_s:
+                    self._fail(f"Festival stopped making progress (no answer and no CPU use "
+                               f"for {stalled:.0f} s) and was stopped")
+                continue
+            watch.answered()
             if line is None:
                 self._fail("Festival died")
             fields = line.split("\t")
@@ -160,3 +176,37 @@ class FestivalProcess:
         assert proc.stderr is not None
         for raw in proc.stderr:
             self._stderr.append(raw.decode("utf-8", "replace").rstrip())
+
+
+class _Progress:
+    """How long a child has shown no sign of work: no reply line, no CPU time, not runnable.
+
+    Reads ``/proc/PID/stat`` (state, utime, stime); where there is no /proc, a child that
+    does not answer is taken to be working (the request's timeout still bounds it).
+    """
+
+    def __init__(self, pid: int | None) -> None:
+        self.pid = pid
+        self._since = time.monotonic()
+        self._cpu = self._sample()
+
+    def answered(self) -> None:
+        self._since = time.monotonic()
+
+    def stalled_s(self) -> float:
+        now, sample = time.monotonic(), self._sample()
+        if sample is None or sample[0] in "RD" or sample[1] != (self._cpu or ("", -1))[1]:
+            self._since, self._cpu = now, sample  # running, or used CPU since last look
+            return 0.0
+        return now - self._since
+
+    def _sample(self) -> tuple[str, int] | None:
+        if self.pid is None:
+            return None
+        try:
+            with open(f"/proc/{self.pid}/stat", "rb") as handle:
+                fields = handle.read().rsplit(b")", 1)[1].split()
+        except (OSError, IndexError):
+            return None
+        # after the command: state, ppid, ..., utime (14th field) and stime (15th)
+        return fields[0].decode("ascii", "replace"), int(fields[11]) + int(fields[12])
