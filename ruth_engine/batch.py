@@ -144,21 +144,23 @@ def is_finished(out: Path, item: Item, key: str) -> bool:
 
 
 def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
-              rules: Path | None = None, progress: Progress | None = None) -> list[Outcome]:
-    """Process every unfinished item; write OUT/batch-report.json; return every outcome."""
+              rules: Path | None = None, progress: Progress | None = None,
+              channel: int | None = None) -> list[Outcome]:
+    """Process every unfinished item; write OUT/batch-report.json; return every outcome.
+    ``channel``: the channel of multichannel recordings to use (1-based; default chosen)."""
     items, outcomes = discover(corpus)
     if not items and not outcomes:
         raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
     out.mkdir(parents=True, exist_ok=True)
     todo = []
     for item in items:
-        key = fingerprint(item, video, rules)
+        key = fingerprint(item, video, rules) + (f"-channel{channel}" if channel else "")
         if is_finished(out, item, key):
             outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged",
                                     item.name))
         else:
             todo.append((item, key))
-    for outcome in _run_all(todo, out, jobs, video, rules, progress):
+    for outcome in _run_all(todo, out, jobs, video, rules, progress, channel):
         outcomes.append(outcome)
     outcomes.sort(key=lambda o: o.name)
     atomic_write_text(out / REPORT, json.dumps([asdict(o) for o in outcomes], indent=1) + "\n")
@@ -166,7 +168,8 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
 
 
 def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
-             rules: Path | None, progress: Progress | None) -> Iterator[Outcome]:
+             rules: Path | None, progress: Progress | None,
+             channel: int | None = None) -> Iterator[Outcome]:
     if not todo:
         return
     workers = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
@@ -175,7 +178,8 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
     with ProcessPoolExecutor(max_workers=workers, mp_context=context,
                              initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
         futures: dict[Future[Outcome], Item] = {
-            pool.submit(process_item, item, key, out, video, rules): item for item, key in todo}
+            pool.submit(process_item, item, key, out, video, rules, channel): item
+            for item, key in todo}
         for done, future in enumerate(as_completed(futures), start=1):
             item = futures[future]
             try:
@@ -186,22 +190,26 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
                 progress(done, len(todo))
 
 
-def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None) -> Outcome:
-    """Align one item and write its folder; any RuthError or OSError becomes a failure."""
+def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None,
+                 channel: int | None = None) -> Outcome:
+    """Align one item and write its folder; any RuthError or OSError becomes a failure.
+    A done item's message says how a multichannel recording was made one."""
+    notes: list[str] = []
     try:
-        _process(item, key, out / item.name, video, rules)
+        _process(item, key, out / item.name, video, rules, channel, notes)
     except (RuthError, OSError) as exc:
         return Outcome(item.name, "failed", str(exc))
-    return Outcome(item.name, "done", output=item.name)
+    return Outcome(item.name, "done", "; ".join(notes), output=item.name)
 
 
-def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None) -> None:
+def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None,
+             channel: int | None = None, notes: list[str] | None = None) -> None:
     from ruth_engine.align.command import aligned_files
     from ruth_engine.schedule.rules import load_rules
 
     (folder / MARKER).unlink(missing_ok=True)
     markup, plain = read_annotation(item.annotation)
-    files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules))
+    files, schedule = aligned_files(item.audio, markup, plain, load_rules(rules), channel, notes)
     write_files(folder, files)
     if video:
         from ruth_engine.render.video import render_video

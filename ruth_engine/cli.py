@@ -135,7 +135,14 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     source.add_argument("--textgrid", metavar="FILE", help="a TextGrid with a words tier")
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    _add_channel_option(p)
     p.set_defaults(run=_align)
+
+
+def _add_channel_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--channel", type=int, metavar="N", help="use channel N (1-based) of a "
+                   "multichannel recording; default: the channels mixed, or the channel with "
+                   "the most speech energy where mixing loses it (antiphase, noise on one)")
 
 
 def _align(args: argparse.Namespace) -> int:
@@ -392,6 +399,7 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="processes in parallel (default: one per core)")
     p.add_argument("--video", action="store_true", help="also render OUT_DIR/<name>/video.mp4")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
+    _add_channel_option(p)
     p.set_defaults(run=_batch)
 
 
@@ -401,7 +409,8 @@ def _batch(args: argparse.Namespace) -> int:
     if args.jobs < 0:
         raise CorpusError(f"--jobs {args.jobs}: expected 0 (one per core) or more")
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
-                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr))
+                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr),
+                         channel=args.channel)
     for outcome in outcomes:
         if outcome.status == "failed":
             print(f"failed:  {outcome.name}: {outcome.message}", file=sys.stderr)

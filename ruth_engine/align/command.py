@@ -11,7 +11,7 @@ from typing import Any
 from ruth_engine.align.aligner import align_markup
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.align.prosody import with_prosody
-from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio
+from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio_noted
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import validate
@@ -28,7 +28,9 @@ RESERVED = {SCHEDULE_NAME, TRACKS_NAME}
 def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]]:
     """The files to write into ``args.out`` and the lines to print."""
     markup, plain = transcript(args)
-    files, schedule = aligned_files(Path(args.audio), markup, plain, load_rules(args.rules))
+    notes: list[str] = []
+    files, schedule = aligned_files(Path(args.audio), markup, plain, load_rules(args.rules),
+                                    channel=getattr(args, "channel", None), notes=notes)
     name = schedule.audio
     out = Path(args.out)
     lines = [f"{len(markup.words)} words, {len(schedule.syllables)} syllables, "
@@ -36,14 +38,19 @@ def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]
              f"{schedule.duration:.2f} s of recorded speech",
              f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
              f"tracks:   {out / TRACKS_NAME}"]
-    return files, lines
+    return files, lines + [f"channels: {note}" for note in notes]
 
 
-def aligned_files(audio: Path, markup: Markup, plain: bool,
-                  rules: Rules) -> tuple[dict[str, bytes], Schedule]:
+def aligned_files(audio: Path, markup: Markup, plain: bool, rules: Rules,
+                  channel: int | None = None, notes: list[str] | None = None
+                  ) -> tuple[dict[str, bytes], Schedule]:
     """Align ``markup`` (``plain``: made from a bare transcript, phrased by pauses) with
-    the recording; the output files by name (audio copy, schedule, tracks) and the schedule."""
-    samples, rate = read_audio(audio)
+    the recording; the output files by name (audio copy, schedule, tracks) and the schedule.
+    ``channel``: the recording's channel to use (1-based; default chosen by
+    ``ruth_engine.audio.choose_channel``); how the channels were made one goes to ``notes``."""
+    samples, rate, note = read_audio_noted(audio, channel)
+    if note and notes is not None:
+        notes.append(note)
     utterance = align_markup(samples, rate, markup, source=str(audio))
     if plain:
         markup = with_pause_tones(markup, utterance)
