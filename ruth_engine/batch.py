@@ -16,7 +16,7 @@ import multiprocessing
 import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from ruth_engine.errors import CorpusError, RuthError
@@ -246,5 +246,12 @@ def _tiers_markup(path: Path) -> Markup:
     from ruth_engine.tiers.eaf import load_eaf
     from ruth_engine.tiers.textgrid import load_textgrid
 
+    from ruth_engine.tiers.errors import TierError, TierFormatError
+
     tierset = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
-    return tiers_to_markup(tierset)
+    try:  # problems of the tiers' content are named by the file they came from
+        return replace(tiers_to_markup(tierset), source=str(path))
+    except TierFormatError:
+        raise
+    except TierError as exc:
+        raise TierFormatError(str(path), str(exc)) from exc

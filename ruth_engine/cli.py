@@ -16,7 +16,7 @@ from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
-from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.fileio import OutputPathError, atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
 from ruth_engine.markup.writer import format_markup
@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError)
+             TierError, CorpusError, AnimationConfigError, ParamError, OutputPathError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 

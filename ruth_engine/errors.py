@@ -22,7 +22,9 @@ class Problem:
     expected: tuple[str, ...] = ()  # what would have been accepted there
 
     def __str__(self) -> str:
-        text = f"{self.source}:{self.line}:{self.column}: {self.message}"
+        # line 0: not known (markup made from tiers); the file is named alone then
+        where = f"{self.source}:{self.line}:{self.column}" if self.line else self.source
+        text = f"{where}: {self.message}"
         if self.token:
             text += f" (found {self.token!r})"
         if self.expected:

@@ -35,6 +35,12 @@ class NothingToExport(RuthError):
     pass
 
 
+def cannot_open(path: Path, exc: Exception) -> str:
+    """"Cannot open FILE: why", the file named once (most errors start with it already)."""
+    text = str(exc)
+    return f"Cannot open {text}" if text.startswith(str(path)) else f"Cannot open {path}: {text}"
+
+
 def open_path(session: Session, path: Path) -> int | None:
     """Open any kind the workbench reads (OPENABLE); the request id, or None when the file
     could not be read (said on the status bar; the document on screen stays)."""
@@ -52,7 +58,7 @@ def open_path(session: Session, path: Path) -> int | None:
             markup, plain = read_transcript(transcript)
             return open_recording(session, path, markup, plain)
     except (OSError, RuthError) as exc:
-        session.document.status_changed.emit(f"Cannot open {path}: {exc}")
+        session.document.status_changed.emit(cannot_open(path, exc))
         return None
     session.document.status_changed.emit(
         f"Cannot open {path}: expected a file ending in {', '.join(OPENABLE)}")

@@ -54,7 +54,9 @@ class Session:
         try:
             markup = read_markup(path)
         except (OSError, RuthError) as exc:
-            doc.status_changed.emit(f"Cannot open {path}: {exc}")
+            from workbench.files import cannot_open
+
+            doc.status_changed.emit(cannot_open(path, exc))
             return None
         doc.set_markup(markup, path)
         self.opened.emit(path)

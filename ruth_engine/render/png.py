@@ -24,6 +24,6 @@ def encode_png(rgb: NDArray[np.uint8]) -> bytes:
 
 def write_png(rgb: NDArray[np.uint8], path: Path) -> None:
     """Write atomically: a failed write leaves no half-written file behind."""
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_bytes(encode_png(rgb))
-    tmp.replace(path)
+    from ruth_engine.fileio import atomic_write_bytes
+
+    atomic_write_bytes(path, encode_png(rgb))  # errors name ``path``, not a temporary file

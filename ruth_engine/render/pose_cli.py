@@ -10,6 +10,7 @@ import argparse
 import sys
 from typing import Any
 
+from ruth_engine.fileio import OutputPathError
 from ruth_engine.errors import RuthError
 from ruth_engine.face.params import PARAMETER_NAMES, POSE, ParamError, parse_params
 
@@ -54,6 +55,9 @@ def run_pose(args: argparse.Namespace) -> int:
         from ruth_engine.render.offscreen import render_png
 
         render_png(params, args.output, size=args.size, view=args.view)
+    except OutputPathError as exc:
+        print(f"ruth pose: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     except (RuthError, OSError) as exc:
         print(f"ruth pose: {exc}", file=sys.stderr)
         return EXIT_FAILURE
