@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, TextIO
 
 from ruth_engine import __version__
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.animate.errors import AnimationConfigError
+from ruth_engine.animate.errors import AnimationConfigError, AnimationError
 from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
@@ -31,7 +31,8 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError, OutputPathError)
+             TierError, CorpusError, AnimationConfigError, ParamError, OutputPathError,
+             AnimationError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
 
 
@@ -50,6 +51,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except (RuthError, OSError) as exc:
         print(f"ruth: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except RecursionError:
+        print("ruth: error: the input is nested too deeply to read", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # a bug: said in one line, never a traceback (tests/fuzz finds them)
+        print(f"ruth: internal error (please report it): {type(exc).__name__}: {exc}",
+              file=sys.stderr)
         return EXIT_FAILED
 
 

@@ -8,6 +8,7 @@ from dataclasses import MISSING, asdict, fields
 from pathlib import Path
 from typing import Any
 
+from ruth_engine.bounds import MAX_TIME_S
 from ruth_engine.errors import ScheduleError
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.schedule.model import (FORMAT, VERSION, Action, Phone, Phrase, Schedule,
@@ -55,6 +56,10 @@ def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ScheduleError(f"{source}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from exc
+    except RecursionError:
+        raise ScheduleError(f"{source}: the JSON is nested too deeply for a schedule") from None
+    except ValueError as exc:  # a number of 4301+ digits
+        raise ScheduleError(f"{source}: not a number a schedule can hold ({exc})") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ScheduleError(f"{source}: not a RUTH schedule (expected \"format\": \"{FORMAT}\")")
     if data.get("version") != VERSION or isinstance(data.get("version"), bool):
@@ -132,6 +137,9 @@ def _finite(value: Any, name: str, source: str) -> float:
         number = math.inf
     if not math.isfinite(number):
         raise ScheduleError(f"{source}: {name} is not a finite number")
+    if abs(number) > MAX_TIME_S:
+        raise ScheduleError(f"{source}: {name} = {number!r} is out of bounds (at most "
+                            f"{MAX_TIME_S:g} in size)")
     return number
 
 

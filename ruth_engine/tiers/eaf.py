@@ -254,6 +254,9 @@ def parse_xml(data: bytes, source: str) -> Node:
         raise TierFormatError(source, f"not well-formed XML ({exc.getMessage()}, column "
                               f"{(exc.getColumnNumber() or 0) + 1}); expected an ELAN .eaf file",
                               exc.getLineNumber()) from exc
+    except LookupError as exc:  # <?xml encoding="..."?> that Python does not know
+        raise TierFormatError(source, f"the XML declares an unknown encoding ({exc}); expected "
+                              "an ELAN .eaf file in UTF-8", 1) from exc
     except DefusedXmlException as exc:
         line = where[0].getLineNumber() if where else None
         name = getattr(exc, "name", None) or getattr(exc, "sysid", None) or ""
@@ -291,6 +294,11 @@ def parse_eaf(data: bytes, source: str = "<string>") -> TierSet:
     spans: dict[str, tuple[int, int]] = {}
     tiers = [_read_tier(doc, node, slots, spans, points) for node in root.all("TIER")]
     xmin, xmax = _span(doc, slots)
+    for tier in tiers:  # times are kept to the ms: a time rounded past the span widens it
+        if tier.items:
+            first, last = tier.items[0], tier.items[-1]
+            xmin = min(xmin, first.start if isinstance(first, Interval) else first.time)
+            xmax = max(xmax, last.end if isinstance(last, Interval) else last.time)
     try:
         return TierSet(xmin, xmax, tuple(tiers), name=Path(source).stem)
     except TierError as exc:

@@ -95,8 +95,10 @@ class _Token:
     line: int
 
 
-_TOKEN = re.compile(r'"(?:[^"]|"")*"|<[A-Za-z]+>|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?'
-                    r'|\[[^\]\n]*\]|![^\n]*|[A-Za-z_]+|\S', re.DOTALL)
+# An index "[n]" is bounded, so that a line of "[[[[..." is not scanned again from every
+# "[" (seconds for 20,000 of them).
+_TOKEN = re.compile(r'"(?:[^"]|"")*"|<[A-Za-z]+>|[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?'
+                    r'|\[[^\]\n]{0,40}\]|![^\n]*|[A-Za-z_]+|\S', re.DOTALL)
 
 
 def _tokens(text: str) -> Iterator[_Token]:
@@ -112,7 +114,7 @@ def _tokens(text: str) -> Iterator[_Token]:
             yield _Token("str", raw[1:-1].replace('""', '"'), line)
         elif first == "<":
             yield _Token("flag", raw, line)
-        elif first.isdigit() or first in "+-." and len(raw) > 1:
+        elif first in "0123456789" or first in "+-." and len(raw) > 1:  # not "³"
             yield _Token("num", raw, line)
         # labels (xmin =, item), [n] indices and ! comments are skipped, as Praat does
     yield _Token("end", "", text.rstrip().count("\n") + 1)  # the last line written
