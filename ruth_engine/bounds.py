@@ -20,13 +20,15 @@ class OutOfBounds(ValueError):
     """A number that is not one, or lies outside its bounds; the message says which."""
 
 
-def whole_number(text: str, what: str, maximum: int) -> int:
-    """``text`` as a whole number 0..maximum: ASCII digits only (not "³" or "١")."""
+def whole_number(text: str, what: str, maximum: int, unit: str = "") -> int:
+    """``text`` as a whole number 0..maximum: ASCII digits only (not "³" or "١").
+    ``unit``: words after "number" in the message ("of milliseconds")."""
     digits = text.strip()
+    unit = f" {unit}" if unit else ""
     if not _ASCII_WHOLE.fullmatch(digits):
-        raise OutOfBounds(f"{what} {_short(text)} is not a whole number (digits 0-9)")
+        raise OutOfBounds(f"{what} {_short(text)} is not a whole number{unit} (digits 0-9)")
     if len(digits.lstrip("0")) > MAX_WHOLE_DIGITS or int(digits) > maximum:
-        raise OutOfBounds(f"{what} {_short(text)} is too large (at most {maximum})")
+        raise OutOfBounds(f"{what} {_short(text)} is too large (at most {maximum}{unit})")
     return int(digits)
 
 

@@ -313,9 +313,10 @@ def _time_slots(doc: _Doc) -> dict[str, int | None]:
     for node in orders[0].all("TIME_SLOT"):
         value = node.attrs.get("TIME_VALUE")
         try:
-            ms = None if value is None else whole_number(value, "TIME_VALUE", MAX_MS)
+            ms = None if value is None else whole_number(value, "TIME_VALUE", MAX_MS,
+                                                         "of milliseconds")
         except OutOfBounds as exc:
-            raise doc.fail(node, f"{exc} of milliseconds") from None
+            raise doc.fail(node, str(exc)) from None
         slots[doc.attr(node, "TIME_SLOT_ID")] = ms
     return slots
 
