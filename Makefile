@@ -18,7 +18,7 @@ APT_PACKAGES := festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts f
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup apt-packages run test check-types lint-layers bench clean
+.PHONY: setup apt-packages run test check-types lint-layers bench clean fuzz
 
 setup: apt-packages $(STAMP)
 
@@ -72,6 +72,13 @@ bench: setup
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/align.py
 	$(BIN)/python benchmarks/workbench.py
+
+# Hostile inputs (docs/hardening.md): FUZZ_N mutated files of each of seven kinds through the
+# commands' entry points, then the hand-made attacks (entity bomb, XXE, paths, batch kill, ...).
+FUZZ_N ?= 10000
+fuzz: setup
+	$(BIN)/python tests/fuzz/fuzzing.py --n $(FUZZ_N) --keep $(OUT)/fuzz-failures
+	$(BIN)/python -m pytest -q tests/fuzz
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis
