@@ -165,8 +165,8 @@ def _media(top: dict[str, Any], reader: _Reader, base: Path) -> Media:
     offset = media.get("footage_offset_s", 0.0)
     if not isinstance(offset, (int, float)) or isinstance(offset, bool) \
             or not -MAX_OFFSET_S <= offset <= MAX_OFFSET_S:
-        reader.fail("footage_offset_s", f"expected seconds (a number from {-MAX_OFFSET_S:g} to "
-                    f"{MAX_OFFSET_S:g}), found {offset!r}")
+        reader.fail("footage_offset_s", f"expected seconds (a number), found {offset!r}; "
+                    f"at most {MAX_OFFSET_S:g} s either way")
     found = Media(mode, voice, reader.path(media, "recording", base),
                   reader.path(media, "footage", base), float(offset), template)
     if found.mode == RECORDING and found.recording is None:

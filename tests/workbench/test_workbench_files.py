@@ -93,8 +93,8 @@ def test_an_unreadable_document_leaves_the_open_one_and_says_why(tmp_path: Path)
     bad.write_text('{"format": "ruth-workbench",\n "version": 1,\n "markup": 3}\n', "utf-8")
     assert session.open(bad) is None
     assert doc.loaded is shown and doc.markup == figure6_markup()
-    assert said[-1] == (f'Cannot open {bad}: {bad}:3: expected "markup": a list of lines of '
-                        "RUTH markup")
+    assert said[-1] == (f'Cannot open {bad}:3: expected "markup": a list of lines of '
+                        "RUTH markup")  # the file named once
 
 
 def test_export_markup_textgrid_eaf_and_schedule_through_the_engine(tmp_path: Path) -> None:
