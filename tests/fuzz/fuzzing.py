@@ -97,7 +97,8 @@ def mutate_text(text: str, rng: random.Random, extra: list[str] = []) -> str:
         if not text:
             text = rng.choice(TOKENS)
         at, end = sorted(rng.randrange(len(text) + 1) for _ in range(2))
-        choice = rng.randrange(10)
+        # huge inserts (nesting 20,000 deep) in about one edit in 16: they are the slow cases
+        choice = rng.randrange(9) if rng.random() < 0.9 else rng.choice([6, 8])
         if choice == 0:
             text = text[:at] + rng.choice(TOKENS + extra) + text[at:]
         elif choice == 1:
@@ -112,7 +113,7 @@ def mutate_text(text: str, rng: random.Random, extra: list[str] = []) -> str:
             text = text[:at] + chr(rng.choice([rng.randrange(32, 127), rng.randrange(0x80, 0x800),
                                                rng.randrange(0x800, 0xD800)])) + text[at + 1:]
         elif choice == 6:
-            depth = rng.choice([2, 50, 1000, 20000])
+            depth = rng.choice([2, 50, 1000, 1000, 20000])
             opener = rng.choice(["(", "[", "{\"k\":", "<a>"])
             closer = {"(": ")", "[": "]", "{\"k\":": "}", "<a>": "</a>"}[opener]
             text = text[:at] + opener * depth + text[at:end] + closer * depth + text[end:]
@@ -121,8 +122,10 @@ def mutate_text(text: str, rng: random.Random, extra: list[str] = []) -> str:
             i, j = rng.randrange(len(lines)), rng.randrange(len(lines))
             lines[i], lines[j] = lines[j], lines[i]
             text = "\n".join(lines)
-        elif choice == 8:
+        elif choice == 8 and rng.random() < 0.5:
             text = text[:at] + rng.choice(DEEP) + text[at:]
+        elif choice == 8:
+            text = text[:at] + rng.choice(TOKENS + extra) * rng.randrange(2, 200) + text[at:]
         else:
             text = text[:at] + rng.choice(extra or TOKENS) + text[end:]
     return text
