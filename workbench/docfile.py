@@ -34,6 +34,7 @@ MODES = (FESTIVAL, RECORDING)
 DEFAULT_TEMPLATE = "ruth-coding"
 MAX_DOCUMENT_CHARS = 50_000_000
 MAX_OFFSET_S = MAX_TIME_S
+MAX_PATH_CHARS = 4096
 Setting = str | int | float | bool | None
 
 
@@ -125,6 +126,9 @@ def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
             reader.fail(key, f"setting {key!r}: expected a string, number, true/false or "
                         f"null, found {type(value).__name__}")
     recovery_of = top.get("recovery_of")
+    if isinstance(recovery_of, str) and ("\x00" in recovery_of or len(recovery_of) > MAX_PATH_CHARS):
+        reader.fail("recovery_of", "\"recovery_of\": not a file name (a NUL character, or more "
+                    f"than {MAX_PATH_CHARS} characters)")
     return WorkbenchFile(_markup(top, reader), media, dict(settings),
                          Path(recovery_of) if isinstance(recovery_of, str) else None)
 
@@ -223,4 +227,7 @@ class _Reader:
         if not isinstance(value, str) or not value:
             self.fail(key, f"{key!r}: expected a file name (relative to the document) or "
                       f"null, found {value!r}")
+        if "\x00" in value or len(value) > MAX_PATH_CHARS:
+            self.fail(key, f"{key!r}: not a file name (a NUL character, or more than "
+                      f"{MAX_PATH_CHARS} characters)")
         return (base / value).resolve()

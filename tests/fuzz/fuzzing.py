@@ -151,7 +151,8 @@ def mutate_json(text: str, rng: random.Random) -> str:
     marker = "__HOSTILE__"
     value = rng.choice([marker, None, True, -1, 0, 1e308, -1e308, float("inf"), float("nan"),
                         "", "x" * 10000, [], {}, [[[]]], {"a": {}}, "../../../../etc/passwd",
-                        f"$(touch {PAYLOAD})", 2 ** 63, -2 ** 63, 0.5, "H*", "ü\n"])
+                        f"$(touch {PAYLOAD})", 2 ** 63, -2 ** 63, 0.5, "H*", "ü\n", "a\x00b",
+                        "/", "."])
     data = _set(data, path, value)
     dumped = json.dumps(data, ensure_ascii=rng.random() < 0.5)
     if marker in dumped:
