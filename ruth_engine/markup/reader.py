@@ -35,6 +35,9 @@ def parse_markup(text: str, source: str = "<string>") -> Markup:
     return Markup(tuple(words), source)
 
 
+MAX_MARKUP_BYTES = 2_000_000
+
+
 def read_markup(path: str | Path) -> Markup:
     """The markup in the file at ``path``, named in errors as given."""
     source = str(path)
@@ -44,6 +47,9 @@ def read_markup(path: str | Path) -> Markup:
         reason = error.strerror or str(error)
         raise MarkupError([Problem(source, 1, 1, "", f"cannot read markup file: {reason}")]) \
             from error
+    if len(data) > MAX_MARKUP_BYTES:
+        raise MarkupError([Problem(source, 1, 1, "", f"the file has {len(data)} bytes; markup "
+                                   f"is read up to {MAX_MARKUP_BYTES} (about 40,000 words)")])
     return parse_markup(_decode(data, source), source)
 
 

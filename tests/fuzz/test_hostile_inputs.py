@@ -260,3 +260,12 @@ def test_a_leading_dash_name_through_the_real_command(tmp_path: Path) -> None:
     run = subprocess.run([sys.executable, "-m", "ruth_engine", "check", "--", "-x.ruth"],
                          capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert run.returncode == 0 and "-x.ruth: OK" in run.stdout
+
+
+def test_a_markup_file_too_large_to_read_quickly_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "big.ruth"
+    path.write_text('((a ((accent "H*") (tone "L-L%"))))' + " " * 2_000_000)
+    started = time.monotonic()
+    code, _, err = ruth("check", str(path))
+    assert code == 2 and f"{path}:1:1: the file has 2000035 bytes" in err
+    assert time.monotonic() - started < 5
