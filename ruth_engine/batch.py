@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from ruth_engine.errors import CorpusError, RuthError
-from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.fileio import OutputPathError, atomic_write_text, write_files
 from ruth_engine.lifetime import die_with_parent
 from ruth_engine.markup.model import Markup
 
@@ -151,7 +151,11 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
     items, outcomes = discover(corpus)
     if not items and not outcomes:
         raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(exc.errno, f"cannot make the output folder {out} "
+                              f"({exc.strerror})") from None
     todo = []
     for item in items:
         key = fingerprint(item, video, rules) + (f"-channel{channel}" if channel else "")
