@@ -15,6 +15,9 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
+MAX_RATE_HZ = 768_000
+MAX_CHANNELS = 64
+MAX_SAMPLES = 600_000_000  # 2.4 GB of float32
 SOUNDFILE_SUFFIXES = frozenset({".wav", ".wave", ".flac", ".ogg", ".oga", ".aiff", ".aif"})
 
 
@@ -99,6 +102,7 @@ def _read_soundfile(path: Path) -> tuple[npt.NDArray[np.float32], int]:
 
     try:
         info = soundfile.info(str(path))
+        _check_header(path, info)
         data, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
     except (soundfile.LibsndfileError, RuntimeError, OSError) as exc:
         raise AudioError(f"{path}: cannot read the audio ({exc})") from exc
@@ -107,6 +111,22 @@ def _read_soundfile(path: Path) -> tuple[npt.NDArray[np.float32], int]:
                          f"samples but only {data.shape[0]} are there")
     _check_wav_size(path, info)
     return np.asarray(data, dtype=np.float32), int(rate)
+
+
+def _check_header(path: Path, info: Any) -> None:
+    """Bounds on what a header promises, before anything is allocated for it."""
+    if not 1 <= info.samplerate <= MAX_RATE_HZ:
+        raise AudioError(f"{path}: a sample rate of {info.samplerate} Hz; expected 1 to "
+                         f"{MAX_RATE_HZ} Hz")
+    if not 1 <= info.channels <= MAX_CHANNELS:
+        raise AudioError(f"{path}: {info.channels} channels; expected 1 to {MAX_CHANNELS}")
+    if info.frames * info.channels > MAX_SAMPLES:
+        raise AudioError(f"{path}: the header promises {info.frames} samples of "
+                         f"{info.channels} channels; at most {MAX_SAMPLES} samples are read "
+                         "(about 10 hours of 16 kHz mono)")
+    if info.format == "WAV" and info.frames > path.stat().st_size:  # >= 1 byte per frame
+        raise AudioError(f"{path}: the header promises {info.frames} samples but the file "
+                         f"has only {path.stat().st_size} bytes")
 
 
 def _check_wav_size(path: Path, info: Any) -> None:
@@ -149,8 +169,13 @@ def _read_av(path: Path) -> tuple[npt.NDArray[np.float32], int]:
             resampler = av.AudioResampler(format="fltp")
             chunks: list[npt.NDArray[np.float32]] = []
             rate = 0
+            count = 0
             for frame in container.decode(stream):
                 rate = frame.sample_rate
+                count += frame.samples * max(1, len(frame.layout.channels))
+                if count > MAX_SAMPLES:
+                    raise AudioError(f"{path}: more than {MAX_SAMPLES} samples; that many are "
+                                     "not read (about 10 hours of 16 kHz mono)")
                 for out in resampler.resample(frame):
                     chunks.append(np.asarray(out.to_ndarray(), dtype=np.float32).T)
             for out in resampler.resample(None):

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from ruth_engine.bounds import MAX_TIME_S, OutOfBounds, whole_number
+from ruth_engine.bounds import MAX_TIME_S, OutOfBounds, seconds, whole_number
 from ruth_engine.fileio import atomic_write_bytes
 from ruth_engine.tiers.errors import TierError, TierFormatError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
@@ -377,7 +377,9 @@ def _span(doc: _Doc, slots: dict[str, int | None]) -> tuple[float, float]:
     for name, target in ((XMIN_PROPERTY, "xmin"), (XMAX_PROPERTY, "xmax")):
         if name in props:
             try:
-                value = float(props[name].text)
+                value = seconds(float(props[name].text), f"property {name}")
+            except OutOfBounds as exc:
+                raise doc.fail(props[name], str(exc)) from None
             except ValueError:
                 raise doc.fail(props[name], f"property {name} = {props[name].text!r} is not "
                                "a number of seconds") from None

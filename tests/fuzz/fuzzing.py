@@ -76,6 +76,7 @@ class Counts:
     partial_outputs: int = 0
     slowest_s: float = 0.0
     slowest_case: int = -1
+    slowest_cpu_s: float = 0.0  # CPU time: what a loaded machine does not inflate
     examples: list[str] = field(default_factory=list)
 
     @property
@@ -86,7 +87,7 @@ class Counts:
         return (f"{self.kind:10s} {self.cases:6d} cases: {self.results} results, "
                 f"{self.clean_errors} clean errors; {self.tracebacks} tracebacks, "
                 f"{self.hangs} hangs, {self.partial_outputs} partial outputs; slowest "
-                f"{self.slowest_s:.2f} s (case {self.slowest_case})")
+                f"{self.slowest_s:.2f} s (case {self.slowest_case}), most CPU {self.slowest_cpu_s:.2f} s")
 
 
 # -- mutation ---------------------------------------------------------------------------
@@ -380,7 +381,7 @@ def fuzz_kind(kind: str, n: int, seed: int, work: Path, keep: Path | None = None
             path = case_dir / f"case {i} $(x) -dash ü{SUFFIX[kind]}"
             path.write_bytes(data)
             counts.cases += 1
-            started = time.monotonic()
+            started, cpu = time.monotonic(), time.process_time()
             signal.setitimer(signal.ITIMER_REAL, LIMIT_S)
             try:
                 if run_case(kind, path, out_dir):
@@ -401,6 +402,7 @@ def fuzz_kind(kind: str, n: int, seed: int, work: Path, keep: Path | None = None
             finally:
                 signal.setitimer(signal.ITIMER_REAL, 0)
             took = time.monotonic() - started
+            counts.slowest_cpu_s = max(counts.slowest_cpu_s, time.process_time() - cpu)
             if took > counts.slowest_s:
                 counts.slowest_s, counts.slowest_case = took, i
                 if keep is not None and took > LIMIT_S / 4:

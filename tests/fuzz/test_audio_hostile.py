@@ -82,3 +82,17 @@ def test_align_reports_the_channel_of_antiphase_stereo(tmp_path: Path) -> None:
                             "--channel", "2"], capture_output=True, text=True, timeout=300)
     assert asked.returncode == 0, asked.stderr
     assert "channels: channel 2 of 2 (as asked)" in asked.stdout
+
+
+def test_a_header_promising_billions_of_samples_is_refused_before_reading(
+        tmp_path: Path) -> None:
+    """A FLAC whose STREAMINFO says 2**36 - 1 samples: refused, not 256 GiB allocated."""
+    speech, rate = _speech()
+    path = tmp_path / "liar.flac"
+    soundfile.write(str(path), speech[:4000], rate, format="FLAC")
+    data = bytearray(path.read_bytes())
+    data[21] |= 0x0F  # the 36-bit total-samples field of STREAMINFO, all ones
+    data[22:26] = b"\xff\xff\xff\xff"
+    path.write_bytes(bytes(data))
+    with pytest.raises(AudioError, match=r"liar\.flac: the header promises 68719476735 samples"):
+        read_audio(path)

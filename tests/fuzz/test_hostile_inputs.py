@@ -269,3 +269,18 @@ def test_a_markup_file_too_large_to_read_quickly_is_refused(tmp_path: Path) -> N
     code, _, err = ruth("check", str(path))
     assert code == 2 and f"{path}:1:1: the file has 2000035 bytes" in err
     assert time.monotonic() - started < 5
+
+
+@pytest.mark.parametrize("value", ["1e15", "inf", "nan"])
+def test_an_eaf_span_property_out_of_bounds_is_refused(tmp_path: Path, value: str) -> None:
+    from ruth_engine.tiers.eaf import eaf_text
+    from ruth_engine.tiers.textgrid import load_textgrid
+
+    text = eaf_text(load_textgrid(MARY_TG), date="2026-01-01T00:00:00Z")
+    head, _, rest = text.partition('<PROPERTY NAME="ruth:xmax">')
+    eaf = tmp_path / "span.eaf"
+    eaf.write_text(head + f'<PROPERTY NAME="ruth:xmax">{value}' + rest.partition("<")[1]
+                   + rest.partition("<")[2])
+    out = tmp_path / "out.TextGrid"
+    code, _, err = ruth("convert", str(eaf), str(out))
+    assert code == 2 and "property ruth:xmax" in err and not out.exists()
