@@ -34,6 +34,7 @@ BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentErro
              TierError, CorpusError, AnimationConfigError, ParamError, OutputPathError,
              AnimationError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
+MAX_VIDEO_FRAMES = 24 * 3600 * 30  # a day at 30 fps
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -294,6 +295,9 @@ def _render(args: argparse.Namespace) -> int:
     if not 1 <= args.fps <= 120:
         raise ScheduleError(f"--fps {args.fps}: expected 1 to 120 frames per second")
     schedule = load_schedule(args.schedule)
+    if schedule.duration * args.fps > MAX_VIDEO_FRAMES:  # a schedule may say any duration
+        raise ScheduleError(f"{args.schedule}: {schedule.duration:g} s at {args.fps} fps is "
+                            f"more than {MAX_VIDEO_FRAMES} frames; a video is rendered up to that")
     audio = Path(args.schedule).parent / schedule.audio
     started = time.monotonic()
     coarticulation, jogs = _animation_settings(args)

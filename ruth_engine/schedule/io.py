@@ -8,7 +8,6 @@ from dataclasses import MISSING, asdict, fields
 from pathlib import Path
 from typing import Any
 
-from ruth_engine.bounds import MAX_TIME_S
 from ruth_engine.errors import ScheduleError
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.schedule.model import (FORMAT, VERSION, Action, Phone, Phrase, Schedule,
@@ -137,9 +136,6 @@ def _finite(value: Any, name: str, source: str) -> float:
         number = math.inf
     if not math.isfinite(number):
         raise ScheduleError(f"{source}: {name} is not a finite number")
-    if abs(number) > MAX_TIME_S:
-        raise ScheduleError(f"{source}: {name} = {number!r} is out of bounds (at most "
-                            f"{MAX_TIME_S:g} in size)")
     return number
 
 

@@ -284,3 +284,13 @@ def test_an_eaf_span_property_out_of_bounds_is_refused(tmp_path: Path, value: st
     out = tmp_path / "out.TextGrid"
     code, _, err = ruth("convert", str(eaf), str(out))
     assert code == 2 and "property ruth:xmax" in err and not out.exists()
+
+
+def test_render_refuses_a_schedule_too_long_to_render(tmp_path: Path) -> None:
+    data = json.loads((ROOT / "tests/golden/schedule/figure6.kal.schedule.json").read_text())
+    data["duration"] = 1e300  # any finite duration loads (docs/schedule-format.md)
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(data))
+    code, _, err = ruth("render", str(path), "-o", str(tmp_path / "x.mp4"))
+    assert code == 2 and "frames; a video is rendered up to that" in err
+    assert list(tmp_path.iterdir()) == [path]
