@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ruth_engine.align.aligner import align_markup
+from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio_noted
@@ -51,7 +52,12 @@ def aligned_files(audio: Path, markup: Markup, plain: bool, rules: Rules,
     samples, rate, note = read_audio_noted(audio, channel)
     if note and notes is not None:
         notes.append(note)
-    utterance = align_markup(samples, rate, markup, source=str(audio))
+    try:
+        utterance = align_markup(samples, rate, markup, source=str(audio))
+    except AlignmentError as exc:  # named by the recording it is about
+        if str(exc).startswith(str(audio)):
+            raise
+        raise AlignmentError(f"{audio}: {exc}" + (f" ({note})" if note else "")) from exc
     if plain:
         markup = with_pause_tones(markup, utterance)
         utterance = with_prosody(markup, utterance)

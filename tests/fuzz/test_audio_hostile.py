@@ -96,3 +96,14 @@ def test_a_header_promising_billions_of_samples_is_refused_before_reading(
     path.write_bytes(bytes(data))
     with pytest.raises(AudioError, match=r"liar\.flac: the header promises 68719476735 samples"):
         read_audio(path)
+
+
+@pytest.mark.festival
+def test_a_recording_that_does_not_fit_is_named(tmp_path: Path) -> None:
+    path = _write(tmp_path / "silent take.wav", np.zeros((16000, 2), np.float32), 16000)
+    run = subprocess.run([sys.executable, "-m", "ruth_engine", "align", str(path), "--text",
+                          "hello there", "-o", str(tmp_path / "out")], capture_output=True,
+                         text=True, timeout=300)
+    assert run.returncode == 2
+    assert f"ruth: error: {path}: the transcript does not fit the recording" in run.stderr
+    assert not (tmp_path / "out").exists()
