@@ -132,10 +132,16 @@ def warn_state_dir(wb: Workbench) -> None:
     """A state folder that cannot be used turns autosave off, with a warning: never a crash."""
     from workbench.autosave import state_dir_problem
 
+    from PySide6.QtWidgets import QLabel
+
     problem = state_dir_problem()
     if problem is not None:
         print(f"ruth-workbench: warning: {problem}", file=sys.stderr, flush=True)
         wb.session.document.status_changed.emit(f"Warning: {problem}")
+        label = QLabel("⚠ autosave off: the state folder cannot be used")  # stays in view
+        label.setToolTip(problem)
+        label.setStyleSheet("color: #a04000")
+        wb.window.statusBar().addPermanentWidget(label)
 
 
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:
