@@ -49,6 +49,11 @@ def eaf_text(tierset: TierSet, *, media: str | Path | None = None,
     ``vocabularies`` maps tier names to the controlled vocabulary of that tier.
     """
     vocabularies = vocabularies or {}
+    for tier in tierset.tiers:  # a name is an attribute value: XML's limits hold for it too
+        bad = [c for c in tier.name if ord(c) in _XML_BAD or 0xD800 <= ord(c) <= 0xDFFF]
+        if bad:
+            raise TierError(f"tier name {tier.name[:40]!r} holds {bad[0]!r}, which XML (and "
+                            "so EAF) cannot hold")
     root = ET.Element("ANNOTATION_DOCUMENT", {
         "AUTHOR": "", "DATE": date or _now(), "FORMAT": "3.0", "VERSION": "3.0",
         "xmlns:xsi": XSI, "xsi:noNamespaceSchemaLocation": SCHEMA_URL})

@@ -294,3 +294,13 @@ def test_render_refuses_a_schedule_too_long_to_render(tmp_path: Path) -> None:
     code, _, err = ruth("render", str(path), "-o", str(tmp_path / "x.mp4"))
     assert code == 2 and "frames; a video is rendered up to that" in err
     assert list(tmp_path.iterdir()) == [path]
+
+
+def test_a_tier_name_xml_cannot_hold_is_refused_before_writing(tmp_path: Path) -> None:
+    """Found by `make fuzz`: a TextGrid tier named with ESC made an EAF that did not read back."""
+    grid = tmp_path / "esc.TextGrid"
+    grid.write_text(MARY_TG.read_text().replace('"phone"', '"pho\x1bne"', 1))
+    out = tmp_path / "esc.eaf"
+    code, _, err = ruth("convert", str(grid), str(out))
+    assert code == 2 and "tier name 'pho\\x1bne' holds '\\x1b'" in err
+    assert not out.exists()
