@@ -29,7 +29,7 @@ APT_PACKAGES += pocketsphinx-testdata
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup apt-packages node-tools run test check-types lint-layers bench clean
+.PHONY: setup apt-packages node-tools run test check-types lint-layers bench clean fuzz
 
 setup: apt-packages $(STAMP) node-tools
 
@@ -98,6 +98,13 @@ bench: setup
 	$(BIN)/python benchmarks/workbench.py
 	$(BIN)/python benchmarks/live.py
 	$(BIN)/python benchmarks/corpus.py
+
+# Hostile inputs (docs/hardening.md): FUZZ_N mutated files of each of seven kinds through the
+# commands' entry points, then the hand-made attacks (entity bomb, XXE, paths, batch kill, ...).
+FUZZ_N ?= 10000
+fuzz: setup
+	$(BIN)/python tests/fuzz/fuzzing.py --n $(FUZZ_N) --keep $(OUT)/fuzz-failures
+	$(BIN)/python -m pytest -q tests/fuzz
 
 clean:
 	rm -rf $(VENV) $(OUT) .mypy_cache .pytest_cache .hypothesis tools/node/node_modules

@@ -16,11 +16,12 @@ import multiprocessing
 import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from ruth_engine.errors import CorpusError, RuthError
-from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.fileio import OutputPathError, atomic_write_text, write_files
+from ruth_engine.lifetime import die_with_parent
 from ruth_engine.markup.model import Markup
 
 AUDIO_SUFFIXES = (".wav", ".flac", ".ogg", ".aif", ".aiff", ".mp3", ".m4a", ".mp4", ".mov",
@@ -48,10 +49,61 @@ class Outcome:
     name: str
     status: str  # "done", "skipped" (finished before, inputs unchanged) or "failed"
     message: str = ""
+    output: str = ""  # the item's output folder (below OUT_DIR), "" if it has none
 
 
 def discover(corpus: Path) -> tuple[list[Item], list[Outcome]]:
-    """The items of a corpus, and an outcome for each recording without an annotation."""
+    """The items of a corpus, and an outcome for each recording without an annotation or
+    whose output would collide with another's (both refused, before anything runs)."""
+    items, refused = _discover(corpus)
+    items, colliding = refuse_collisions(items)
+    return items, refused + colliding
+
+
+def refuse_collisions(items: list[Item]) -> tuple[list[Item], list[Outcome]]:
+    """Items that would write the same output (``take.wav`` and ``take.flac`` both into
+    OUT/take/, or an item's folder where another writes a file), each refused with a
+    message naming every input concerned; the others are kept."""
+    claims: dict[str, list[Item]] = {}
+    for item in items:
+        claims.setdefault(item.name, []).append(item)
+    taken = {REPORT: "the batch report"}  # paths below OUT that are files
+    for item in items:
+        taken |= {f"{item.name}/{name}": f"a file of {item.audio}" for name in _files_of(item)}
+    refused: dict[Path, str] = {}
+    for name, group in claims.items():
+        if len(group) > 1:
+            inputs = ", ".join(str(i.audio) for i in group)
+            for item in group:
+                refused[item.audio] = (f"{inputs} would all be written to {name}/: rename "
+                                       "all but one (nothing was run for them)")
+            continue
+        parts = name.split("/")
+        clash = next((p for p in ("/".join(parts[:n]) for n in range(1, len(parts) + 1))
+                      if p in taken), None)
+        if clash is not None:
+            refused[group[0].audio] = (f"{group[0].audio}: its output folder {name}/ would "
+                                       f"take the place of {taken[clash]} ({clash}): rename "
+                                       "it (nothing was run for it)")
+    kept = [i for i in items if i.audio not in refused]
+    # named with their suffixes, so that the report has each input once ("take.wav", "take.flac")
+    outcomes = [Outcome(i.name + i.audio.suffix, "failed", refused[i.audio]) for i in items
+                if i.audio in refused]
+    return kept, outcomes
+
+
+def _files_of(item: Item) -> tuple[str, ...]:
+    """The names of the files an item writes into its folder."""
+    from ruth_engine.align.command import RESERVED, SCHEDULE_NAME
+    from ruth_engine.audio import SOUNDFILE_SUFFIXES
+    from ruth_engine.pitch import TRACKS_NAME
+
+    audio = item.audio.name if (item.audio.suffix.lower() in SOUNDFILE_SUFFIXES
+                                and item.audio.name not in RESERVED) else item.audio.stem + ".wav"
+    return (audio, SCHEDULE_NAME, TRACKS_NAME, VIDEO_NAME, MARKER)
+
+
+def _discover(corpus: Path) -> tuple[list[Item], list[Outcome]]:
     if not corpus.is_dir():
         raise CorpusError(f"{corpus}: no such corpus folder")
     items, orphans = [], []
@@ -95,27 +147,34 @@ def is_finished(out: Path, item: Item, key: str) -> bool:
 
 def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
               rules: Path | None = None, progress: Progress | None = None,
-              language: str | None = None, cluster: str | None = None) -> list[Outcome]:
+              language: str | None = None, cluster: str | None = None,
+              channel: int | None = None) -> list[Outcome]:
     """Process every unfinished item; write OUT/batch-report.json; return every outcome.
 
     ``language``: an eSpeak language name for Praat's aligner (None: English, pocketsphinx).
     ``cluster``: "local" or a Dask scheduler's address (ruth_engine.executor); None: a
-    local process pool."""
+    local process pool. ``channel``: the channel of multichannel recordings to use (1-based;
+    default chosen)."""
     items, outcomes = discover(corpus)
     if not items and not outcomes:
         raise CorpusError(f"{corpus}: no recordings found (looked for {', '.join(AUDIO_SUFFIXES)})")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(exc.errno, f"cannot make the output folder {out} "
+                              f"({exc.strerror})") from None
     todo = []
     for item in items:
-        key = fingerprint(item, video, rules, language)
+        key = fingerprint(item, video, rules, language) + (f"-channel{channel}" if channel else "")
         if is_finished(out, item, key):
-            outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged"))
+            outcomes.append(Outcome(item.name, "skipped", "finished before; inputs unchanged",
+                                    item.name))
         else:
             todo.append((item, key))
     if cluster is not None:
-        run = _run_on_cluster(todo, out, jobs, video, rules, progress, cluster, corpus, language)
+        run = _run_on_cluster(todo, out, jobs, video, rules, progress, cluster, corpus, language, channel)
     else:
-        run = _run_all(todo, out, jobs, video, rules, progress, language)
+        run = _run_all(todo, out, jobs, video, rules, progress, language, channel)
     for outcome in run:
         outcomes.append(outcome)
     outcomes.sort(key=lambda o: o.name)
@@ -125,15 +184,16 @@ def run_batch(corpus: Path, out: Path, jobs: int = 0, video: bool = False,
 
 def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
              rules: Path | None, progress: Progress | None,
-             language: str | None = None) -> Iterator[Outcome]:
+             language: str | None = None, channel: int | None = None) -> Iterator[Outcome]:
     if not todo:
         return
     workers = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
     # "spawn": each worker starts clean (no Festival pipes or GL state inherited).
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                             initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
         futures: dict[Future[Outcome], Item] = {
-            pool.submit(process_item, item, key, out, video, rules, language): item
+            pool.submit(process_item, item, key, out, video, rules, language, channel): item
             for item, key in todo}
         for done, future in enumerate(as_completed(futures), start=1):
             item = futures[future]
@@ -147,7 +207,8 @@ def _run_all(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
 
 def _run_on_cluster(todo: list[tuple[Item, str]], out: Path, jobs: int, video: bool,
                     rules: Path | None, progress: Progress | None, cluster: str,
-                    corpus: Path, language: str | None = None) -> Iterator[Outcome]:
+                    corpus: Path, language: str | None = None,
+                    channel: int | None = None) -> Iterator[Outcome]:
     from functools import partial
 
     from ruth_engine.executor import run_tasks, worker_can_run
@@ -155,28 +216,32 @@ def _run_on_cluster(todo: list[tuple[Item, str]], out: Path, jobs: int, video: b
     # Workers run elsewhere, in folders of their own: every path absolute.
     out, rules = out.resolve(), rules.resolve() if rules is not None else None
     tasks = [(Item(item.name, item.audio.resolve(), item.annotation.resolve()), key, out,
-              video, rules, language) for item, key in todo]
+              video, rules, language, channel) for item, key in todo]
     check = partial(worker_can_run, (), (corpus.resolve(), out))
     for finished in run_tasks(_process_task, tasks, jobs, cluster, check, progress):
         yield finished.result or Outcome(finished.task[0].name, "failed", finished.error)
 
 
-def _process_task(task: tuple[Item, str, Path, bool, Path | None, str | None]) -> Outcome:
+def _process_task(task: tuple[Item, str, Path, bool, Path | None, str | None, int | None]
+                  ) -> Outcome:
     return process_item(*task)
 
 
 def process_item(item: Item, key: str, out: Path, video: bool, rules: Path | None,
-                 language: str | None = None) -> Outcome:
-    """Align one item and write its folder; any RuthError or OSError becomes a failure."""
+                 language: str | None = None, channel: int | None = None) -> Outcome:
+    """Align one item and write its folder; any RuthError or OSError becomes a failure.
+    A done item's message says how a multichannel recording was made one."""
+    notes: list[str] = []
     try:
-        _process(item, key, out / item.name, video, rules, language)
+        _process(item, key, out / item.name, video, rules, language, channel, notes)
     except (RuthError, OSError) as exc:
         return Outcome(item.name, "failed", str(exc))
-    return Outcome(item.name, "done")
+    return Outcome(item.name, "done", "; ".join(notes), output=item.name)
 
 
 def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None,
-             language: str | None = None) -> None:
+             language: str | None = None, channel: int | None = None,
+             notes: list[str] | None = None) -> None:
     from ruth_engine.align.command import AlignOptions, aligned_files
     from ruth_engine.schedule.rules import load_rules
 
@@ -188,7 +253,8 @@ def _process(item: Item, key: str, folder: Path, video: bool, rules: Path | None
     else:
         markup, plain = read_annotation(item.annotation)
         files, schedule, _ = aligned_files(item.audio, markup, plain, load_rules(rules),
-                                           AlignOptions(language=language))
+                                           AlignOptions(language=language, channel=channel),
+                                           notes)
     write_files(folder, files)
     if video:
         from ruth_engine.render.video import render_video
@@ -225,8 +291,15 @@ def _tiers_markup(path: Path) -> Markup:
     from ruth_engine.tiers.eaf import load_eaf
     from ruth_engine.tiers.textgrid import load_textgrid
 
+    from ruth_engine.tiers.errors import TierError, TierFormatError
+
     tierset = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
-    return tiers_to_markup(tierset)
+    try:  # problems of the tiers' content are named by the file they came from
+        return replace(tiers_to_markup(tierset), source=str(path))
+    except TierFormatError:
+        raise
+    except TierError as exc:
+        raise TierFormatError(str(path), str(exc)) from exc
 
 
 def export_finished(out: Path, outcomes: list[Outcome], formats: list[str],

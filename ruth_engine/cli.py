@@ -11,14 +11,14 @@ from typing import TYPE_CHECKING, TextIO
 
 from ruth_engine import __version__
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.animate.errors import AnimationConfigError
+from ruth_engine.animate.errors import AnimationConfigError, AnimationError
 from ruth_engine.audio import AudioError
 from ruth_engine.face.params import ParamError
 from ruth_engine.errors import CorpusError, MarkupError, RuthError, RulesError, ScheduleError
 from ruth_engine.export.command import add_interchange_parsers
 from ruth_engine.export.errors import ExportError, ImportRefused
 from ruth_engine.render.pose_cli import VIEW_NAMES, add_pose_parser, parse_size
-from ruth_engine.fileio import atomic_write_text, write_files
+from ruth_engine.fileio import OutputPathError, atomic_write_text, write_files
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.markup.validate import check_markup, phrase_spans
 from ruth_engine.markup.writer import format_markup
@@ -35,8 +35,10 @@ if TYPE_CHECKING:
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 BAD_INPUT = (MarkupError, RulesError, ScheduleError, UnknownVoice, AlignmentError, AudioError,
-             TierError, CorpusError, AnimationConfigError, ParamError, ExportError, ImportRefused)
+             TierError, CorpusError, AnimationConfigError, ParamError, ExportError, ImportRefused,
+             OutputPathError, AnimationError)
 AUDIO_NAME, SCHEDULE_NAME = "speech.wav", "schedule.json"
+MAX_VIDEO_FRAMES = 24 * 3600 * 30  # a day at 30 fps
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -54,6 +56,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except (RuthError, OSError) as exc:
         print(f"ruth: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except RecursionError:
+        print("ruth: error: the input is nested too deeply to read", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # a bug: said in one line, never a traceback (tests/fuzz finds them)
+        print(f"ruth: internal error (please report it): {type(exc).__name__}: {exc}",
+              file=sys.stderr)
         return EXIT_FAILED
 
 
@@ -167,7 +176,14 @@ def _add_align(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    "eSpeak-based aligner (default for other languages)")
     p.add_argument("--force", action="store_true", help="align a transcript that does not fit "
                    "all the same: each word that did not fit gets a warning and a `fit` attribute")
+    _add_channel_option(p)
     p.set_defaults(run=_align)
+
+
+def _add_channel_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--channel", type=int, metavar="N", help="use channel N (1-based) of a "
+                   "multichannel recording; default: the channels mixed, or the channel with "
+                   "the most speech energy where mixing loses it (antiphase, noise on one)")
 
 
 def _align(args: argparse.Namespace) -> int:
@@ -210,6 +226,10 @@ def _check(args: argparse.Namespace) -> int:
         spoken_words(markup)  # what Festival could not be asked to say
     except MarkupError as exc:
         problems += exc.problems
+    from ruth_engine.markup.spelling import misspelled_attributes
+
+    for warning in misspelled_attributes(markup):
+        print(f"warning: {warning}", file=sys.stderr)
     if problems:
         return _report(MarkupError(sorted(problems, key=lambda p: (p.line, p.column))))
     print(f"{args.markup}: OK: {len(markup.words)} words, {len(phrase_spans(markup))} phrases")
@@ -316,6 +336,9 @@ def _render(args: argparse.Namespace) -> int:
     if not 1 <= args.fps <= 120:
         raise ScheduleError(f"--fps {args.fps}: expected 1 to 120 frames per second")
     schedule = _animated_schedule(args)
+    if schedule.duration * args.fps > MAX_VIDEO_FRAMES:  # a schedule may say any duration
+        raise ScheduleError(f"{args.schedule}: {schedule.duration:g} s at {args.fps} fps is "
+                            f"more than {MAX_VIDEO_FRAMES} frames; a video is rendered up to that")
     audio = Path(args.schedule).parent / schedule.audio
     started = time.monotonic()
     coarticulation, jogs = _animation_settings(args)
@@ -459,6 +482,7 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("--language", metavar="LANG", help="the recordings' language (ruth align "
                    "--languages); default English")
     _add_cluster_option(p)
+    _add_channel_option(p)
     p.set_defaults(run=_batch)
 
 
@@ -479,7 +503,8 @@ def _batch(args: argparse.Namespace) -> int:
         args.language = resolve(args.language)  # a bad name fails here, not in every item
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
                          Path(args.rules) if args.rules else None, ProgressBar(sys.stderr),
-                         language=args.language, cluster=args.cluster)
+                         language=args.language, cluster=args.cluster,
+                         channel=args.channel)
     if args.export:
         from ruth_engine.batch import export_finished
 

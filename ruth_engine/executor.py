@@ -28,6 +28,7 @@ from typing import Any, Generic, TypeVar
 
 from ruth_engine import __version__
 from ruth_engine.errors import RuthError
+from ruth_engine.lifetime import die_with_parent
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -89,7 +90,9 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], jobs: int = 0,
 def _run_pool(fn: Callable[[T], R], tasks: Sequence[T], jobs: int) -> Iterator[Finished[T, R]]:
     workers = max(1, min(jobs or os.cpu_count() or 1, len(tasks)))
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    # workers die with their parent: a killed run leaves none behind (ruth_engine.lifetime)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                             initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
         futures: dict[Future[R], T] = {pool.submit(fn, task): task for task in tasks}
         for future in as_completed(futures):
             task = futures[future]

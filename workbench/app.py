@@ -159,6 +159,7 @@ def run(args: argparse.Namespace) -> int:
         code[0] = result
         file_actions.ask_on_close = False  # no question when the program ends by itself
         QApplication.quit()  # (Qt 6 closes the windows first: the question would block)
+    warn_state_dir(wb)
     if args.test_transcript is not None and args.file is not None:
         from ruth_engine.align.text import text_markup
         from workbench.files import open_recording
@@ -230,6 +231,22 @@ def arrange_export(wb: Workbench, file_actions: FileActions, out: Path,
         print(f"exported: {out} ({wb.document.times})", flush=True)
         done(EXIT_OK)
     when_loaded(wb, loaded)
+
+
+def warn_state_dir(wb: Workbench) -> None:
+    """A state folder that cannot be used turns autosave off, with a warning: never a crash."""
+    from workbench.autosave import state_dir_problem
+
+    from PySide6.QtWidgets import QLabel
+
+    problem = state_dir_problem()
+    if problem is not None:
+        print(f"ruth-workbench: warning: {problem}", file=sys.stderr, flush=True)
+        wb.session.document.status_changed.emit(f"Warning: {problem}")
+        label = QLabel("⚠ autosave off: the state folder cannot be used")  # stays in view
+        label.setToolTip(problem)
+        label.setStyleSheet("color: #a04000")
+        wb.window.statusBar().addPermanentWidget(label)
 
 
 def offered(file_actions: FileActions, path: Path, take: bool) -> None:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
+from ruth_engine.bounds import MAX_TIME_S
 from ruth_engine.errors import MarkupError, RuthError
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.markup.model import Markup
@@ -25,6 +26,7 @@ from ruth_engine.markup.writer import format_markup
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 from ruth_engine.tiers.errors import TierError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
+from ruth_engine.tiers.template import available_templates
 
 FORMAT = "ruth-workbench"
 VERSION = 2  # 2: the tiers with their times ("tiers"); 1 (markup only) is still read
@@ -32,6 +34,9 @@ SUFFIX = ".ruthwb"
 FESTIVAL, RECORDING = "festival", "recording"
 MODES = (FESTIVAL, RECORDING)
 DEFAULT_TEMPLATE = "ruth-coding"
+MAX_DOCUMENT_CHARS = 50_000_000
+MAX_OFFSET_S = MAX_TIME_S
+MAX_PATH_CHARS = 4096
 Setting = str | int | float | bool | None
 
 
@@ -138,11 +143,7 @@ def load_document(path: str | Path) -> WorkbenchFile:
 
 def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
     """A document from its JSON ``text``; relative media paths are taken from ``base``."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise DocumentFileError(source, exc.lineno, f"not JSON: {exc.msg} at column "
-                                f"{exc.colno}; expected a {FORMAT} document") from exc
+    data = _json(text, source)
     reader = _Reader(text, source)
     top = reader.table(data, "the document")
     if top.get("format") != FORMAT:
@@ -158,6 +159,9 @@ def parse_document(text: str, source: str, base: Path) -> WorkbenchFile:
             reader.fail(key, f"setting {key!r}: expected a string, number, true/false or "
                         f"null, found {type(value).__name__}")
     recovery_of = top.get("recovery_of")
+    if isinstance(recovery_of, str) and ("\x00" in recovery_of or len(recovery_of) > MAX_PATH_CHARS):
+        reader.fail("recovery_of", "\"recovery_of\": not a file name (a NUL character, or more "
+                    f"than {MAX_PATH_CHARS} characters)")
     tiers = _tiers(top["tiers"], reader) if "tiers" in top else None
     times = reader.choice(top, "times", ("coded", "speech"), "speech")
     return WorkbenchFile(_markup(top, reader), media, dict(settings),
@@ -206,16 +210,44 @@ def _number(value: Any) -> float:
     return float(value)
 
 
+def _json(text: str, source: str) -> Any:
+    """Strict JSON: NaN and Infinity refused, numbers and nesting bounded."""
+    if len(text) > MAX_DOCUMENT_CHARS:
+        raise DocumentFileError(source, 0, f"the file has {len(text)} characters; a "
+                                f"{FORMAT} document has at most {MAX_DOCUMENT_CHARS}")
+
+    def constant(name: str) -> Any:
+        raise ValueError(f"{name} is not a number JSON allows")
+
+    try:
+        return json.loads(text, parse_constant=constant)
+    except json.JSONDecodeError as exc:
+        raise DocumentFileError(source, exc.lineno, f"not JSON: {exc.msg} at column "
+                                f"{exc.colno}; expected a {FORMAT} document") from exc
+    except RecursionError:
+        raise DocumentFileError(source, 0, f"the JSON is nested too deeply; expected a {FORMAT} "
+                                "document (a few levels)") from None
+    except ValueError as exc:  # NaN/Infinity, or a number of 4301+ digits
+        raise DocumentFileError(source, 0, f"not a number this workbench reads ({exc}); "
+                                f"expected a {FORMAT} document") from None
+
+
 def _media(top: dict[str, Any], reader: _Reader, base: Path) -> Media:
     mode = reader.choice(top, "mode", MODES, FESTIVAL)
     voice = reader.choice(top, "voice", tuple(sorted(VOICES)), DEFAULT_VOICE)
     template = top.get("template", DEFAULT_TEMPLATE)
     if not isinstance(template, str) or not template:
         reader.fail("template", f"expected a template name, found {template!r}")
+    known = available_templates()
+    if template not in known:
+        reader.fail("template", f"\"template\": {template[:80]!r} is not a corpus template; "
+                    f"expected one of {', '.join(known)} (a name, not a path)")
     media = reader.table(top.get("media", {}), "media")
     offset = media.get("footage_offset_s", 0.0)
-    if not isinstance(offset, (int, float)) or isinstance(offset, bool) or offset != offset:
-        reader.fail("footage_offset_s", f"expected seconds (a number), found {offset!r}")
+    if not isinstance(offset, (int, float)) or isinstance(offset, bool) \
+            or not -MAX_OFFSET_S <= offset <= MAX_OFFSET_S:
+        reader.fail("footage_offset_s", f"expected seconds (a number), found {offset!r}; "
+                    f"at most {MAX_OFFSET_S:g} s either way")
     found = Media(mode, voice, reader.path(media, "recording", base),
                   reader.path(media, "footage", base), float(offset), template)
     if found.mode == RECORDING and found.recording is None:
@@ -272,4 +304,7 @@ class _Reader:
         if not isinstance(value, str) or not value:
             self.fail(key, f"{key!r}: expected a file name (relative to the document) or "
                       f"null, found {value!r}")
+        if "\x00" in value or len(value) > MAX_PATH_CHARS:
+            self.fail(key, f"{key!r}: not a file name (a NUL character, or more than "
+                      f"{MAX_PATH_CHARS} characters)")
         return (base / value).resolve()

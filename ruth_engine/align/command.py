@@ -10,10 +10,11 @@ from pathlib import Path
 from typing import Any
 
 from ruth_engine.align.aligner import Aligned, align_checked
+from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.fit import FitReport
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.align.prosody import with_prosody
-from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio
+from ruth_engine.audio import SOUNDFILE_SUFFIXES, read_audio_noted
 from ruth_engine.align.languages import ENGLISH, resolve
 from ruth_engine.markup.model import Attribute, Markup
 from ruth_engine.markup.reader import read_markup
@@ -40,9 +41,10 @@ def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]
         return files, coded_lines(timing, schedule, Path(args.out), coding_file_name(coding))
     markup, plain = transcript(args)
     options = AlignOptions(getattr(args, "aligner", None), getattr(args, "language", None),
-                           bool(getattr(args, "force", False)))
+                           bool(getattr(args, "force", False)), getattr(args, "channel", None))
+    notes: list[str] = []
     files, schedule, warnings = aligned_files(Path(args.audio), markup, plain,
-                                              load_rules(args.rules), options)
+                                              load_rules(args.rules), options, notes)
     name = schedule.audio
     out = Path(args.out)
     lines = [f"warning: {w}" for w in warnings] + [f"{len(markup.words)} words, {len(schedule.syllables)} syllables, "
@@ -50,7 +52,7 @@ def align_outputs(args: argparse.Namespace) -> tuple[dict[str, bytes], list[str]
              f"{schedule.duration:.2f} s of recorded speech",
              f"audio:    {out / name}", f"schedule: {out / SCHEDULE_NAME}",
              f"tracks:   {out / TRACKS_NAME}"]
-    return files, lines
+    return files, lines + [f"channels: {note}" for note in notes]
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,7 @@ class AlignOptions:
     aligner: str | None = None  # "sphinx" or "praat"; None: sphinx for English, else praat
     language: str | None = None  # an eSpeak language name; None: English
     force: bool = False  # align a transcript that does not fit, marking its words
+    channel: int | None = None  # the recording's channel (1-based); None: chosen by audio.py
 
     def resolved(self) -> tuple[str, str]:
         """(aligner, language) with the defaults filled in."""
@@ -67,16 +70,24 @@ class AlignOptions:
 
 
 def aligned_files(audio: Path, markup: Markup, plain: bool, rules: Rules,
-                  options: AlignOptions = AlignOptions()
+                  options: AlignOptions = AlignOptions(), notes: list[str] | None = None
                   ) -> tuple[dict[str, bytes], Schedule, list[str]]:
     """Align ``markup`` (``plain``: made from a bare transcript, phrased by pauses) with
     the recording; the output files by name (audio copy, schedule, tracks), the schedule
     and the warnings (with ``force``, one per word that did not fit; the word's ``fit``
-    attribute in the schedule says the same)."""
-    samples, rate = read_audio(audio)
+    attribute in the schedule says the same). How the recording's channels were made one
+    (``ruth_engine.audio.choose_channel``) goes to ``notes``."""
+    samples, rate, note = read_audio_noted(audio, options.channel)
+    if note and notes is not None:
+        notes.append(note)
     aligner, language = options.resolved()
-    aligned = align_checked(samples, rate, markup, source=str(audio), force=options.force,
-                            aligner=aligner, language=language)
+    try:
+        aligned = align_checked(samples, rate, markup, source=str(audio), force=options.force,
+                                aligner=aligner, language=language)
+    except AlignmentError as exc:  # named by the recording it is about
+        if str(exc).startswith(str(audio)):
+            raise
+        raise AlignmentError(f"{audio}: {exc}" + (f" ({note})" if note else "")) from exc
     utterance = aligned.utterance
     warnings: list[str] = []
     if aligned.fit is not None and aligned.fit.problems:

@@ -60,6 +60,10 @@ def schedule_from_json(text: str, source: str = "<string>") -> Schedule:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ScheduleError(f"{source}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from exc
+    except RecursionError:
+        raise ScheduleError(f"{source}: the JSON is nested too deeply for a schedule") from None
+    except ValueError as exc:  # a number of 4301+ digits
+        raise ScheduleError(f"{source}: not a number a schedule can hold ({exc})") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ScheduleError(f"{source}: not a RUTH schedule (expected \"format\": \"{FORMAT}\")")
     if data.get("version") != VERSION or isinstance(data.get("version"), bool):

@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 from pathlib import Path
 from xml.etree import ElementTree as ET
-from xml.parsers import expat
 
+from ruth_engine.bounds import MAX_TIME_S, OutOfBounds, seconds, whole_number
 from ruth_engine.fileio import atomic_write_bytes
 from ruth_engine.tiers.elan import KEPT_AFTER_TYPES, ElanInfo, is_symbolic, read_elan
 from ruth_engine.tiers.errors import TierError, TierFormatError
@@ -29,6 +29,7 @@ from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Ti
 from ruth_engine.tiers.vocabulary import Vocabulary
 
 POINT_MS = 1
+MAX_MS = int(MAX_TIME_S * 1000)
 POINT_SUFFIX = "-points"
 XMIN_PROPERTY, XMAX_PROPERTY = "ruth:xmin", "ruth:xmax"
 SCHEMA_URL = "http://www.mpi.nl/tools/elan/EAFv3.0.xsd"
@@ -54,6 +55,11 @@ def eaf_text(tierset: TierSet, *, media: str | Path | None = None,
     languages, locales, properties) is written back.
     """
     vocabularies = vocabularies or {}
+    for tier in tierset.tiers:  # a name is an attribute value: XML's limits hold for it too
+        bad = [c for c in tier.name if ord(c) in _XML_BAD or 0xD800 <= ord(c) <= 0xDFFF]
+        if bad:
+            raise TierError(f"tier name {tier.name[:40]!r} holds {bad[0]!r}, which XML (and "
+                            "so EAF) cannot hold")
     elan = tierset.elan or ElanInfo()
     root = ET.Element("ANNOTATION_DOCUMENT", {
         "AUTHOR": elan.author, "DATE": date or _now(), "FORMAT": "3.0", "VERSION": "3.0",
@@ -359,29 +365,54 @@ class Node:
 
 
 def parse_xml(data: bytes, source: str) -> Node:
-    """The document element of ``data``; TierFormatError with the line if it is not XML."""
-    parser = expat.ParserCreate()
+    """The document element of ``data``; TierFormatError with the line if it is not XML.
+
+    Read with defusedxml: an entity declaration (the "billion laughs" bomb, XXE) or an
+    external reference is an error naming the file and line, never expanded or fetched.
+    """
+    import defusedxml.sax
+    from defusedxml.common import DefusedXmlException
+    from xml.sax import SAXParseException
+    from xml.sax.handler import ContentHandler
+    from xml.sax.xmlreader import AttributesImpl, Locator
+
     stack: list[Node] = [Node("", {}, 0)]
+    where: list[Locator] = []
 
-    def start(tag: str, attrs: dict[str, str]) -> None:
-        node = Node(tag, attrs, parser.CurrentLineNumber)
-        stack[-1].children.append(node)
-        stack.append(node)
+    class Builder(ContentHandler):
+        def setDocumentLocator(self, locator: Locator) -> None:
+            where.append(locator)
 
-    def end(tag: str) -> None:
-        stack.pop()
+        def startElement(self, name: str, attrs: AttributesImpl) -> None:
+            node = Node(name, dict(attrs), (where[0].getLineNumber() or 0) if where else 0)
+            stack[-1].children.append(node)
+            stack.append(node)
 
-    def chars(text: str) -> None:
-        stack[-1].text += text
+        def endElement(self, name: str) -> None:
+            stack.pop()
 
-    parser.StartElementHandler, parser.EndElementHandler = start, end
-    parser.CharacterDataHandler = chars
+        def characters(self, content: str) -> None:
+            stack[-1].text += content
+
     try:
-        parser.Parse(data, True)
-    except expat.ExpatError as exc:
-        raise TierFormatError(source, f"not well-formed XML ({expat.errors.messages[exc.code]},"
-                              f" column {exc.offset + 1}); expected an ELAN .eaf file",
-                              exc.lineno) from exc
+        defusedxml.sax.parseString(data, Builder(), forbid_dtd=False, forbid_entities=True,
+                                   forbid_external=True)
+    except SAXParseException as exc:
+        raise TierFormatError(source, f"not well-formed XML ({exc.getMessage()}, column "
+                              f"{(exc.getColumnNumber() or 0) + 1}); expected an ELAN .eaf file",
+                              exc.getLineNumber()) from exc
+    except LookupError as exc:  # <?xml encoding="..."?> that Python does not know
+        raise TierFormatError(source, f"the XML declares an unknown encoding ({exc}); expected "
+                              "an ELAN .eaf file in UTF-8", 1) from exc
+    except DefusedXmlException as exc:
+        line = where[0].getLineNumber() if where else None
+        name = getattr(exc, "name", None) or getattr(exc, "sysid", None) or ""
+        raise TierFormatError(source, f"the XML's DOCTYPE declares an entity or refers to an "
+                              f"external file ({type(exc).__name__}: {name!r}); that is refused, "
+                              "never expanded or fetched (expected an ELAN .eaf file, which "
+                              "has neither)", line) from exc
+    if not stack[0].children:
+        raise TierFormatError(source, "no XML element in the file; expected an ELAN .eaf file")
     return stack[0].children[0]
 
 
@@ -410,6 +441,11 @@ def parse_eaf(data: bytes, source: str = "<string>") -> TierSet:
     spans: dict[str, tuple[float, float]] = {}
     tiers = [_read_tier(doc, node, slots, spans, points) for node in root.all("TIER")]
     xmin, xmax = _span(doc, slots)
+    for tier in tiers:  # times are kept to the ms: a time rounded past the span widens it
+        if tier.items:
+            first, last = tier.items[0], tier.items[-1]
+            xmin = min(xmin, first.start if isinstance(first, Interval) else first.time)
+            xmax = max(xmax, last.end if isinstance(last, Interval) else last.time)
     try:
         return TierSet(xmin, xmax, tuple(tiers), name=Path(source).stem, elan=read_elan(root, source))
     except TierError as exc:
@@ -426,9 +462,12 @@ def _time_slots(doc: _Doc) -> dict[str, float | None]:
     slots: dict[str, float | None] = {}
     for node in orders[0].all("TIME_SLOT"):
         value = node.attrs.get("TIME_VALUE")
-        if value is not None and not value.strip().isdigit():
-            raise doc.fail(node, f"TIME_VALUE {value!r} is not a whole number of milliseconds")
-        slots[doc.attr(node, "TIME_SLOT_ID")] = None if value is None else int(value)
+        try:
+            ms = None if value is None else whole_number(value, "TIME_VALUE", MAX_MS,
+                                                         "of milliseconds")
+        except OutOfBounds as exc:
+            raise doc.fail(node, str(exc)) from None
+        slots[doc.attr(node, "TIME_SLOT_ID")] = ms
     ids = list(slots)
     known = [k for k, i in enumerate(ids) if slots[i] is not None]
     for a, b in zip(known, known[1:]):
@@ -542,7 +581,9 @@ def _span(doc: _Doc, slots: dict[str, float | None]) -> tuple[float, float]:
     for name, target in ((XMIN_PROPERTY, "xmin"), (XMAX_PROPERTY, "xmax")):
         if name in props:
             try:
-                value = float(props[name].text)
+                value = seconds(float(props[name].text), f"property {name}")
+            except OutOfBounds as exc:
+                raise doc.fail(props[name], str(exc)) from None
             except ValueError:
                 raise doc.fail(props[name], f"property {name} = {props[name].text!r} is not "
                                "a number of seconds") from None

@@ -18,6 +18,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+from ruth_engine.bounds import MAX_COUNT, OutOfBounds, seconds, whole_number
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.tiers.errors import TierError, TierFormatError
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Tier, TierSet
@@ -94,8 +95,10 @@ class _Token:
     line: int
 
 
-_TOKEN = re.compile(r'"(?:[^"]|"")*"|<[A-Za-z]+>|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?'
-                    r'|\[[^\]\n]*\]|![^\n]*|[A-Za-z_]+|\S', re.DOTALL)
+# An index "[n]" is bounded, so that a line of "[[[[..." is not scanned again from every
+# "[" (seconds for 20,000 of them).
+_TOKEN = re.compile(r'"(?:[^"]|"")*"|<[A-Za-z]+>|[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?'
+                    r'|\[[^\]\n]{0,40}\]|![^\n]*|[A-Za-z_]+|\S', re.DOTALL)
 
 
 def _tokens(text: str) -> Iterator[_Token]:
@@ -111,7 +114,7 @@ def _tokens(text: str) -> Iterator[_Token]:
             yield _Token("str", raw[1:-1].replace('""', '"'), line)
         elif first == "<":
             yield _Token("flag", raw, line)
-        elif first.isdigit() or first in "+-." and len(raw) > 1:
+        elif first in "0123456789" or first in "+-." and len(raw) > 1:  # not "³"
             yield _Token("num", raw, line)
         # labels (xmin =, item), [n] indices and ! comments are skipped, as Praat does
     yield _Token("end", "", text.rstrip().count("\n") + 1)  # the last line written
@@ -147,13 +150,19 @@ class _Reader:
         token = self._next(what)
         if token.kind != "num":
             raise self._fail(token, what + " (a number)")
-        return float(token.text)
+        try:
+            return seconds(float(token.text), what)
+        except OutOfBounds as exc:
+            raise TierFormatError(self.source, str(exc), token.line) from None
 
     def count(self, what: str) -> int:
         token = self._next(what)
-        if token.kind != "num" or not token.text.isdigit():
+        if token.kind != "num":
             raise self._fail(token, what + " (a whole number)")
-        return int(token.text)
+        try:
+            return whole_number(token.text, what, MAX_COUNT)
+        except OutOfBounds as exc:
+            raise TierFormatError(self.source, str(exc), token.line) from None
 
     def flag(self, what: str) -> str:
         token = self._next(what)
