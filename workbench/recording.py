@@ -4,12 +4,19 @@ The recording is read, its pitch tracked and its words aligned once (on the load
 thread); each later version of the markup only has its prosody laid on the aligned
 utterance again (``with_prosody``) and its schedule derived, which takes milliseconds: an
 edit never touches the audio nor aligns again, unless it changes the words themselves.
+
+A coding (the coder's tiers, ``coded``) is timed by the engine's coded alignment, the one
+``ruth align --textgrid`` uses (``ruth_engine.align.coded.align_coding``): timed words
+and phones are taken as they are, what has no times is aligned, and a coding whose words
+are all timed opens without the aligner's fit check. Words typed in the window, unlike
+those opened, are checked against the recording by the fit check first (a relabel the
+recording does not say is refused, and shown as a problem).
 """
 
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -22,14 +29,19 @@ from ruth_engine.audio import read_audio
 from ruth_engine.batch import ANNOTATION_SUFFIXES, AUDIO_SUFFIXES, read_annotation
 from ruth_engine.markup.model import Markup
 from ruth_engine.schedule.derive import derive_schedule
-from ruth_engine.tiers.model import Interval, TierSet
+from ruth_engine.align.errors import AlignmentError
+from ruth_engine.speech.festival import FestivalProcess
+from ruth_engine.tiers.convert import PHONE_TIER_NAMES
+from ruth_engine.tiers.model import TierSet
 from ruth_engine.timed import TimedUtterance
 from workbench.document import Loaded
 from workbench.loader import Job
 from workbench.sampled import Sampled, pitch_track
 
-# align_markup(samples, rate, markup, source=...) -> TimedUtterance; tests pass a fake
+# align_markup(samples, rate, markup, source=..., force=...) -> TimedUtterance (force is
+# passed only when True: no fit check); tests pass a fake
 Aligner = Callable[..., TimedUtterance]
+Words = tuple[str, ...]
 
 
 def is_recording(path: Path) -> bool:
@@ -51,10 +63,10 @@ def read_transcript(path: Path) -> tuple[Markup, bool]:
 
 
 def _default_aligner(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
-                     source: str = "<audio>") -> TimedUtterance:
-    from ruth_engine.align import align_markup
+                     source: str = "<audio>", force: bool = False) -> TimedUtterance:
+    from ruth_engine.align.aligner import align_checked
 
-    return align_markup(samples, rate, markup, source=source)
+    return align_checked(samples, rate, markup, source=source, force=force).utterance
 
 
 @dataclass(frozen=True)
@@ -73,8 +85,12 @@ class RecordingSource:
         self._aligner = aligner or _default_aligner
         self._lock = threading.Lock()
         self._audio: _Audio | None = None
-        self._aligned: tuple[tuple[str, ...], TimedUtterance] | None = None
+        self._aligned: tuple[Words, TimedUtterance] | None = None
+        self._forced = False  # the alignment kept was made without the fit check
+        self._refused: tuple[Words, bool, AlignmentError] | None = None
+        self._opened: Words | None = None  # the words first timed: those opened
         self.alignments = 0  # how many times the words were aligned (tests, status)
+        self.how = ""  # how the coding was timed last (align_coding's ``how``), if coded
 
     def job(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Job:
         """The loader job: the recording with ``markup``'s schedule. ``plain``: the markup
@@ -86,9 +102,12 @@ class RecordingSource:
     def load(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Loaded:
         with self._lock:
             audio = self._read()
-            aligned = self._align(markup, audio)
-        if coded is not None:
-            aligned = retimed(aligned, coded)
+            if coded is not None and coded.interval_tier("words") is not None:
+                aligned = self._coded(markup, coded, audio)
+            else:
+                aligned = self._align(markup, audio)
+            if self._opened is None:
+                self._opened = tuple(w.text for w in markup.words)
         if plain:
             markup = with_pause_tones(markup, aligned)
         schedule = derive_schedule(markup, with_prosody(markup, aligned), self.path.name)
@@ -101,87 +120,45 @@ class RecordingSource:
         return self._audio
 
     def _align(self, markup: Markup, audio: _Audio) -> TimedUtterance:
+        return self._aligned_by(audio.samples, audio.rate_hz, markup)
+
+    def _aligned_by(self, samples: npt.NDArray[np.float32], rate: int, markup: Markup,
+                    festival: FestivalProcess | None = None, source: str = "",
+                    force: bool = False) -> TimedUtterance:
+        """The aligner's utterance of ``markup``, kept while its words stay (a refusal
+        too); ``force``: without the fit check (an alignment made with it serves too)."""
         words = tuple(w.text for w in markup.words)
-        if self._aligned is None or self._aligned[0] != words:
-            utterance = self._aligner(audio.samples, audio.rate_hz, markup,
-                                      source=self.path.name)
-            self._aligned = (words, utterance)
-            self.alignments += 1
-        return self._aligned[1]
+        if self._aligned is not None and self._aligned[0] == words and \
+                (force or not self._forced):
+            return self._aligned[1]
+        if self._refused is not None and self._refused[:2] == (words, force):
+            raise self._refused[2]
+        try:
+            utterance = self._aligner(samples, rate, markup, source=self.path.name,
+                                      **({"force": True} if force else {}))
+        except AlignmentError as exc:
+            self._refused = (words, force, exc)
+            raise
+        self._aligned, self._forced = (words, utterance), force
+        self.alignments += 1
+        return utterance
+
+    def _coded(self, markup: Markup, coded: TierSet, audio: _Audio) -> TimedUtterance:
+        """The recording timed by the coding (the engine's coded alignment). Words changed
+        in the window since it was opened must pass the fit check first, and the phones
+        tier (of the old words) is not taken: the phones are aligned inside the words."""
+        from ruth_engine.align.coded import align_coding
+
+        words = tuple(w.text for w in markup.words)
+        if self._opened is not None and words != self._opened:
+            self._align(markup, audio)  # refused: AlignmentError, shown as a problem
+            coded = replace(coded, tiers=tuple(t for t in coded.tiers
+                                               if t.name.lower() not in PHONE_TIER_NAMES))
+        timing = align_coding(audio.samples, audio.rate_hz, coded, words="words",
+                              source=self.path.name, aligner=self._aligned_by)
+        self.how = timing.how
+        return timing.utterance
 
     @property
     def aligned(self) -> TimedUtterance | None:
         return self._aligned[1] if self._aligned is not None else None
-
-
-# -- the coder's times ---------------------------------------------------------------------
-
-def retimed(utterance: TimedUtterance, coded: TierSet) -> TimedUtterance:
-    """``utterance`` (the aligner's) on the coder's times: each word exactly where the
-    ``words`` tier has it, each phone where the ``phones`` tier has it when that word's
-    phones are the same, else spread proportionally inside the coded word; pauses follow
-    the words around them. The utterance unchanged when the words are not the same."""
-    words_tier, phones_tier = coded.interval_tier("words"), coded.interval_tier("phones")
-    if words_tier is None or [w.label for w in words_tier.items] != \
-            [w.text for w in utterance.words]:
-        return utterance
-    coded_words = words_tier.items
-    coded_phones = phones_tier.items if phones_tier is not None else ()
-    maps = [_word_map(utterance, k, word, coded_phones) for k, word in enumerate(coded_words)]
-    between = _Map([(0.0, 0.0), (utterance.duration, max(utterance.duration, coded.xmax))]
-                   + [(u.start, c.start) for u, c in zip(utterance.words, coded_words)]
-                   + [(u.end, c.end) for u, c in zip(utterance.words, coded_words)])
-
-    def at(t: float, word: int | None) -> float:
-        return maps[word](t) if word is not None else between(t)
-
-    words = tuple(replace(u, start=c.start, end=c.end) for u, c in zip(utterance.words,
-                                                                      coded_words))
-    phones = tuple(replace(p, start=at(p.start, p.word), end=at(p.end, p.word))
-                   for p in utterance.phones)
-    syllables = tuple(replace(s, start=at(s.start, s.word), end=at(s.end, s.word),
-                              vowel_start=at(s.vowel_start, s.word),
-                              vowel_end=at(s.vowel_end, s.word)) for s in utterance.syllables)
-    events = tuple(replace(e, time=at(e.time, utterance.syllables[e.syllable].word))
-                   for e in utterance.events)
-    targets = tuple(replace(t, time=between(t.time)) for t in utterance.targets)
-    return replace(utterance, words=words, phones=phones, syllables=syllables, events=events,
-                   targets=tuple(sorted(targets, key=lambda t: t.time)))
-
-
-def _word_map(utterance: TimedUtterance, k: int, word: Interval,
-              coded_phones: Sequence[Interval]) -> _Map:
-    u = utterance.words[k]
-    mine = [p for p in utterance.phones if p.word == k]
-    inside = [p for p in coded_phones if word.start <= p.start and p.end <= word.end]
-    pairs = [(u.start, word.start), (u.end, word.end)]
-    if [p.phone.lower() for p in mine] == [p.label.lower().rstrip("012") for p in inside]:
-        pairs += [(p.start, c.start) for p, c in zip(mine, inside)]
-        pairs += [(p.end, c.end) for p, c in zip(mine, inside)]
-    return _Map(pairs)
-
-
-class _Map:
-    """A monotone piecewise-linear map of times through the given (from, to) anchors;
-    exact at each anchor."""
-
-    def __init__(self, pairs: list[tuple[float, float]]) -> None:
-        merged: dict[float, float] = {}
-        for x, y in sorted(pairs):
-            merged.setdefault(x, y)
-        self.xs = list(merged)
-        self.ys = [merged[x] for x in self.xs]
-
-    def __call__(self, t: float) -> float:
-        xs, ys = self.xs, self.ys
-        if len(xs) == 1 or t <= xs[0]:
-            return ys[0] + (t - xs[0])
-        if t >= xs[-1]:
-            return ys[-1] + (t - xs[-1])
-        for k in range(1, len(xs)):
-            if t <= xs[k]:
-                if t == xs[k]:
-                    return ys[k]
-                a, b = xs[k - 1], xs[k]
-                return ys[k - 1] + (t - a) / (b - a) * (ys[k] - ys[k - 1])
-        return ys[-1]

@@ -11,6 +11,11 @@ has no times is aligned (docs/alignment.md, "A coded recording").
   coding: each timed word's syllables and phones are stretched linearly from the aligner's
   word to the coder's; untimed words and pauses in between keep the aligner's times,
   mapped linearly between the coded words around them.
+- When every word is timed, the aligner only places the phones inside them: it runs
+  without its fit check (``force``), so a coding whose transcript the aligner would refuse
+  (an accent the model fits badly, words relabelled) is still timed by its coder; should
+  the aligner fail all the same, each word's phones (Festival's lexicon) are spread evenly
+  inside it (``how == "spread"``). Words without times are aligned with the fit check.
 - ``realign=True`` aligns everything and keeps no coded word or phone time.
 
 Tone points and action tiers are never moved: they are the coding (ruth_engine.tiers.keep).
@@ -36,7 +41,8 @@ from ruth_engine.timed import TimedPhone, TimedSyllable, TimedUtterance, TimedWo
 PHONES = "phones"
 SILENCES = frozenset({"", "sil", "sp", "spn", "pau", "<p:>", "#", "_"})
 
-# align_markup(samples, rate, markup, festival=..., source=...) -> TimedUtterance
+# align_markup(samples, rate, markup, festival=..., source=...) -> TimedUtterance; called
+# with force=True as well (no fit check) when every word of the coding is timed
 Aligner = Callable[..., TimedUtterance]
 
 
@@ -47,7 +53,7 @@ class CodedTiming:
     tiers: TierSet  # the coding, with the times it lacked filled in (see align_coding)
     coding: Coding  # the markup read from it, with its notes
     utterance: TimedUtterance  # the prosody of the markup laid on it
-    how: str  # "coded" (nothing aligned), "aligned+kept" or "realigned"
+    how: str  # "coded" (nothing aligned), "aligned+kept", "spread" or "realigned"
     aligned_words: tuple[int, ...]  # the words whose times come from the aligner
 
     @property
@@ -87,24 +93,27 @@ def align_coding(samples: npt.NDArray[np.float32], rate: int, tierset: TierSet, 
         raise AlignmentError(f"{source}: the words run to {last.end:.3f} s ({last.label!r}) but "
                              f"the recording is {duration:.3f} s long; is it the coding of "
                              "this recording?")
-    if festival is None:
-        from ruth_engine.speech.synthesize import shared_festival
-
-        festival = shared_festival()
     aligned: tuple[int, ...] = ()
     coded_phones = None if realign or not all(timed) else _coded_phones(tierset, expanded)
+    align = aligner or _default_aligner
     if coded_phones is not None:
-        bare = _from_coded_phones(markup, expanded, coded_phones, festival, duration)
+        bare = _from_coded_phones(markup, expanded, coded_phones, _festival(festival),
+                                  duration)
         how = "coded"
-    else:
-        align = aligner or _default_aligner
-        found = align(samples, rate, markup, festival=festival, source=source)
-        if realign:
-            bare, how = found, "realigned"
-            aligned = tuple(range(len(markup.words)))
-        else:
+    elif realign:
+        bare, how = align(samples, rate, markup, festival=festival, source=source), "realigned"
+        aligned = tuple(range(len(markup.words)))
+    elif all(timed):  # the coder timed every word: the aligner only places the phones
+        try:
+            found = align(samples, rate, markup, festival=festival, source=source, force=True)
             bare, how = _pinned(found, expanded, timed, spans), "aligned+kept"
-            aligned = tuple(i for i, t in enumerate(timed) if not t)
+        except AlignmentError:
+            bare = _spread(markup, expanded, _festival(festival), duration)
+            how = "spread"
+    else:
+        found = align(samples, rate, markup, festival=festival, source=source)
+        bare, how = _pinned(found, expanded, timed, spans), "aligned+kept"
+        aligned = tuple(i for i, t in enumerate(timed) if not t)
     utterance = with_prosody(markup, replace(bare, duration=duration))
     words_out = _words_of(expanded, utterance, timed, realign)
     out = tierset.with_tier(replace(words_out, items=tuple(sorted(
@@ -120,11 +129,19 @@ def align_coding(samples: npt.NDArray[np.float32], rate: int, tierset: TierSet, 
 
 
 def _default_aligner(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
-                     festival: FestivalProcess | None = None,
-                     source: str = "<audio>") -> TimedUtterance:
-    from ruth_engine.align.aligner import align_markup
+                     festival: FestivalProcess | None = None, source: str = "<audio>",
+                     force: bool = False) -> TimedUtterance:
+    from ruth_engine.align.aligner import align_checked
 
-    return align_markup(samples, rate, markup, festival, source)
+    return align_checked(samples, rate, markup, festival, source, force=force).utterance
+
+
+def _festival(festival: FestivalProcess | None) -> FestivalProcess:
+    if festival is not None:
+        return festival
+    from ruth_engine.speech.synthesize import shared_festival
+
+    return shared_festival()
 
 
 # -- which words have times --------------------------------------------------------------
@@ -223,6 +240,25 @@ def _from_coded_phones(markup: Markup, words: IntervalTier, phones: list[list[In
     timed_words = tuple(TimedWord(w.label, w.start, w.end, 1) for w in words.items)
     return TimedUtterance(timed_words, tuple(syllables), _tiled(timed_phones, duration),
                           (), (), duration)
+
+
+def _spread(markup: Markup, words: IntervalTier, festival: FestivalProcess,
+            duration: float) -> TimedUtterance:
+    """Each timed word's phones (Festival's lexicon) spread evenly inside it: the timing of
+    a coding the aligner cannot align at all."""
+    from ruth_engine.align.lexicon import lookup
+    from ruth_engine.speech.spoken import spoken_words
+
+    spoken = spoken_words(markup)
+    lexicon = lookup([p for s in spoken for p in s.parts], festival)
+    phones: list[list[Interval]] = []
+    for i, word in enumerate(words.items):
+        names = [p for part in spoken[i].parts for s in lexicon[part] for p in s.phones]
+        step = (word.end - word.start) / max(1, len(names))
+        phones.append([Interval(word.start + k * step,
+                                word.end if k == len(names) - 1 else word.start + (k + 1) * step,
+                                name) for k, name in enumerate(names)])
+    return _from_coded_phones(markup, words, phones, festival, duration)
 
 
 def _tiled(phones: list[TimedPhone], duration: float) -> tuple[TimedPhone, ...]:

@@ -108,6 +108,8 @@ def coded_lines(timing: CodedTiming, schedule: Schedule, out: Path,
            "aligned+kept": "the coder's word times kept"
            + (f"; {len(timing.aligned_words)} words without times aligned"
               if timing.aligned_words else "; phones aligned inside them"),
+           "spread": "the coder's word times kept; the aligner could not place the phones, "
+           "so each word's phones (Festival's lexicon) are spread evenly inside it",
            "realigned": "everything aligned again (--realign)"}[timing.how]
     lines = [f"words: tier {timing.coding.words_tier!r}, {len(words)} words; {how}",
              f"{len(schedule.syllables)} syllables, {len(schedule.phrases)} phrases, "

@@ -1,9 +1,11 @@
 """A recording without pocketsphinx: the fake voiced Figure 6 buzz as a WAV, and an
-aligner that times any markup with Figure 6's words as the golden schedule does."""
+aligner that times any markup with Figure 6's words as the golden schedule does (with
+``force``, any eight words)."""
 
 from __future__ import annotations
 
 import threading
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -31,10 +33,15 @@ class FakeAligner:
         self.calls = 0
         self.lock = threading.Lock()
 
-    def __call__(self, samples: Any, rate: int, markup: Markup, source: str = "") -> TimedUtterance:
+    def __call__(self, samples: Any, rate: int, markup: Markup, source: str = "",
+                 force: bool = False) -> TimedUtterance:
         with self.lock:
             self.calls += 1
-        if [w.text for w in markup.words] != [w.text for w in self.utterance.words]:
+        texts = [w.text for w in markup.words]
+        if force and len(texts) == len(self.utterance.words):  # no fit check: any 8 words
+            return replace(self.utterance, words=tuple(
+                replace(w, text=t) for w, t in zip(self.utterance.words, texts)))
+        if texts != [w.text for w in self.utterance.words]:
             from ruth_engine.align import AlignmentError
 
             raise AlignmentError(f"{source}: the transcript does not fit the recording")

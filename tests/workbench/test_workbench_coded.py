@@ -1,10 +1,11 @@
 """The coder's times, Qt-free: the document file keeps any tier set exactly (a property
-test), the aligner's utterance retimed onto coded words and phones, a word boundary moving
+test), a recording timed by its coded words and phones, a word boundary moving
 its phones proportionally, the coded tiers coming back after Festival mode, and the tier
 management edits."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -15,7 +16,7 @@ from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, Ti
 from workbench.docfile import WorkbenchFile, document_text, parse_document
 from workbench.edits import (AddTier, DeleteTier, EditError, MoveBoundary, MoveTier,
                              RenameTier, UndoStack)
-from workbench.recording import retimed
+from workbench.recording import RecordingSource
 from workbench.tiers import restore_coded
 from workbench_fakes import figure6_markup, golden_schedule, utterance_of
 
@@ -54,13 +55,19 @@ def coded_figure6() -> TierSet:
     return coding_tiers(golden_schedule(), figure6_markup(), default_template())
 
 
-def test_the_aligners_utterance_is_retimed_onto_the_coded_words_and_phones() -> None:
-    utterance = utterance_of(golden_schedule())
+@pytest.mark.festival  # the coded phones' syllables and stress: Festival's lexicon
+def test_a_coding_with_timed_words_and_phones_is_timed_by_it_without_the_aligner(tmp_path: Path) -> None:
+    from recording_fakes import FakeAligner, recording_wav
+
     tiers = coded_figure6()
     words = list(tiers.interval_tier("words").items)
     k = next(k for k in range(len(words) - 1) if words[k].end == words[k + 1].start)
     moved = MoveBoundary(("words",), words[k].end, words[k].end - 0.031, ("phones",)).apply(tiers)
-    timed = retimed(utterance, moved)
+    aligner = FakeAligner()
+    source = RecordingSource(recording_wav(tmp_path), aligner)
+    loaded = source.load(figure6_markup(), coded=moved)
+    assert aligner.calls == 0 and source.how == "coded"  # the engine's coded alignment
+    timed = loaded.schedule
     coded_words = moved.interval_tier("words").items
     assert [(w.start, w.end) for w in timed.words] == [(w.start, w.end) for w in coded_words]
     phones = [p for p in timed.phones if p.phone != "pau"]
@@ -68,7 +75,15 @@ def test_the_aligners_utterance_is_retimed_onto_the_coded_words_and_phones() -> 
     assert [(p.start, p.end) for p in phones] == [(p.start, p.end) for p in coded_phones]
     for s in timed.syllables:  # every syllable inside its coded word
         w = coded_words[s.word]
-        assert w.start - 1e-9 <= s.start <= s.vowel_start <= s.vowel_end <= s.end <= w.end + 1e-9
+        assert w.start - 1e-9 <= s.start <= s.vowel_mid <= s.end <= w.end + 1e-9
+    # without phones, the aligner places them inside the coded words, with no fit check
+    bare = replace(moved, tiers=tuple(t for t in moved.tiers if t.name != "phones"))
+    again = RecordingSource(source.path, aligner).load(figure6_markup(), coded=bare).schedule
+    assert aligner.calls == 1 and [(w.start, w.end) for w in again.words] == \
+        [(w.start, w.end) for w in coded_words]
+    for k, word in enumerate(again.words):
+        inside = [p for p in again.phones if p.word == k]
+        assert inside and inside[0].start == word.start and inside[-1].end == word.end
 
 
 def test_a_word_boundary_moves_the_phones_inside_proportionally() -> None:
