@@ -11,6 +11,7 @@ import pytest
 from ruth_engine.align.coded import align_coding
 from ruth_engine.audio import read_audio
 from ruth_engine.cli import main
+from ruth_engine.markup.model import Markup, Word
 from ruth_engine.schedule.io import load_schedule
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, TierSet
 from ruth_engine.tiers.textgrid import load_textgrid, save_textgrid
@@ -158,3 +159,50 @@ def test_a_coding_longer_than_the_recording_is_refused(tmp_path: Path,
                  str(tmp_path / "out")]) == 2
     assert "the words run to 8.500 s ('ledger') but the recording is 1.195 s long" in \
         capsys.readouterr().err
+
+
+def _relabelled_bobby() -> TierSet:
+    """bobby_words.TextGrid with every word timed but relabelled "mary rolled the barrel":
+    a transcript the aligner's fit check refuses on bobby.wav."""
+    coding = load_textgrid(DATA / "bobby_words.TextGrid")
+    words = coding.interval_tier("word")
+    assert words is not None
+    return coding.with_tier(IntervalTier("word", tuple(
+        Interval(w.start, w.end, label)
+        for w, label in zip(words.items, ["mary", "rolled", "the", "barrel"]))))
+
+
+def test_a_coding_with_every_word_timed_is_not_refused_by_the_fit_check(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from ruth_engine.align import AlignmentError, align_markup
+
+    samples, rate = read_audio(DATA / "bobby.wav")
+    coding = _relabelled_bobby()
+    words = coding.interval_tier("word")
+    assert words is not None
+    with pytest.raises(AlignmentError, match="does not fit the recording"):
+        align_markup(samples, rate, Markup(tuple(Word(w.label) for w in words.items)))
+    timing = align_coding(samples, rate, coding)  # the aligner places the phones, no check
+    assert timing.how == "aligned+kept" and timing.aligned_words == ()
+    assert [(w.start, w.end) for w in timing.utterance.words] == \
+        [(w.start, w.end) for w in words.items]
+    for k, word in enumerate(timing.utterance.words):
+        inside = [p for p in timing.utterance.phones if p.word == k]
+        assert inside and inside[0].start == word.start and inside[-1].end == word.end
+
+    def refusing(*args: object, **kwargs: object) -> None:
+        raise AlignmentError("cannot align")
+    spread = align_coding(samples, rate, coding, aligner=refusing)  # type: ignore[arg-type]
+    assert spread.how == "spread"
+    assert [(w.start, w.end) for w in spread.utterance.words] == \
+        [(w.start, w.end) for w in words.items]
+    barrel = [p.phone for p in spread.utterance.phones if p.word == 3]
+    assert barrel == ["b", "ae", "r", "ax", "l"]  # Festival's lexicon, evenly inside the word
+    assert [s.stress for s in spread.utterance.syllables if s.word == 3] == [1, 0]
+    grid = tmp_path / "relabelled.TextGrid"
+    save_textgrid(coding, grid)
+    out = tmp_path / "out"
+    assert main(["align", str(DATA / "bobby.wav"), "--textgrid", str(grid), "-o", str(out)]) == 0
+    assert "the coder's word times kept; phones aligned inside them" in capsys.readouterr().out
+    assert [(w.start, w.end) for w in load_schedule(out / "schedule.json").words] == \
+        [(w.start, w.end) for w in words.items]

@@ -5,13 +5,17 @@ does not fit is reported, not raised. The last tests align a real recording."""
 
 from __future__ import annotations
 
+import shutil
 import time
 from pathlib import Path
 
 import pytest
 
 from ruth_engine.align.text import text_markup
+from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup, Word
+from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, TierSet
+from ruth_engine.tiers.textgrid import load_textgrid, save_textgrid
 from workbench import files
 from workbench.recording import RecordingSource
 from workbench_fakes import figure6_markup
@@ -107,3 +111,81 @@ def test_a_real_transcript_that_does_not_fit_is_an_alignment_error() -> None:
     source = RecordingSource(RECORDINGS / "bobby.wav")
     with pytest.raises(AlignmentError, match="does not fit the recording"):
         source.load(text_markup("Mary rolled the barrel."), plain=True)
+
+
+def bobby_coding(folder: Path) -> tuple[Path, TierSet]:
+    """bobby.wav and a coding beside it (bobby.TextGrid) whose words are all timed but
+    relabelled "mary rolled the barrel", a transcript the aligner refuses on this
+    recording, with an H* on the first word and L-L% at the end."""
+    audio = folder / "bobby.wav"
+    shutil.copy(RECORDINGS / "bobby.wav", audio)
+    coding = load_textgrid(RECORDINGS / "bobby_words.TextGrid")
+    words = coding.interval_tier("word")
+    assert words is not None
+    coding = TierSet(coding.xmin, coding.xmax, (
+        IntervalTier("word", tuple(Interval(w.start, w.end, label) for w, label in
+                                   zip(words.items, ["mary", "rolled", "the", "barrel"]))),
+        PointTier("tones", (Point(0.2011, "H*"), Point(words.items[-1].end, "L-L%")))))
+    save_textgrid(coding, folder / "bobby.TextGrid")
+    return audio, coding
+
+
+@pytest.mark.festival
+def test_a_coding_the_aligner_refuses_opens_on_its_recording_at_its_coded_times(tmp_path: Path) -> None:
+    from ruth_engine.align import AlignmentError
+    from workbench.edits import MoveBoundary
+
+    audio, coding = bobby_coding(tmp_path)
+    coded = coding.interval_tier("word")
+    assert coded is not None
+    with pytest.raises(AlignmentError, match="does not fit the recording"):  # as a transcript
+        RecordingSource(audio).load(Markup(tuple(Word(w.label) for w in coded.items)))
+    session, doc, replies = sync_session()
+    session.aligner = None  # the real one: pocketsphinx
+    files.open_path(session, tmp_path / "bobby.TextGrid")
+    assert replies[-1].error is None and doc.loaded is not None and not doc.speech_problems
+    source = session.recording
+    assert source is not None and session.media.mode == "recording"
+    assert source.how == "aligned+kept" and source.alignments == 1  # no fit check: kept
+    samples, rate = read_audio(audio)
+    assert doc.loaded.sample_rate_hz == rate and len(doc.loaded.samples) == len(samples)
+    schedule = doc.loaded.schedule
+    assert schedule.audio == "bobby.wav" and [w.text for w in schedule.words] == \
+        ["mary", "rolled", "the", "barrel"]
+    assert [(w.start, w.end) for w in schedule.words] == [(w.start, w.end) for w in coded.items]
+    for k, word in enumerate(schedule.words):  # the aligner's phones, inside the coded words
+        inside = [p for p in schedule.phones if p.word == k]
+        assert inside and inside[0].start == word.start and inside[-1].end == word.end
+    assert [s.accent for s in schedule.syllables if s.word == 0][0] == "H*"
+    faces = [doc.face_at(t) for t in (0.03, 0.1, 0.3, 0.5, 0.7, 0.9)]
+    assert len({repr(f) for f in faces}) == len(faces)  # the face moves with the speech
+    assert doc.coded and doc.tiers is not None
+    assert doc.tiers.interval_tier("words").items == coded.items  # type: ignore[union-attr]
+    # An edit: the boundary after "mary" moved 20 ms; the phones follow, nothing is aligned.
+    t = coded.items[0].end
+    assert doc.edit(MoveBoundary(("words",), t, t + 0.02, ("phones",)))
+    session.resynthesise()
+    assert replies[-1].error is None and source.alignments == 1 and source.how == "coded"
+    moved = doc.loaded.schedule
+    assert moved.words[0].end == t + 0.02 and moved.words[1].start == t + 0.02
+    assert [p for p in moved.phones if p.word == 0][-1].end == t + 0.02
+    assert doc.tiers.interval_tier("words").items[0].end == t + 0.02  # type: ignore[union-attr]
+
+
+@pytest.mark.festival
+def test_a_coding_with_timed_words_and_phones_opens_without_the_aligner(tmp_path: Path) -> None:
+    """mary.TextGrid (hand-labelled words and IPA phones) beside mary.wav."""
+    for name in ("mary.wav", "mary.TextGrid"):
+        shutil.copy(RECORDINGS / name, tmp_path / name)
+
+    def no_aligner(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the aligner ran, but the coding had every time")
+    session, doc, replies = sync_session()
+    session.aligner = no_aligner  # type: ignore[assignment]
+    files.open_path(session, tmp_path / "mary.TextGrid")
+    assert replies[-1].error is None and doc.loaded is not None
+    assert session.recording is not None and session.recording.how == "coded"
+    words = load_textgrid(RECORDINGS / "mary.TextGrid").interval_tier("word")
+    assert words is not None
+    assert [(w.start, w.end) for w in doc.loaded.schedule.words] == \
+        [(w.start, w.end) for w in words.items]
