@@ -214,3 +214,38 @@ def test_the_breaks_from_the_speech_follow_a_tone_added_on_coded_times(coded_ben
     breaks = {p.time: p.label for p in doc.tiers.point_tier("breaks").items}
     assert breaks[words[k].end] == "3"  # at the coded word end, exactly
     assert doc.tiers.get("words") == coded_words  # nothing coded moved
+
+
+@pytest.mark.festival
+def test_a_coding_the_aligner_refuses_opens_with_its_recordings_speech(workbench, qtbot, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """bobby.wav with a coding whose words are all timed but relabelled ("mary rolled the
+    barrel": the aligner's fit check refuses it as a transcript): opened in the window, it
+    is in recording mode with the recording's speech, its schedule on the coded times, and
+    the face moves as the speech plays."""
+    from test_workbench_recording import bobby_coding
+
+    wb = workbench
+    wb.session.aligner = None  # the real one: pocketsphinx
+    actions = FileActions(wb.window, wb.session, wb.qdoc)
+    audio, coding = bobby_coding(tmp_path)
+    coded = coding.interval_tier("word").items
+    with idle(qtbot, wb):
+        wb.session.open(tmp_path / "bobby.TextGrid")
+    doc = wb.document
+    assert actions.actions["mode_recording"].isChecked() and doc.loaded is not None
+    assert not doc.speech_problems and "refuses" not in wb.window.statusBar().currentMessage()
+    schedule = doc.loaded.schedule
+    assert schedule.audio == "bobby.wav" and doc.loaded.duration == pytest.approx(1.195, abs=0.01)
+    assert [(w.text, w.start, w.end) for w in schedule.words] == \
+        [(w.label, w.start, w.end) for w in coded]
+    assert words(wb) == coded  # the coder's tier, as read
+    qtbot.waitUntil(lambda: wb.window.timeline.tiers.vb.width() > 100)
+    faces: list[str] = []
+    wb.window.viewport.painted.connect(lambda: faces.append(repr(doc.face_at(doc.cursor))))
+    doc.set_cursor(0.0)
+    wb.playback.play()
+    qtbot.waitUntil(lambda: doc.cursor > 0.9, timeout=8000)
+    wb.playback.stop()
+    assert len(set(faces)) > 5  # the face moved as the recording played
+    wb.window.grab().save(str(tmp_path / "coded_bobby.png"))
+    actions.close()
