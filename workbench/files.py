@@ -216,6 +216,8 @@ def import_annotation(session: Session, path: Path) -> int | None:
     TextGrid's or EAF's tiers come in as coded: their times and their own tiers kept."""
     if path.suffix.lower() in (".textgrid", ".eaf"):
         tiers, markup = read_coded(path)
+        if session.recording is not None:
+            session.recording.take_coding()  # its words are the coder's, as if opened
         session.document.set_coded_tiers(tiers, base=markup)
         session.document.status_changed.emit(f"Imported {path.name}: {len(tiers.tiers)} tiers, "
                                              "their times kept")

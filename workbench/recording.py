@@ -113,6 +113,11 @@ class RecordingSource:
         schedule = derive_schedule(markup, with_prosody(markup, aligned), self.path.name)
         return Loaded(schedule, audio.samples, audio.rate_hz, audio.pitch, markup)
 
+    def take_coding(self) -> None:
+        """The next coding's words are the coder's (an import), not typed in the window:
+        they are timed as opened, without the fit check where all are timed."""
+        self._opened = None
+
     def _read(self) -> _Audio:
         if self._audio is None:
             samples, rate = read_audio(self.path)

@@ -189,3 +189,27 @@ def test_a_coding_with_timed_words_and_phones_opens_without_the_aligner(tmp_path
     assert words is not None
     assert [(w.start, w.end) for w in doc.loaded.schedule.words] == \
         [(w.start, w.end) for w in words.items]
+
+
+def test_a_coding_imported_in_recording_mode_is_timed_as_opened(tmp_path: Path) -> None:
+    """File ▸ Import of a coding whose words are all timed (but not those the recording was
+    opened with, nor ones the fake aligner's fit check takes): its words are the coder's,
+    timed without the fit check; a relabel typed in the window is checked."""
+    from workbench.edits import Relabel
+
+    session, doc, replies = sync_session()
+    files.open_recording(session, recording_wav(tmp_path), figure6_markup())
+    assert doc.tiers is not None and doc.coded
+    words = doc.tiers.interval_tier("words")
+    assert words is not None
+    relabelled = doc.tiers.with_tier(IntervalTier("words", tuple(
+        Interval(w.start, w.end, f"w{k}") for k, w in enumerate(words.items))))
+    save_textgrid(relabelled, tmp_path / "other.TextGrid")
+    files.import_annotation(session, tmp_path / "other.TextGrid")
+    assert replies[-1].error is None and doc.loaded is not None and not doc.speech_problems
+    assert [(w.text, w.start, w.end) for w in doc.loaded.schedule.words] == \
+        [(f"w{k}", w.start, w.end) for k, w in enumerate(words.items)]
+    assert doc.edit(Relabel("words", 1, "elephant"))  # typed: the fit check refuses it
+    session.resynthesise()
+    assert replies[-1].error is not None and "does not fit" in replies[-1].error
+    assert doc.speech_problems
