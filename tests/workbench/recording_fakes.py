@@ -39,13 +39,22 @@ class FakeAligner:
             self.calls += 1
         texts = [w.text for w in markup.words]
         if force and len(texts) == len(self.utterance.words):  # no fit check: any 8 words
-            return replace(self.utterance, words=tuple(
+            return replace(self.on(samples, rate), words=tuple(
                 replace(w, text=t) for w, t in zip(self.utterance.words, texts)))
         if texts != [w.text for w in self.utterance.words]:
             from ruth_engine.align import AlignmentError
 
             raise AlignmentError(f"{source}: the transcript does not fit the recording")
-        return self.utterance
+        return self.on(samples, rate)
+
+    def on(self, samples: Any, rate: int) -> TimedUtterance:
+        """The golden timing on this recording, as the real aligner gives it: as long as the
+        recording (to the microsecond), the last pause running to its end."""
+        duration = round(len(samples) / rate, 6)
+        phones = self.utterance.phones
+        if phones and phones[-1].phone == "pau":
+            phones = phones[:-1] + (replace(phones[-1], end=duration),)
+        return replace(self.utterance, phones=phones, duration=duration)
 
 
 def sync_session() -> tuple[Session, Document, list[Reply]]:
