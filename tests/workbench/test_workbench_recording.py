@@ -213,3 +213,22 @@ def test_a_coding_imported_in_recording_mode_is_timed_as_opened(tmp_path: Path) 
     session.resynthesise()
     assert replies[-1].error is not None and "does not fit" in replies[-1].error
     assert doc.speech_problems
+
+
+@pytest.mark.festival
+def test_a_coding_the_aligner_cannot_align_at_all_still_opens_on_its_coded_words(tmp_path: Path) -> None:
+    from ruth_engine.align import AlignmentError
+
+    def refusing(*args: object, **kwargs: object) -> None:
+        raise AlignmentError("bobby.wav: cannot align")
+    _, coding = bobby_coding(tmp_path)
+    coded = coding.interval_tier("word")
+    assert coded is not None
+    session, doc, replies = sync_session()
+    session.aligner = refusing  # type: ignore[assignment]
+    files.open_path(session, tmp_path / "bobby.TextGrid")
+    assert replies[-1].error is None and doc.loaded is not None and not doc.speech_problems
+    assert session.recording is not None and session.recording.how == "spread"
+    schedule = doc.loaded.schedule
+    assert [(w.start, w.end) for w in schedule.words] == [(w.start, w.end) for w in coded.items]
+    assert [p.phone for p in schedule.phones if p.word == 3] == ["b", "ae", "r", "ax", "l"]
