@@ -89,7 +89,7 @@ def _open_annotation(session: Session, path: Path) -> int | None:
     """A TextGrid or EAF: its tiers as coded (every time and tier kept), beside the
     recording it names (an EAF's media descriptor) or has the name of; else spoken by
     Festival."""
-    tiers, markup = read_coded(path)
+    tiers, markup = read_coded(path, session)
     audio, video = linked_media(path, tiers)
     if audio is None:
         audio = recording_beside(path)
@@ -106,20 +106,51 @@ def _open_annotation(session: Session, path: Path) -> int | None:
     return session.resynthesise()
 
 
-def read_coded(path: Path) -> tuple[TierSet, Markup]:
-    """A TextGrid's or EAF's tiers, as they are (the words tier named ``words``), and the
-    markup RUTH reads from them."""
+# The name the coder's file gave its words tier where it was not ``words`` (``word``,
+# ``ortho``, ...): the window works on ``words``, every TextGrid and EAF written gets the
+# coder's name back (a document setting, so .ruthwb keeps it too).
+WORDS_NAME_SETTING = "words_tier_name"
+
+
+def read_coded(path: Path, session: Session | None = None) -> tuple[TierSet, Markup]:
+    """A TextGrid's or EAF's tiers, as they are (the words tier named ``words`` in the
+    window; ``session`` remembers the coder's own name for it), and the markup RUTH reads
+    from them."""
     from ruth_engine.tiers.convert import tiers_to_markup, words_tier
     from ruth_engine.tiers.eaf import load_eaf
-    from ruth_engine.tiers.model import IntervalTier
     from ruth_engine.tiers.textgrid import load_textgrid
 
     tiers = load_eaf(path) if path.suffix.lower() == ".eaf" else load_textgrid(path)
     words = words_tier(tiers)
-    if words.name != "words" and tiers.get("words") is None:
-        tiers = replace(tiers, tiers=tuple(IntervalTier("words", t.items) if t is words else t
-                                           for t in tiers.tiers))
+    own = words.name if words.name != "words" and tiers.get("words") is None else None
+    if own is not None:
+        tiers = renamed_tier(tiers, own, "words")
+    if session is not None:
+        if own is None:
+            session.settings.pop(WORDS_NAME_SETTING, None)
+        else:
+            session.settings[WORDS_NAME_SETTING] = own
     return tiers, tiers_to_markup(tiers)
+
+
+def renamed_tier(tiers: TierSet, old: str, new: str) -> TierSet:
+    from ruth_engine.tiers.model import IntervalTier, PointTier
+
+    def renamed(tier: IntervalTier | PointTier) -> IntervalTier | PointTier:
+        if tier.name != old:
+            return tier
+        return IntervalTier(new, tier.items) if isinstance(tier, IntervalTier) \
+            else PointTier(new, tier.items)
+    return replace(tiers, tiers=tuple(renamed(t) for t in tiers.tiers))
+
+
+def with_coders_names(session: Session, tiers: TierSet) -> TierSet:
+    """The tiers to write, the words tier under the name the coder's file gave it."""
+    own = session.settings.get(WORDS_NAME_SETTING)
+    if isinstance(own, str) and own and tiers.get("words") is not None \
+            and tiers.get(own) is None:
+        return renamed_tier(tiers, "words", own)
+    return tiers
 
 
 def linked_media(path: Path, tiers: TierSet) -> tuple[Path | None, Path | None]:
@@ -221,7 +252,7 @@ def import_annotation(session: Session, path: Path) -> int | None:
     speech source stays (a recording is aligned again only if the words differ). A
     TextGrid's or EAF's tiers come in as coded: their times and their own tiers kept."""
     if path.suffix.lower() in (".textgrid", ".eaf"):
-        tiers, markup = read_coded(path)
+        tiers, markup = read_coded(path, session)
         if session.recording is not None:
             session.recording.take_coding()  # its words are the coder's, as if opened
         session.document.set_coded_tiers(tiers, base=markup)
@@ -281,6 +312,7 @@ def _export_tiers(session: Session, path: Path, kind: str) -> None:
     else:
         assert loaded is not None
         tiers = schedule_to_tiers(loaded.schedule, loaded.markup)
+    tiers = with_coders_names(session, tiers)
     if kind == "textgrid":
         save_textgrid(tiers, path)
     else:

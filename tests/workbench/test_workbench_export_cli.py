@@ -140,3 +140,23 @@ def test_an_elan_corpus_file_comes_back_with_its_participants_parents_and_vocabu
     assert a.controlled_vocabularies.keys() == b.controlled_vocabularies.keys()
     assert [m["MEDIA_URL"] for m in a.media_descriptors] == \
         [m["MEDIA_URL"] for m in b.media_descriptors]
+
+
+def test_the_coders_name_for_the_words_tier_comes_back(tmp_path: Path, env) -> None:  # type: ignore[no-untyped-def]
+    """A coding whose words tier is called "word" (praatio's, MFA's "words" aside): the
+    window works on it as the words, and what is written calls it "word" again."""
+    source = coding(tmp_path)
+    tiers = load_textgrid(source)
+    renamed = TierSet(tiers.xmin, tiers.xmax, tuple(
+        IntervalTier("word", t.items) if t.name == "words" else t for t in tiers.tiers))
+    save_textgrid(renamed, source)
+    for out in (tmp_path / "out.TextGrid", tmp_path / "out.eaf"):
+        export(source, out, env)
+        after = load_textgrid(out) if out.suffix == ".TextGrid" else load_eaf(out)
+        assert after.get("words") is None, out.name
+        word = after.interval_tier("word")
+        assert word is not None and [i.label for i in word.items] == \
+            [i.label for i in renamed.interval_tier("word").items]  # type: ignore[union-attr]
+    grid = load_textgrid(tmp_path / "out.TextGrid")
+    for tier in renamed.tiers:
+        assert grid.get(tier.name) == tier, tier.name
