@@ -59,6 +59,7 @@ def open_path(session: Session, path: Path) -> int | None:
                 raise RuthError(f"no transcript beside it ({path.stem}.ruth, .eaf, .TextGrid "
                                 "or .txt): use File ▸ Open recording… to type one")
             markup, plain = read_transcript(transcript)
+            session.settings = {}  # a new document: none of the last one's settings
             return open_recording(session, path, markup, plain)
     except (OSError, RuthError) as exc:
         session.document.status_changed.emit(cannot_open(path, exc))
@@ -89,7 +90,7 @@ def _open_annotation(session: Session, path: Path) -> int | None:
     """A TextGrid or EAF: its tiers as coded (every time and tier kept), beside the
     recording it names (an EAF's media descriptor) or has the name of; else spoken by
     Festival."""
-    tiers, markup = read_coded(path, session)
+    tiers, markup = read_coded(path, session, fresh=True)
     audio, video = linked_media(path, tiers)
     if audio is None:
         audio = recording_beside(path)
@@ -112,10 +113,11 @@ def _open_annotation(session: Session, path: Path) -> int | None:
 WORDS_NAME_SETTING = "words_tier_name"
 
 
-def read_coded(path: Path, session: Session | None = None) -> tuple[TierSet, Markup]:
+def read_coded(path: Path, session: Session | None = None,
+               fresh: bool = False) -> tuple[TierSet, Markup]:
     """A TextGrid's or EAF's tiers, as they are (the words tier named ``words`` in the
-    window; ``session`` remembers the coder's own name for it), and the markup RUTH reads
-    from them."""
+    window; ``session`` remembers the coder's own name for it: in settings of their own
+    when ``fresh``, a new document), and the markup RUTH reads from them."""
     from ruth_engine.tiers.convert import tiers_to_markup, words_tier
     from ruth_engine.tiers.eaf import load_eaf
     from ruth_engine.tiers.textgrid import load_textgrid
@@ -126,6 +128,8 @@ def read_coded(path: Path, session: Session | None = None) -> tuple[TierSet, Mar
     if own is not None:
         tiers = renamed_tier(tiers, own, "words")
     if session is not None:
+        if fresh:
+            session.settings = {}
         if own is None:
             session.settings.pop(WORDS_NAME_SETTING, None)
         else:

@@ -49,6 +49,7 @@ class Session:
         self.set_media(Media(voice=self.media.voice), None)
         doc = self.document
         if path.suffix.lower() == ".json":
+            self.settings = {}  # a new document: none of the last one's settings
             doc.set_markup(None, path)
             self.opened.emit(path)
             return self._request(schedule_file_job(path), f"Loading {path.name}")
@@ -59,6 +60,7 @@ class Session:
 
             doc.status_changed.emit(cannot_open(path, exc))
             return None
+        self.settings = {}
         doc.set_markup(markup, path)
         self.opened.emit(path)
         return self.resynthesise()
