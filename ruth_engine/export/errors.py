@@ -10,4 +10,9 @@ class ExportError(RuthError):
 
 
 class ImportRefused(RuthError):
-    """An input file holds what RUTH cannot represent; the message names each element and line."""
+    """An input file holds what RUTH cannot represent; the message names each element and line.
+    ``places`` holds the (line, column) of each refusal, 1-based, where the importer knows it."""
+
+    def __init__(self, message: str, places: tuple[tuple[int, int], ...] = ()) -> None:
+        super().__init__(message)
+        self.places = places

@@ -20,7 +20,7 @@ import io
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from xml.sax import SAXException
+from xml.sax import SAXException, SAXParseException
 from xml.sax.handler import ContentHandler, feature_namespaces
 from xml.sax.xmlreader import AttributesNSImpl, InputSource, Locator
 
@@ -49,6 +49,7 @@ class Element:
     name: str
     attrs: dict[tuple[str | None, str], str]
     line: int
+    column: int  # 1-based, where its start tag begins
     children: list[Element] = field(default_factory=list)
     text: list[tuple[str, str | Element]] = field(default_factory=list)  # ("text", s) / ("sync", e)
 
@@ -69,7 +70,8 @@ class _Builder(ContentHandler):
     def startElementNS(self, name: tuple[str | None, str], qname: str | None,  # noqa: N802
                        attrs: AttributesNSImpl) -> None:
         line = (self.locator.getLineNumber() or 0) if self.locator else 0
-        e = Element(name[0] or "", name[1], {k: v for k, v in attrs.items()}, line)
+        column = (self.locator.getColumnNumber() or 0) + 1 if self.locator else 0
+        e = Element(name[0] or "", name[1], {k: v for k, v in attrs.items()}, line, column)
         if self.stack:
             self.stack[-1].children.append(e)
             self.stack[-1].text.append(("sync", e))
@@ -94,6 +96,9 @@ def parse_bml(data: bytes, source: str) -> Element:
         src = InputSource(source)
         src.setByteStream(io.BytesIO(data))
         parser.parse(src)
+    except SAXParseException as exc:
+        raise ImportRefused(f"{source}: not well-formed XML: {exc}",
+                            ((exc.getLineNumber() or 0, (exc.getColumnNumber() or 0) + 1),)) from exc
     except SAXException as exc:
         raise ImportRefused(f"{source}: not well-formed XML: {exc}") from exc
     except ValueError as exc:  # defusedxml's refusals (entities, DTDs) derive from ValueError
@@ -111,19 +116,20 @@ class _Placed:
     first: int
     last: int
     line: int
+    column: int
 
 
 def import_bml(data: bytes, source: str = "<string>") -> tuple[Markup, list[str]]:
     """The markup of a BML document, and warnings; ImportRefused lists all that is refused."""
     root = parse_bml(data, source)
-    refusals: list[str] = []
+    refusals: list[tuple[str, Element]] = []
     if root.ns != BML_NS or root.name != "bml":
         raise ImportRefused(f"{source}:{root.line}: <{root.name}>: expected a <bml> element of "
-                            f"namespace {BML_NS}")
+                            f"namespace {BML_NS}", _at(root))
     speeches = [c for c in root.children if c.ns == BML_NS and c.name == "speech"]
     if len(speeches) != 1:
         raise ImportRefused(f"{source}:{root.line}: <bml>: RUTH needs exactly one <speech>, "
-                            f"found {len(speeches)}")
+                            f"found {len(speeches)}", _at(root))
     speech = speeches[0]
     words, syncs, word_attrs = _speech_words(speech, source, refusals)
     placed: list[_Placed] = []
@@ -132,22 +138,29 @@ def import_bml(data: bytes, source: str = "<string>") -> tuple[Markup, list[str]
             continue
         result = _place(child, speech.get("id") or "", syncs, len(words), source)
         if isinstance(result, str):
-            refusals.append(result)
+            refusals.append((result, child))
         else:
             placed.append(result)
     if refusals:
-        raise ImportRefused("\n".join(refusals))
+        refusals.sort(key=lambda r: (r[1].line, r[1].column))
+        raise ImportRefused("\n".join(text for text, _ in refusals),
+                            tuple((e.line, e.column) for _, e in refusals))
     return _markup(words, word_attrs, placed, source)
 
 
-def _speech_words(speech: Element, source: str, refusals: list[str]
+def _at(e: Element) -> tuple[tuple[int, int], ...]:
+    return ((e.line, e.column),)
+
+
+def _speech_words(speech: Element, source: str, refusals: list[tuple[str, Element]]
                   ) -> tuple[list[str], dict[str, int], list[list[tuple[str, str | None]]]]:
     texts = [c for c in speech.children if c.ns == BML_NS and c.name == "text"]
     for c in speech.children:
         if not (c.ns == BML_NS and c.name == "text"):
-            refusals.append(f"{source}:{c.line}: <{c.name}> in <speech>: RUTH reads only <text>")
+            refusals.append((f"{source}:{c.line}: <{c.name}> in <speech>: RUTH reads only <text>", c))
     if len(texts) != 1:
-        raise ImportRefused(f"{source}:{speech.line}: <speech>: expected one <text>, found {len(texts)}")
+        raise ImportRefused(f"{source}:{speech.line}: <speech>: expected one <text>, found {len(texts)}",
+                            _at(speech))
     words: list[str] = []
     syncs: dict[str, int] = {}
     attrs: list[list[tuple[str, str | None]]] = []
@@ -155,7 +168,8 @@ def _speech_words(speech: Element, source: str, refusals: list[str]
     for kind, item in texts[0].text:
         if isinstance(item, Element):
             if item.ns != BML_NS or item.name != "sync":
-                refusals.append(f"{source}:{item.line}: <{item.name}> in <text>: RUTH reads only <sync>")
+                refusals.append((f"{source}:{item.line}: <{item.name}> in <text>: RUTH reads only <sync>",
+                                 item))
                 continue
             syncs[item.get("id") or ""] = len(words)
             pending += [(k[1], v or None) for k, v in item.attrs.items()
@@ -166,7 +180,7 @@ def _speech_words(speech: Element, source: str, refusals: list[str]
                 attrs.append(pending)
                 pending = []
     if not words:
-        raise ImportRefused(f"{source}:{speech.line}: <speech>: its text has no words")
+        raise ImportRefused(f"{source}:{speech.line}: <speech>: its text has no words", _at(speech))
     return words, syncs, attrs
 
 
@@ -204,7 +218,7 @@ def _place(e: Element, speech_id: str, syncs: dict[str, int], n_words: int,
         first, last = span
     kind = e.attrs.get((RUTH_NS, "kind")) or ("blink" if channel == "blink" else
                                                "baton" if first == last else "underliner")
-    return _Placed(channel, code, kind, first, max(first, last), e.line)
+    return _Placed(channel, code, kind, first, max(first, last), e.line, e.column)
 
 
 def _ruth_words(e: Element) -> tuple[int, int] | None:
@@ -237,7 +251,7 @@ def _markup(words: list[str], attrs: list[list[tuple[str, str | None]]], placed:
         if p.kind == "underliner" and p.first == p.last:
             raise ImportRefused(f"{source}:{p.line}: a {p.channel} underliner within one word "
                                 f"({words[p.first]!r}): RUTH's underliners span words; make it "
-                                "a baton (its peak on the word) or widen it")
+                                "a baton (its peak on the word) or widen it", ((p.line, p.column),))
         if p.kind == "blink":
             _put(extra, p.first, "blink", None, p, source)
         elif p.kind == "baton":
@@ -260,7 +274,7 @@ def _put(extra: list[dict[str, str | None]], i: int, name: str, value: str | Non
          source: str) -> None:
     if name in extra[i]:
         raise ImportRefused(f"{source}:{p.line}: two {name} behaviours meet on word {i}: RUTH's "
-                            f"markup holds one {name} attribute per word")
+                            f"markup holds one {name} attribute per word", ((p.line, p.column),))
     extra[i][name] = value
 
 

@@ -4,7 +4,8 @@ wrong with it.
 
 Words from the paper: ``synthesize MARKUP``, ``say TEXT [--accents none|final|all]``,
 ``canned DIR``, ``play AUDIO SCHEDULE``, ``save DIR``, ``interrupt``, ``wait``,
-``status``, ``quit``; ``bml`` is reserved (the exports' BML realizer).
+``status``, ``quit``; and ``bml XML``: a BML 1.0 block on one line, read by
+``ruth_engine.importers.bml`` into RUTH markup and then spoken as ``synthesize`` speaks it.
 """
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ from pathlib import Path
 
 from ruth_engine.annotate import ACCENT_STRATEGIES, annotate
 from ruth_engine.errors import MarkupError, Problem, RuthError
-from ruth_engine.markup.model import Markup
+from ruth_engine.export.errors import ImportRefused
+from ruth_engine.importers.bml import import_bml
+from ruth_engine.markup.model import Markup, Word
 from ruth_engine.markup.reader import parse_markup
 from ruth_engine.markup.validate import validate
 
@@ -26,6 +29,7 @@ MAX_LINE_BYTES = 64 * 1024  # a longer line is refused (and skipped to its end)
 @dataclass(frozen=True)
 class Synthesize:
     markup: Markup
+    warnings: tuple[str, ...] = ()  # what reading it changed (a BML baton given an accent)
 
 
 @dataclass(frozen=True)
@@ -117,7 +121,7 @@ def parse_command(line: str) -> Command:
             raise CommandError(f"'{name}' takes no arguments", column=rest_column)
         return simple[name]
     if name == "bml":
-        raise CommandError("'bml' is reserved for BML input and not served by this RUTH yet")
+        return _bml(rest)
     raise CommandError(f"unknown command {name!r}; expected one of " + ", ".join(NAMES),
                        column=rest_at - len(name) + 1)
 
@@ -133,6 +137,45 @@ def _markup(text: str) -> Markup:
         raise CommandError(f"bad markup: {exc}", first.line, first.column,
                            exc.problems) from exc
     return markup
+
+
+def _bml(text: str) -> Synthesize:
+    """A BML block; a refusal is located (line, column) within the BML, as markup's are."""
+    if not text:
+        raise CommandError("'bml' needs a BML 1.0 <bml> block on the same line")
+    try:
+        markup, warnings = import_bml(text.encode("utf-8"), _SOURCE)
+        markup, warnings = _with_prosody(markup, warnings)
+        validate(markup)
+    except ImportRefused as exc:
+        line, col = exc.places[0] if exc.places else (1, 1)
+        raise CommandError(f"bad BML: {exc}", line, col) from exc
+    except MarkupError as exc:
+        first = exc.problems[0]
+        raise CommandError(f"BML that makes bad markup: {exc}", first.line, first.column,
+                           exc.problems) from exc
+    return Synthesize(markup, tuple(warnings))
+
+
+def _with_prosody(markup: Markup, warnings: list[str]) -> tuple[Markup, list[str]]:
+    """BML from another tool usually has no ToBI: where no word carries a phrase tone, the
+    accents and tones come from the rule of thumb (as ``say``); BML batons keep theirs."""
+    if any(w.get("tone") is not None for w in markup.words):
+        return markup, warnings
+    try:
+        ruled = annotate(" ".join(w.text for w in markup.words)).words
+    except MarkupError:
+        return markup, warnings
+    if [w.text.lower() for w in ruled] != [w.text.lower() for w in markup.words]:
+        return markup, warnings  # numbers spelled out, punctuation: leave it to validation
+    words = []
+    for word, rule in zip(markup.words, ruled, strict=True):
+        added = [a for a in rule.attributes if a.name == "tone"
+                 or (a.name == "accent" and word.get("accent") is None)]
+        words.append(Word(word.text, word.attributes + tuple(added)))
+    return (Markup(tuple(words), markup.source),
+            [*warnings, "the BML has no phrase tones: accents and tones added by the rule "
+                        "of thumb (as 'say' does)"])
 
 
 def _say(rest: str, column: int) -> Markup:

@@ -141,7 +141,9 @@ class LiveRuth:
             self.idle.clear()
             if isinstance(command, (Synthesize, Canned, Play)):
                 self._wanted.add(request_id)
-            reply(self._event(entry, "queued", *extra))
+            warned = (("warnings", list(command.warnings)),) if (
+                isinstance(command, Synthesize) and command.warnings) else ()
+            reply(self._event(entry, "queued", *extra, *warned))
             self._lock.notify_all()
         if isinstance(command, (Synthesize, Canned, Play)):
             self._loader.submit(Request(request_id, self._job(request_id, command)))

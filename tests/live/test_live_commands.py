@@ -54,7 +54,8 @@ def test_bad_markup_says_line_and_column_within_the_markup() -> None:
     ("play one.wav", "expected play AUDIO SCHEDULE (2 paths", 6),
     ("canned 'open", "canned DIR: No closing quotation", 8),
     ("synthesize", "'synthesize' needs RUTH markup", 1),
-    ("bml <bml/>", "'bml' is reserved", 1),
+    ("bml", "'bml' needs a BML 1.0 <bml> block", 1),
+    ("bml <bml/>", "expected a <bml> element of namespace", 1),
 ])
 def test_bad_lines(line: str, message: str, column: int) -> None:
     with pytest.raises(CommandError) as bad:
