@@ -228,17 +228,39 @@ def export_finished(out: Path, outcomes: list[Outcome], formats: list[str],
     return failures
 
 
-def write_comparison(out: Path, outcomes: list[Outcome]) -> list[str]:
+def measured_of(out: Path, name: str, corpus: Path | None) -> Path | None:
+    """An item's measured tracks, if it has any: OUT/<name>/measured.json (beside its schedule,
+    where ``ruth import-openface CSV OUT/<name>/schedule.json`` writes them), else
+    CORPUS/<name>.measured.json (beside its recording and coding)."""
+    places = [out / name / "measured.json"]
+    if corpus is not None:
+        places.append(corpus / f"{name}.measured.json")
+    for path in places:
+        if path.is_file():
+            return path
+    return None
+
+
+def write_comparison(out: Path, outcomes: list[Outcome], corpus: Path | None = None) -> list[str]:
     """``--compare``: OUT/comparison.csv, every coded facial action of the corpus's finished
-    items against the rules' prediction, and OUT/comparison-summary.csv; the lines to print."""
-    from ruth_engine.compare import COMPARISON_NAME, comparison_files, rows_of, summary_lines
+    items against the rules' prediction (with the measured columns where an item has
+    measured tracks, ``measured_of``), and OUT/comparison-summary.csv; the lines to print."""
+    from ruth_engine.compare import (COMPARISON_NAME, comparison_files, rows_of, summary_lines,
+                                     with_measured)
+    from ruth_engine.importers.openface import load_measured
     from ruth_engine.schedule.io import load_schedule
 
     rows = []
+    measured_items = []
     for outcome in outcomes:
         path = out / outcome.name / "schedule.json"
         if outcome.status != "failed" and path.is_file():
-            rows += rows_of(outcome.name, load_schedule(path))
-    write_files(out, comparison_files(rows))
-    return summary_lines(rows) + [f"comparison: {out / COMPARISON_NAME} ({len(rows)} coded "
-                                  "actions)"]
+            item_rows = rows_of(outcome.name, load_schedule(path))
+            measured = measured_of(out, outcome.name, corpus)
+            if measured is not None:
+                item_rows = with_measured(item_rows, load_measured(measured))
+                measured_items.append(f"measured: {outcome.name}: {measured}")
+            rows += item_rows
+    write_files(out, comparison_files(rows, measured=bool(measured_items)))
+    return measured_items + summary_lines(rows) + [
+        f"comparison: {out / COMPARISON_NAME} ({len(rows)} coded actions)"]

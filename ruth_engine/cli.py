@@ -454,7 +454,9 @@ def _add_batch(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
                    help="also export each item (gltf, arkit, mouth-cues, bml, web; repeatable): "
                    "OUT_DIR/<name>/ruth.glb, ruth.csv, ruth.json, ruth.xml, web/")
     p.add_argument("--compare", action="store_true", help="also write OUT_DIR/comparison.csv: "
-                   "every coded facial action of the corpus against the rules' prediction")
+                   "every coded facial action of the corpus against the rules' prediction "
+                   "(and the measured peaks where an item has a measured.json: "
+                   "OUT_DIR/<name>/measured.json, else <recording>.measured.json)")
     p.add_argument("--language", metavar="LANG", help="the recordings' language (ruth align "
                    "--languages); default English")
     p.set_defaults(run=_batch)
@@ -479,7 +481,7 @@ def _batch(args: argparse.Namespace) -> int:
     if getattr(args, "compare", False):
         from ruth_engine.batch import write_comparison
 
-        for line in write_comparison(Path(args.out), outcomes):
+        for line in write_comparison(Path(args.out), outcomes, Path(args.corpus)):
             print(line)
     for outcome in outcomes:
         if outcome.status == "failed":
@@ -506,6 +508,9 @@ def _add_compare(commands: argparse._SubParsersAction[argparse.ArgumentParser]) 
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--rules", metavar="FILE", help="a timing-rules TOML file laid over the defaults")
     p.add_argument("--words-tier", metavar="NAME", help="the tier of words")
+    p.add_argument("--measured", metavar="FILE", help="measured tracks (`ruth import-openface`'s "
+                   "measured.json): adds each action's measured peak and its difference from "
+                   "the coded time")
     p.set_defaults(run=_compare)
 
 
@@ -518,7 +523,12 @@ def _compare(args: argparse.Namespace) -> int:
     files, schedule, timing = coded_files(Path(args.audio), coding, load_rules(args.rules),
                                           out, args.words_tier)
     rows = rows_of(coding.stem, schedule)
-    files |= comparison_files(rows)
+    if args.measured:
+        from ruth_engine.compare import with_measured
+        from ruth_engine.importers.openface import load_measured
+
+        rows = with_measured(rows, load_measured(args.measured))
+    files |= comparison_files(rows, measured=bool(args.measured))
     write_files(out, files)
     for note in timing.notes:
         print(f"note: {note}")

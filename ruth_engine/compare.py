@@ -4,6 +4,12 @@ One row per coded facial action (``Schedule.coded``, the coder's record) with th
 RUTH's rules predict for it (``match_actions``, ruth_engine/schedule/coded.py): coded and
 predicted times, and the differences, coded minus predicted, in milliseconds. A short
 summary per channel gives, for each difference, its count, median and interquartile range.
+
+With measured tracks (``ruth import-openface``'s measured.json) a third column: for each row
+the time the action's measured track peaks near the coded action (``measured_peak``,
+``ruth_engine.importers.openface.measured_peak``: within the coded interval, or about the
+coded point, 0.25 s either side; the predicted action's span where nothing was coded) and
+``measured_delta_ms``, measured minus coded (the coded peak, or the coded interval's middle).
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ruth_engine.importers.openface import ACTION_TRACKS, Measured, measured_peak
 from ruth_engine.schedule.coded import Match, match_actions
 from ruth_engine.schedule.model import Schedule
 from ruth_engine.vocab import BATON_MARK
@@ -28,12 +35,22 @@ COLUMNS = ("item", "channel", "label", "kind", "tier", "coded_start", "coded_pea
 DELTAS = ("onset", "peak", "offset")
 SUMMARY_COLUMNS = ("channel", "coded", "matched") + tuple(
     f"{d}_{what}" for d in DELTAS for what in ("n", "median_ms", "iqr_ms"))
+MEASURED_COLUMNS = ("measured_track", "measured_peak", "measured_delta_ms")
+MEASURED_SUMMARY = tuple(f"measured_{what}" for what in ("n", "median_ms", "iqr_ms"))
 
 
 @dataclass(frozen=True)
 class Row:
     item: str
     match: Match
+    measured_track: str = ""  # the track looked at ("" without measurements or no track)
+    measured_peak: float | None = None  # seconds in the audio; None: not measured there
+
+    @property
+    def measured_delta(self) -> float | None:
+        """Measured peak minus the coded peak (or the coded interval's middle), seconds."""
+        ref = coded_reference(self.match)
+        return None if self.measured_peak is None or ref is None else self.measured_peak - ref
 
     def values(self) -> dict[str, str]:
         c, p = self.match.coded, self.match.predicted
@@ -47,7 +64,32 @@ class Row:
                 "predicted_end": _s(p.end if p else None)}
         for name in DELTAS:
             out[f"{name}_delta_ms"] = _ms(delta(self.match, name))
+        out |= {"measured_track": self.measured_track, "measured_peak": _s(self.measured_peak),
+                "measured_delta_ms": _ms(self.measured_delta)}
         return out
+
+
+def coded_reference(match: Match) -> float | None:
+    """The coded time a measured peak is set against: the peak, else the interval's middle."""
+    c = match.coded
+    if c.peak is not None:
+        return c.peak
+    return None if c.start is None or c.end is None else (c.start + c.end) / 2
+
+
+def with_measured(rows: Sequence[Row], measured: Measured) -> list[Row]:
+    """The rows with the measured column: each action's track's peak near its coded times."""
+    out = []
+    for row in rows:
+        c, p = row.match.coded, row.match.predicted
+        track = ACTION_TRACKS.get((c.channel, c.label.removesuffix(BATON_MARK)), "")
+        times = [t for t in (c.start, c.peak, c.end) if t is not None]
+        if not times and p is not None:
+            times = [p.start, p.end]
+        peak = measured_peak(measured, track, min(times), max(times)) if track and times \
+            else None
+        out.append(Row(row.item, row.match, track, peak))
+    return out
 
 
 def delta(match: Match, name: str) -> float | None:
@@ -85,9 +127,11 @@ def rows_of(item: str, schedule: Schedule) -> list[Row]:
     return [Row(item, m) for m in matches]
 
 
-def comparison_csv(rows: Iterable[Row]) -> str:
+def comparison_csv(rows: Iterable[Row], measured: bool = False) -> str:
+    """The table; ``measured`` adds the measured columns (MEASURED_COLUMNS)."""
     out = io.StringIO()
-    writer = csv.DictWriter(out, COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(out, COLUMNS + MEASURED_COLUMNS if measured else COLUMNS,
+                            lineterminator="\n", extrasaction="ignore")
     writer.writeheader()
     for row in rows:
         writer.writerow(row.values())
@@ -111,7 +155,8 @@ def spread(seconds: Sequence[float]) -> Spread:
 
 
 def summary(rows: Sequence[Row]) -> list[dict[str, str]]:
-    """Per channel (in the order met): coded count, matched count, spread of each delta."""
+    """Per channel (in the order met): coded count, matched count, spread of each delta,
+    and of the measured-minus-coded delta."""
     channels = list(dict.fromkeys(r.match.coded.channel for r in rows))
     out = []
     for channel in channels:
@@ -123,6 +168,9 @@ def summary(rows: Sequence[Row]) -> list[dict[str, str]]:
             s = spread(values)
             line |= {f"{name}_n": str(s.n), f"{name}_median_ms": _fixed(s.median_ms),
                      f"{name}_iqr_ms": _fixed(s.iqr_ms)}
+        s = spread([d for r in mine if (d := r.measured_delta) is not None])
+        line |= {"measured_n": str(s.n), "measured_median_ms": _fixed(s.median_ms),
+                 "measured_iqr_ms": _fixed(s.iqr_ms)}
         out.append(line)
     return out
 
@@ -131,9 +179,10 @@ def _fixed(value: float | None) -> str:
     return "" if value is None else f"{value:.1f}"
 
 
-def summary_csv(rows: Sequence[Row]) -> str:
+def summary_csv(rows: Sequence[Row], measured: bool = False) -> str:
     out = io.StringIO()
-    writer = csv.DictWriter(out, SUMMARY_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(out, SUMMARY_COLUMNS + MEASURED_SUMMARY if measured
+                            else SUMMARY_COLUMNS, lineterminator="\n", extrasaction="ignore")
     writer.writeheader()
     writer.writerows(summary(rows))
     return out.getvalue()
@@ -150,10 +199,13 @@ def summary_lines(rows: Sequence[Row]) -> list[str]:
             if line[f"{name}_n"] != "0":
                 parts.append(f"{name} {line[f'{name}_median_ms']} ms median, "
                              f"IQR {line[f'{name}_iqr_ms']} ms (n={line[f'{name}_n']})")
+        if line["measured_n"] != "0":
+            parts.append(f"measured - coded {line['measured_median_ms']} ms median, "
+                         f"IQR {line['measured_iqr_ms']} ms (n={line['measured_n']})")
         lines.append("; ".join(parts))
     return lines
 
 
-def comparison_files(rows: Sequence[Row]) -> dict[str, bytes]:
-    return {COMPARISON_NAME: comparison_csv(rows).encode("utf-8"),
-            SUMMARY_NAME: summary_csv(rows).encode("utf-8")}
+def comparison_files(rows: Sequence[Row], measured: bool = False) -> dict[str, bytes]:
+    return {COMPARISON_NAME: comparison_csv(rows, measured).encode("utf-8"),
+            SUMMARY_NAME: summary_csv(rows, measured).encode("utf-8")}
