@@ -58,6 +58,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--animate", choices=("rule", "coded"), default="rule",
                    help="drive the face by rule (RUTH's prediction, default) or as coded "
                    "(copy synthesis from the tiers)")
+    p.add_argument("--measured", metavar="FILE", type=Path,
+                   help="show measured face tracks under the tiers: an OpenFace CSV or the "
+                   "measured.json of `ruth import-openface` (File > Import)")
     p.add_argument("--recover", action="store_true",
                    help="take the autosaved edits of FILE at once, if there are any newer "
                    "than it (otherwise a banner offers them)")
@@ -167,6 +170,8 @@ def run(args: argparse.Namespace) -> int:
                        plain=True)
     else:
         wb.session.open(args.file or bundled_example())
+    if args.measured is not None:
+        file_actions.measured.load(args.measured)
     if args.export is not None:
         arrange_export(wb, file_actions, args.export, done)
     elif args.screenshot is not None:

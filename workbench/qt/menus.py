@@ -182,6 +182,10 @@ class FileActions(QObject):
         self._add(menu, "save_as", "Save as…", self.save_as_dialog, "Ctrl+Shift+S")
         menu.addSeparator()
         self._add(menu, "import", "Import annotations…", self.import_dialog, "Ctrl+Shift+I")
+        from workbench.qt.measured import MeasuredImport  # measured face tracks under the tiers
+
+        self.measured = MeasuredImport(self.window, menu.addMenu("Import"), self._add,
+                                       lambda title, f: self._ask(title, f), self._say)
         export = menu.addMenu("Export")
         for suffix, (text, _) in EXPORTS.items():
             self._add(export, f"export{suffix}", text,
@@ -243,6 +247,7 @@ class FileActions(QObject):
             panel.offset.setValue(media.footage_offset_s)
             panel.offset.blockSignals(False)
             footage.set_offset(media.footage_offset_s)
+        self.measured.redraw()  # the measured rows follow the footage's offset
 
     def _offset_edited(self, value: float) -> None:
         if abs(value - self.session.media.footage_offset_s) > 1e-9:

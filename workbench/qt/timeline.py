@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
+from workbench.qt.measured import MeasuredRows
 from workbench.qt.model import QtDocument
 from workbench.qt.pitchrange import PitchTracker
 from workbench.qt.spectrogram import SpectrogramRow
@@ -53,6 +54,8 @@ class TimelineView(QWidget):
         self.tiers = self._plot(3, "", TierViewBox())
         for row, stretch in enumerate((3, 3, 2, 6)):
             self.graphics.ci.layout.setRowStretchFactor(row, stretch)
+        # measured face tracks under the tiers (File > Import > OpenFace CSV), hidden until then
+        self.measured = MeasuredRows(self._plot(4, ""), 4, self.tiers, self.graphics.ci.layout)
         self.spectrogram = SpectrogramRow(self.spectrum, parent=self)
         self.pitch_range = (PITCH_FLOOR_HZ, PITCH_CEILING_HZ)
         self.pitch_tracker = PitchTracker(self)
@@ -79,6 +82,9 @@ class TimelineView(QWidget):
         self.pitch.addItem(self.pitch_curve)
         self.cursors = [self._cursor_line(p) for p in self.plots]
         self.regions = [self._region(p) for p in self.plots]
+        # the measured rows' own (not in self.plots: hidden until something is measured)
+        self.measured_cursor = self._cursor_line(self.measured.plot)
+        self.measured_region = self._region(self.measured.plot)
         self.tier_rows = TierRows(self.tiers)
         self.tier_rows.draw(empty_coding_tiers(qdoc.document.template), None)
         self.editor = TierEditor(qdoc, self.tiers, self.tier_rows, self)
@@ -165,7 +171,7 @@ class TimelineView(QWidget):
 
     def _set_duration(self, duration: float) -> None:
         self._duration = duration
-        for plot in self.plots:
+        for plot in [*self.plots, self.measured.plot]:
             plot.vb.setLimits(xMin=0.0, xMax=duration, minXRange=0.01)
 
     def _show_tiers(self, tiers: object) -> None:
@@ -195,14 +201,14 @@ class TimelineView(QWidget):
             self.pitch.setYRange(max(0.0, lo - 20.0), hi + 20.0, padding=0)
 
     def _move_cursor(self, t: float) -> None:
-        for line in self.cursors:
+        for line in [*self.cursors, self.measured_cursor]:
             if line.value() != t:
                 line.blockSignals(True)
                 line.setValue(t)
                 line.blockSignals(False)
 
     def _show_selection(self, span: object) -> None:
-        for region in self.regions:
+        for region in [*self.regions, self.measured_region]:
             if isinstance(span, tuple):
                 region.setRegion(span)
                 region.setVisible(True)
