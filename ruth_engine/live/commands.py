@@ -150,10 +150,8 @@ def _bml(text: str) -> Synthesize:
     except ImportRefused as exc:
         line, col = exc.places[0] if exc.places else (1, 1)
         raise CommandError(f"bad BML: {exc}", line, col) from exc
-    except MarkupError as exc:
-        first = exc.problems[0]
-        raise CommandError(f"BML that makes bad markup: {exc}", first.line, first.column,
-                           exc.problems) from exc
+    except MarkupError as exc:  # the markup made has no positions: the BML's start
+        raise CommandError(f"BML that makes bad markup: {exc}", 1, 1, exc.problems) from exc
     return Synthesize(markup, tuple(warnings))
 
 
@@ -166,8 +164,8 @@ def _with_prosody(markup: Markup, warnings: list[str]) -> tuple[Markup, list[str
         ruled = annotate(" ".join(w.text for w in markup.words)).words
     except MarkupError:
         return markup, warnings
-    if [w.text.lower() for w in ruled] != [w.text.lower() for w in markup.words]:
-        return markup, warnings  # numbers spelled out, punctuation: leave it to validation
+    if [_bare(w.text) for w in ruled] != [_bare(w.text) for w in markup.words]:
+        return markup, warnings  # a number spelled out, a lone dash: left to validation
     words = []
     for word, rule in zip(markup.words, ruled, strict=True):
         added = [a for a in rule.attributes if a.name == "tone"
@@ -176,6 +174,11 @@ def _with_prosody(markup: Markup, warnings: list[str]) -> tuple[Markup, list[str
     return (Markup(tuple(words), markup.source),
             [*warnings, "the BML has no phrase tones: accents and tones added by the rule "
                         "of thumb (as 'say' does)"])
+
+
+def _bare(word: str) -> str:
+    """A word without the punctuation at its edges, lower case (as ``annotate`` splits)."""
+    return re.sub(r"^\W+|\W+$", "", word).lower()
 
 
 def _say(rest: str, column: int) -> Markup:

@@ -92,3 +92,27 @@ def test_bml_over_stdin_is_spoken_and_animated_and_a_refusal_goes_on(tmp_path: P
     ripen = schedule.words[1]
     assert ripen.start <= nod.peak_start <= ripen.end + 0.3
     assert "(brow" in (saved / "utterance.ruth").read_text()
+
+
+def test_scheme_in_a_bml_word_never_reaches_festival_unquoted() -> None:
+    from ruth_engine.speech.spoken import spoken_words
+
+    hostile = (f'<bml xmlns="{NS}" id="b3"><speech id="sp"><text><sync id="t0"/>hello '
+               '<sync id="t1"/>")(system "touch pwned")(" <sync id="t2"/>there<sync id="t3"/>'
+               '</text></speech></bml>')
+    command = parse_command("bml " + hostile)
+    assert isinstance(command, Synthesize)
+    assert any(w.text == '")(system' for w in command.markup.words)  # a word, not Scheme
+    with pytest.raises(Exception, match="cannot be spoken|not a word|spoken"):
+        spoken_words(command.markup)  # and refused before Festival sees it
+
+
+def test_punctuated_bml_text_gets_prosody_at_its_commas_and_stops() -> None:
+    text = (f'<bml xmlns="{NS}" id="b4"><speech id="sp"><text><sync id="t0"/>Well, '
+            '<sync id="t1"/>mangoes <sync id="t2"/>ripen <sync id="t3"/>quickly.'
+            '<sync id="t4"/></text></speech></bml>')
+    command = parse_command("bml " + text)
+    assert isinstance(command, Synthesize)
+    assert [w.text for w in command.markup.words] == ["Well,", "mangoes", "ripen", "quickly."]
+    assert command.markup.words[0].value("tone") == "L-"
+    assert command.markup.words[3].value("tone") == "L-L%"
