@@ -101,5 +101,10 @@ def test_openface_rows_under_the_tiers_with_gaps_and_the_footage_offset(  # type
         actions.actions["remove_measured"].trigger()
         assert not rows.plot.isVisible() and not rows.curves
         assert timeline.tiers.getAxis("bottom").isVisible()
+        # opening another file takes the previous file's measurements away
+        assert actions.measured.load(CSV) and rows.plot.isVisible()
+        open_example(workbench, qtbot)
+        assert not rows.plot.isVisible() and actions.measured.measured is None
+        assert any("belonged to the previous file" in s for s in said)
     finally:
         actions.close()

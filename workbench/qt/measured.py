@@ -9,7 +9,8 @@ time + offset, docs/workbench.md), so the measurement of a frame lies under the 
 frame shows; without footage, the file's own times are used.
 
 ``MeasuredRows`` draws (one pyqtgraph plot, made by the timeline); ``MeasuredImport`` is File ▸
-Import ▸ OpenFace CSV… / Measured tracks (measured.json)… / Remove measured tracks.
+Import ▸ OpenFace CSV… / Measured tracks (measured.json)… / Remove measured tracks. Opening
+another file removes the rows (they measured the previous one's footage).
 """
 
 from __future__ import annotations
@@ -186,6 +187,7 @@ class MeasuredImport(QObject):
             self.footage = window.footage
             window.footage.opened.connect(lambda _path: self.redraw())
             window.footage_panel.offset.valueChanged.connect(lambda _v: self.redraw())
+            window.session.opened.connect(self._document_opened)
         add(menu, "import_openface", "OpenFace CSV…", self.openface_dialog)
         add(menu, "import_measured", "Measured tracks (measured.json)…", self.measured_dialog)
         menu.addSeparator()
@@ -214,6 +216,12 @@ class MeasuredImport(QObject):
         gaps = int(np.sum(np.isnan(m.tracks[next(iter(m.tracks))]))) if m.tracks else 0
         self.say(f"Measured tracks from {path.name}: {n} frames, {gaps} not measured")
         return True
+
+    def _document_opened(self, _path: object) -> None:
+        """Another file opened: the measurements were of the previous one's footage."""
+        if self.measured is not None:
+            self.remove()
+            self.say("Measured tracks removed: they belonged to the previous file")
 
     def remove(self) -> None:
         self.measured = None
