@@ -16,7 +16,8 @@ if TYPE_CHECKING:
     from workbench.qt.build import Workbench
     from workbench.qt.menus import FileActions
 
-EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT, EXIT_NO_GUI = 0, 1, 2, 3, 4
+# A file that cannot be loaded is bad input, exit 2 as for every command (docs/hardening.md).
+EXIT_OK, EXIT_LOAD_FAILED, EXIT_NO_DISPLAY, EXIT_TIMEOUT, EXIT_NO_GUI = 0, 2, 2, 3, 4
 DESKTOP_ID = "ruth-workbench"  # the name of its .desktop file (workbench/data)
 NO_GUI = """ruth-workbench: the workbench's Qt packages are not installed ({}).
 The engine (`ruth`) works without them; for the workbench install the gui extra:

@@ -3,6 +3,8 @@ traceback, a hang or a partial output. The mutation fuzzer (fuzzing.py) tries th
 
 from __future__ import annotations
 
+import re
+
 import contextlib
 import io
 import json
@@ -132,7 +134,8 @@ def _document(tmp_path: Path, **changes: object) -> Path:
 
 
 @pytest.mark.parametrize("edit,message", [
-    (lambda t: t.replace('"version": 1', f'"version": {HUGE}'), "not a number this workbench"),
+    (lambda t: re.sub(r'"version": \d+', f'"version": {HUGE}', t, count=1),
+     "not a number this workbench"),
     (lambda t: t.replace('"settings": {}', '"settings": ' + "[" * 100000 + "]" * 100000),
      "nested too deeply"),
     (lambda t: t.replace('"footage_offset_s": 0.0', '"footage_offset_s": Infinity'),
@@ -192,7 +195,7 @@ def test_a_screenshot_of_a_bad_file_prints_the_reason(tmp_path: Path) -> None:
     run = subprocess.run([sys.executable, "-m", "workbench", "--screenshot",
                           str(tmp_path / "x.png"), str(bad)], capture_output=True, text=True,
                          timeout=300, env=env)
-    assert run.returncode == 1
+    assert run.returncode == 2
     assert f"Cannot open {bad}:1:10: unclosed list" in run.stderr
     assert f"{bad}: {bad}" not in run.stderr  # the file named once
 
@@ -220,17 +223,20 @@ def test_check_warns_about_an_attribute_one_edit_from_a_known_one(tmp_path: Path
 
 
 def test_errors_of_tier_content_name_the_file_once(tmp_path: Path) -> None:
+    """A coding RUTH cannot read (no words tier; a label it does not know is only a note
+    since the full ToBI inventory opens, docs/tiers.md) names its file once."""
     from ruth_engine.tiers.eaf import save_eaf
     from ruth_engine.tiers.model import Interval, IntervalTier, Point, PointTier, TierSet
 
     path = tmp_path / "t.eaf"
-    save_eaf(TierSet(0, 2, (IntervalTier("words", (Interval(0, 1, "hello"),
-                                                   Interval(1, 2, "there"))),
+    save_eaf(TierSet(0, 2, (IntervalTier("gesture", (Interval(0, 1, "beat"),
+                                                     Interval(1, 2, "hold"))),
+                            IntervalTier("hands", (Interval(0, 2, "rest"),)),
                             PointTier("tones", (Point(0.5, "Q*"),)))), path)
     with pytest.raises(TierFormatError) as caught:
         read_annotation(path)
     text = str(caught.value)
-    assert text.startswith(f"{path}: 'tones' point 'Q*'") and text.count(str(path)) == 1
+    assert text.startswith(f"{path}: ") and "'words'" in text and text.count(str(path)) == 1
 
 
 # -- names and paths --------------------------------------------------------------------

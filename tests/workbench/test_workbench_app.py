@@ -53,7 +53,7 @@ def test_screenshot_offscreen_uses_the_image_viewport(tmp_path: Path) -> None:
 
 def test_a_missing_file_fails_the_screenshot(tmp_path: Path) -> None:
     done = run_workbench("--screenshot", str(tmp_path / "x.png"), str(tmp_path / "none.json"))
-    assert done.returncode == 1
+    assert done.returncode == 2  # bad input
     assert "none.json" in done.stderr and not (tmp_path / "x.png").exists()
 
 

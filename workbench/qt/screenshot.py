@@ -11,6 +11,8 @@ from PySide6.QtWidgets import QApplication
 
 from workbench.qt.build import Workbench
 
+FAILED = 2  # the file could not be loaded (bad input) or the picture not written
+
 
 def when_loaded(wb: Workbench, then: Callable[[bool], None]) -> None:
     """Call ``then(ok)`` once the request in flight is answered (at once if none is)."""
@@ -35,7 +37,8 @@ def place(wb: Workbench, at: float, select: Sequence[float] | None) -> None:
 def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[float] | None,
                        timeout_s: float, done: Callable[[int], None]) -> None:
     """Once loaded: place the cursor, wait for the viewport's next frame, save the window
-    to ``out`` and call ``done(0)``; ``done(1)`` if loading failed, ``done(3)`` on timeout."""
+    to ``out`` and call ``done(0)``; ``done(2)`` if loading failed (bad input) or the file cannot be written, ``done(3)`` on
+    timeout."""
     status: list[str] = []
     wb.qdoc.status.connect(status.append)
     QTimer.singleShot(int(timeout_s * 1000), lambda: _give_up(done, timeout_s))
@@ -46,7 +49,7 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
             # status bar has the reason then.
             reason = status[-1] if status else wb.window.statusBar().currentMessage()
             print(f"ruth-workbench: {reason or 'loading failed'}", file=sys.stderr)
-            done(1)
+            done(FAILED)
             return
         place(wb, at, select)
         viewport = wb.window.viewport
@@ -64,7 +67,7 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
         out.parent.mkdir(parents=True, exist_ok=True)
         if not wb.window.grab().save(str(out)):
             print(f"ruth-workbench: cannot write {out}", file=sys.stderr)
-            done(1)
+            done(FAILED)
             return
         print(f"screenshot: {out}")
         done(0)
