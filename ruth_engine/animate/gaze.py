@@ -117,6 +117,11 @@ def load_gaze(path: str | Path | None = None, *, idle: bool | None = None) -> Ga
     return out
 
 
+# Saccades are planned over at most this much of a schedule (a day); after it the eyes hold
+# the viewer. A schedule file may claim any finite duration (1e308 s) and the plan is a loop.
+PLAN_HORIZON_S = 24 * 3600.0
+
+
 def plan(schedule: Schedule, gaze: Gaze) -> Saccades:
     """The saccades over the schedule's audio: a fixation shift at each phrase boundary (look
     away at its start, back at the viewer ``return_at`` through it) and small saccades about
@@ -146,9 +151,10 @@ def plan(schedule: Schedule, gaze: Gaze) -> Saccades:
     base = (0.0, 0.0)
     k = 0
     t = float(rng.uniform(gaze.interval_min, gaze.interval_max))
+    horizon = min(schedule.duration, PLAN_HORIZON_S)  # a schedule may claim any duration
     while True:
         next_shift = shifts[k][0] if k < len(shifts) else math.inf
-        if min(t, next_shift) >= schedule.duration:
+        if min(t, next_shift) >= horizon:
             break
         if next_shift <= t:
             base = (shifts[k][1], shifts[k][2])

@@ -141,3 +141,21 @@ def test_a_bad_gaze_file_names_the_key(tmp_path: Path) -> None:
     with pytest.raises(AnimationConfigError, match="vor.gian"):
         load_gaze(bad)
     assert not load_gaze(None, idle=False).idle
+
+
+def test_a_schedule_claiming_an_endless_duration_plans_a_bounded_gaze() -> None:
+    """A schedule file may say any finite duration (1e308 s): the saccades are planned over
+    a day at most, quickly, and the eyes hold the viewer after it."""
+    import time
+    from dataclasses import replace as _replace
+    from pathlib import Path
+
+    from ruth_engine.animate.gaze import PLAN_HORIZON_S, default_gaze, plan
+    from ruth_engine.schedule.io import load_schedule
+
+    golden = Path(__file__).resolve().parents[1] / "golden" / "schedule" / "figure6.kal.schedule.json"
+    endless = _replace(load_schedule(golden), duration=1e308)
+    started = time.process_time()
+    saccades = plan(endless, default_gaze())
+    assert time.process_time() - started < 5.0
+    assert len(saccades.time) and saccades.time.max() < PLAN_HORIZON_S
