@@ -130,9 +130,12 @@ def plan(schedule: Schedule, gaze: Gaze) -> Saccades:
     if not gaze.idle or schedule.duration <= 0.0:
         return Saccades(empty, empty, empty, empty)
     rng = np.random.default_rng(gaze.seed)
+    horizon = min(schedule.duration, PLAN_HORIZON_S)  # a schedule may claim any duration
     # fixation changes: (time, yaw, pitch), the viewer being (0, 0)
     shifts: list[tuple[float, float, float]] = []
     for phrase in sorted(schedule.phrases, key=lambda p: p.start):
+        start = min(max(phrase.start, 0.0), horizon)  # times kept inside what is planned
+        end = min(max(phrase.end, start), horizon)
         draw = rng.random()
         yaw = rng.normal(0.0, gaze.avert_yaw_sd)
         pitch = rng.normal(gaze.avert_pitch, gaze.avert_pitch_sd)
@@ -142,8 +145,8 @@ def plan(schedule: Schedule, gaze: Gaze) -> Saccades:
         if size < 1e-9:
             yaw, size = gaze.avert_min, gaze.avert_min
         scale = min(max(size, gaze.avert_min), gaze.avert_max) / size
-        shifts.append((phrase.start, yaw * scale, pitch * scale))
-        shifts.append((phrase.start + gaze.return_at * (phrase.end - phrase.start), 0.0, 0.0))
+        shifts.append((start, yaw * scale, pitch * scale))
+        shifts.append((start + gaze.return_at * (end - start), 0.0, 0.0))
     shifts.sort(key=lambda s: s[0])
     times: list[float] = []
     yaws: list[float] = []
@@ -151,7 +154,6 @@ def plan(schedule: Schedule, gaze: Gaze) -> Saccades:
     base = (0.0, 0.0)
     k = 0
     t = float(rng.uniform(gaze.interval_min, gaze.interval_max))
-    horizon = min(schedule.duration, PLAN_HORIZON_S)  # a schedule may claim any duration
     while True:
         next_shift = shifts[k][0] if k < len(shifts) else math.inf
         if min(t, next_shift) >= horizon:

@@ -159,3 +159,20 @@ def test_a_schedule_claiming_an_endless_duration_plans_a_bounded_gaze() -> None:
     saccades = plan(endless, default_gaze())
     assert time.process_time() - started < 5.0
     assert len(saccades.time) and saccades.time.max() < PLAN_HORIZON_S
+
+
+def test_a_phrase_claiming_to_start_before_time_began_plans_a_bounded_gaze() -> None:
+    """A phrase at -1e308 s (the fuzzer's): the plan stays inside the audio, and ends."""
+    from dataclasses import replace as _replace
+    from pathlib import Path
+
+    from ruth_engine.animate.gaze import default_gaze, plan
+    from ruth_engine.schedule.io import load_schedule
+
+    golden = Path(__file__).resolve().parents[1] / "golden" / "schedule" / "figure6.kal.schedule.json"
+    schedule = load_schedule(golden)
+    phrases = list(schedule.phrases)
+    phrases[-1] = _replace(phrases[-1], start=-1e308)
+    saccades = plan(_replace(schedule, phrases=tuple(phrases)), default_gaze())
+    assert len(saccades.time) and 0.0 <= saccades.time.min() and \
+        saccades.time.max() < schedule.duration
