@@ -75,13 +75,10 @@ def run_live(args: argparse.Namespace) -> int:
         log(f"ruth live: error: {exc}")
         return 2
     live = LiveRuth(voice=args.voice, max_queue=args.max_queue, log=log)
-    try:
-        listeners = start_listeners(live, args)
-    except (ListenError, OSError) as exc:
-        log(f"ruth live: error: cannot listen: {exc}")
-        live.close()
+    served = start_serving(live, args)
+    if served is None:
         return 2
-    _, ended = serve_stdin(live)
+    listeners, ended = served
     try:
         run_until_done(live, ended, stay=bool(listeners_wanted))
     except KeyboardInterrupt:
@@ -114,6 +111,20 @@ def start_listeners(live: LiveRuth, args: argparse.Namespace) -> list[Listener]:
         listeners.append(Listener.unix(live, args.socket, args.token, log))
         log(f"ruth live: listening on {args.socket}")
     return listeners
+
+
+def start_serving(live: LiveRuth, args: argparse.Namespace
+                  ) -> tuple[list[Listener], threading.Event] | None:
+    """The connections ``args`` asks for, and stdin, feeding ``live``; None (said on
+    stderr, ``live`` closed) when a connection cannot listen."""
+    try:
+        listeners = start_listeners(live, args)
+    except (ListenError, OSError) as exc:
+        log(f"ruth live: error: cannot listen: {exc}")
+        live.close()
+        return None
+    _, ended = serve_stdin(live)
+    return listeners, ended
 
 
 def run_until_done(live: LiveRuth, ended: threading.Event, stay: bool) -> None:

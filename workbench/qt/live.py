@@ -24,11 +24,11 @@ from PySide6.QtWidgets import QApplication, QLabel, QLineEdit, QMainWindow, QVBo
 
 from ruth_engine.face.params import FaceParams
 from ruth_engine.live.cli import (add_live_arguments, add_window_arguments, check_listen_args,
-                                  log, start_listeners)
+                                  log, start_serving)
 from ruth_engine.live.engine import LiveRuth
 from ruth_engine.live.events import LiveEvent
 from ruth_engine.live.output import SoundThread, open_sink
-from ruth_engine.live.server import ListenError, serve_stdin
+from ruth_engine.live.server import ListenError
 from ruth_engine.render.renderer import HeadRenderer
 
 REFRESH_MS = 16  # the window redraws from the display thread's latest frame this often
@@ -159,13 +159,10 @@ def main(argv: Sequence[str]) -> int:
     opened = None if args.no_sound else open_sink()
     live = LiveRuth(voice=args.voice, sound=SoundThread(opened) if opened else None,
                     max_queue=args.max_queue, log=log)
-    try:
-        listeners = start_listeners(live, args)
-    except (ListenError, OSError) as exc:
-        log(f"ruth live: error: cannot listen: {exc}")
-        live.close()
+    served = start_serving(live, args)
+    if served is None:
         return 2
-    _, ended = serve_stdin(live)
+    listeners, ended = served
     window = LiveWindow(live)
     width, height = (int(v) for v in args.size.lower().split("x"))
     window.resize(width, height)
