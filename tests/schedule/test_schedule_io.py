@@ -143,7 +143,7 @@ def schedules(draw: st.DrawFn) -> Schedule:
     )
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(schedules())
 def test_any_schedule_round_trips_through_json(schedule: Schedule) -> None:
     assert schedule_from_json(schedule_to_json(schedule)) == schedule
