@@ -1,8 +1,11 @@
 """Alignment accuracy and speed on real recordings with reference phone labels.
 
-For pocketsphinx (the default English aligner), pocketsphinx with its boundaries refined
-on the spectral change (align/refine.py, an experiment), and Praat's eSpeak-based aligner
-("English (America)"), per recording and pooled: the median and 90th-percentile absolute
+For pocketsphinx as ``ruth align`` runs it (boundaries corrected: align/boundaries.py),
+pocketsphinx's raw boundaries, the raw boundaries refined on the spectral change
+(align_refine.py, an experiment that did not help) and Praat's eSpeak-based aligner
+("English (America)"), per recording, pooled over the calibration recordings (those the
+corrections' few choices were made on: bobby, damon), over the held-out ones (mary and
+every ``--recording``) and over all: the median and 90th-percentile absolute
 phone-onset error, the share of onsets within 20 and 50 ms, the words the fit check
 refused (the transcripts are right, so the goal is none), and the real-time factor
 (seconds of audio per second of work, model loads excluded; printed against a baseline
@@ -48,8 +51,18 @@ CASES = [
 Aligner = Callable[[np.ndarray, int, Markup, str], tuple[TimedUtterance, int]]
 
 
+CALIBRATION = {"bobby.wav", "damon_set_test.wav"}
+
+
 def sphinx(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[TimedUtterance, int]:
     aligned = align_checked(samples, rate, markup, source=source, force=True)
+    refused = len(aligned.fit.misfits) if aligned.fit is not None else 0
+    return aligned.utterance, refused
+
+
+def sphinx_raw(samples: np.ndarray, rate: int, markup: Markup,
+               source: str) -> tuple[TimedUtterance, int]:
+    aligned = align_checked(samples, rate, markup, source=source, force=True, boundaries=False)
     refused = len(aligned.fit.misfits) if aligned.fit is not None else 0
     return aligned.utterance, refused
 
@@ -58,7 +71,7 @@ def sphinx_refined(samples: np.ndarray, rate: int, markup: Markup,
                    source: str) -> tuple[TimedUtterance, int]:
     from dataclasses import replace
 
-    utterance, refused = sphinx(samples, rate, markup, source)
+    utterance, refused = sphinx_raw(samples, rate, markup, source)
     return replace(utterance, phones=refined(utterance.phones, samples, rate)), refused
 
 
@@ -68,7 +81,9 @@ def praat(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[
     return aligned.utterance, 0
 
 
-ALIGNERS: dict[str, Aligner] = {"pocketsphinx": sphinx, "pocketsphinx+refine": sphinx_refined,
+ALIGNERS: dict[str, Aligner] = {"pocketsphinx (ruth align)": sphinx,
+                                "pocketsphinx raw": sphinx_raw,
+                                "pocketsphinx raw + spectral refine": sphinx_refined,
                                 "praat (eSpeak)": praat}
 
 
@@ -101,6 +116,7 @@ def main() -> None:
     print(f"baseline (read + resample): {audio_s / baseline_s:.0f}x real time")
     for name, aligner in ALIGNERS.items():
         pooled: list[float] = []
+        split: dict[str, list[float]] = {"calibration": [], "held-out": []}
         refused = 0
         seconds = 0.0
         print(f"\n{name}")
@@ -118,7 +134,11 @@ def main() -> None:
             refused += misfits
             errors = boundary_errors(read_reference(grid, tier), utterance.phones)
             pooled += errors
+            split["calibration" if wav.name in CALIBRATION else "held-out"] += errors
             print(f"  {wav.name:34s} {summary(errors)}  words refused {misfits}")
+        for part, errors in split.items():
+            if errors:
+                print(f"  {'pooled, ' + part:34s} {summary(errors)}")
         print(f"  {'pooled':34s} {summary(pooled)}  words refused {refused}  "
               f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s)")
 

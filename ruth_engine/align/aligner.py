@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from ruth_engine.align.boundaries import corrected
 from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.languages import ENGLISH, resolve
@@ -55,12 +56,15 @@ def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
 def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
                   festival: FestivalProcess | None = None, source: str = "<audio>",
                   limits: FitThresholds = DEFAULT_FIT, force: bool = False,
-                  aligner: str = "sphinx", language: str = ENGLISH) -> Aligned:
+                  aligner: str = "sphinx", language: str = ENGLISH,
+                  boundaries: bool = True) -> Aligned:
     """As :func:`align_markup`, with the fit report; ``force``: a transcript that does
     not fit is aligned all the same (the report names the words that did not fit).
 
     ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
     (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
+    ``boundaries``: pocketsphinx's boundaries corrected (:mod:`.boundaries`); False only
+    to measure the correction (benchmarks/align.py).
     """
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
@@ -88,6 +92,8 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
         report = assess_fit(alignment, loop_alignment(audio), parts, limits)
     if not force:
         check_fit(report, source)
+    if boundaries:
+        alignment = corrected(alignment, audio, len(audio) / SAMPLE_RATE_HZ)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
                           duration)
