@@ -40,6 +40,10 @@ class Template:
     name: str
     description: str
     tiers: tuple[TierSpec, ...]
+    # The corpus's language (an eSpeak name, as ``ruth align --languages`` lists it) and
+    # aligner ("sphinx" or "praat"); None: English, pocketsphinx.
+    language: str | None = None
+    aligner: str | None = None
 
     def vocabularies(self) -> dict[str, Vocabulary]:
         """Tier name -> its controlled vocabulary, for the tiers that have one."""
@@ -104,8 +108,48 @@ def _template(data: dict[str, Any], source: str) -> Template:
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise TierFormatError(source, f"tier names must be unique; given twice: {twice}")
+    language, aligner = _alignment(data, source)
     return Template(str(data.get("name", Path(source).stem)), str(data.get("description", "")),
-                    tiers)
+                    tiers, language, aligner)
+
+
+ALIGNERS = ("sphinx", "praat")
+
+
+def _alignment(data: dict[str, Any], source: str) -> tuple[str | None, str | None]:
+    """The template's ``language`` (resolved to eSpeak's name) and ``aligner``."""
+    language, aligner = data.get("language"), data.get("aligner")
+    if language is not None:
+        from ruth_engine.align.errors import AlignmentError
+        from ruth_engine.align.languages import resolve
+
+        if not isinstance(language, str):
+            raise TierFormatError(source, f"language = {language!r}: expected a language "
+                                  "name in quotes, as `ruth align --languages` lists it",
+                                  _key_line(source, "language"))
+        try:
+            language = resolve(language)
+        except AlignmentError as exc:
+            raise TierFormatError(source, f"language = {language!r}: {exc}",
+                                  _key_line(source, "language")) from exc
+    if aligner is not None and aligner not in ALIGNERS:
+        raise TierFormatError(source, f"aligner = {aligner!r}: expected \"sphinx\" "
+                              "(pocketsphinx, English) or \"praat\" (Praat's eSpeak aligner)",
+                              _key_line(source, "aligner"))
+    if aligner == "sphinx" and language is not None and not language.startswith("English"):
+        raise TierFormatError(source, f"aligner = \"sphinx\" aligns English only, not "
+                              f"{language}: use \"praat\"", _key_line(source, "aligner"))
+    return language, aligner
+
+
+def _key_line(source: str, key: str) -> int | None:
+    """The line of a top-level ``key = ...`` in the template file, if it can be read."""
+    try:
+        lines = Path(source).read_text("utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        return None
+    found = [n for n, line in enumerate(lines, 1) if re.match(rf"\s*{key}\s*=", line)]
+    return found[0] if found else None
 
 
 def _table(value: Any, what: str, source: str) -> dict[str, Any]:
