@@ -37,7 +37,7 @@ from workbench.edits import Edit, EditError, ReplaceTiers, UndoStack
 from workbench.events import Event
 from workbench.sampled import Sampled
 from workbench.tiers import coding_tiers, default_template, follow_speech, restore_coded
-from workbench.validation import Checked, TierProblem, check_tiers
+from workbench.validation import Checked, TierProblem, check_tiers, fit_warnings
 
 
 @dataclass(frozen=True)
@@ -167,7 +167,8 @@ class Document:
 
     def _show(self, loaded: Loaded) -> None:
         self.loaded = loaded
-        self.speech_problems = ()
+        # The words the recording did not fit, where the coder chose to go on with them.
+        self.speech_problems = fit_warnings(loaded.schedule)
         markup = loaded.markup or markup_of(loaded.schedule)
         if self._base is None:
             self._base = markup

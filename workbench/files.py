@@ -188,6 +188,7 @@ def open_recording(session: Session, audio: Path, markup: Markup, plain: bool = 
     else:
         session.document.set_markup(markup, path or audio)
     session.opened.emit(path or audio)
+    source.use(session.align_choice())
     return session._request(source.job(markup, plain, coded), f"Aligning {audio.name}")
 
 
@@ -198,6 +199,7 @@ def attach_recording(session: Session, audio: Path) -> int | None:
         return None
     source = RecordingSource(audio.resolve(), session.aligner)
     session.set_media(replace(session.media, mode=RECORDING, recording=source.path), source)
+    source.use(session.align_choice())
     return session._request(source.job(session.document.markup), f"Aligning {audio.name}")
 
 

@@ -11,6 +11,11 @@ and phones are taken as they are, what has no times is aligned, and a coding who
 are all timed opens without the aligner's fit check. Words typed in the window, unlike
 those opened, are checked against the recording by the fit check first (a relabel the
 recording does not say is refused, and shown as a problem).
+
+The language and aligner come from the document (``workbench.alignchoice``). Words that do
+not fit are refused (:class:`MisfitRefusal`, which keeps the forced alignment), unless the
+coder chose to go on with them: then they are aligned and each carries a ``fit`` attribute
+in the schedule (as ``ruth align --force`` writes it), shown on the words tier.
 """
 
 from __future__ import annotations
@@ -19,10 +24,14 @@ import threading
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from ruth_engine.align.aligner import Aligned
+from ruth_engine.align.command import marked_misfits
+from ruth_engine.align.fit import FitReport, check_fit
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.align.text import with_pause_tones
 from ruth_engine.audio import read_audio
@@ -34,13 +43,15 @@ from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.tiers.convert import PHONE_TIER_NAMES
 from ruth_engine.tiers.model import TierSet
 from ruth_engine.timed import TimedUtterance
+from workbench.alignchoice import AlignChoice
 from workbench.document import Loaded
 from workbench.loader import Job
 from workbench.sampled import Sampled, pitch_track
 
-# align_markup(samples, rate, markup, source=..., force=...) -> TimedUtterance (force is
-# passed only when True: no fit check); tests pass a fake
-Aligner = Callable[..., TimedUtterance]
+# aligner(samples, rate, markup, source=..., force=..., language=..., aligner=...) ->
+# Aligned (with the fit report) or TimedUtterance (force, language and aligner are passed
+# only where not the default: force True, no fit check); tests pass a fake
+Aligner = Callable[..., "TimedUtterance | Aligned"]
 Words = tuple[str, ...]
 
 
@@ -62,11 +73,24 @@ def read_transcript(path: Path) -> tuple[Markup, bool]:
     return read_annotation(path)
 
 
+class MisfitRefusal(AlignmentError):
+    """The fit check refused words of the transcript; ``report`` names them, with scores
+    (the alignment made all the same is kept: going on with marked words costs nothing)."""
+
+    def __init__(self, message: str, report: FitReport) -> None:
+        super().__init__(message)
+        self.report = report
+
+
 def _default_aligner(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
-                     source: str = "<audio>", force: bool = False) -> TimedUtterance:
+                     source: str = "<audio>", force: bool = False,
+                     language: str | None = None, aligner: str | None = None) -> Aligned:
+    """The engine's aligner, always without refusing: the fit report is judged here."""
     from ruth_engine.align.aligner import align_checked
 
-    return align_checked(samples, rate, markup, source=source, force=force).utterance
+    which, lang = AlignChoice(language, aligner).resolved()
+    return align_checked(samples, rate, markup, source=source, force=True, aligner=which,
+                         language=lang)
 
 
 @dataclass(frozen=True)
@@ -82,11 +106,16 @@ class RecordingSource:
 
     def __init__(self, path: Path, aligner: Aligner | None = None) -> None:
         self.path = path
-        self._aligner = aligner or _default_aligner
+        self._aligner: Aligner = aligner or _default_aligner
         self._lock = threading.Lock()
         self._audio: _Audio | None = None
         self._aligned: tuple[Words, TimedUtterance] | None = None
+        self._report: FitReport | None = None  # the fit report of the alignment kept
         self._forced = False  # the alignment kept was made without the fit check
+        self._judged = False  # its words were put to the fit check (not a coding's, taken)
+        self.choice = AlignChoice()  # the language, the aligner, going on with misfits
+        # The fit report where the latest job was refused for words that do not fit.
+        self.refusal: FitReport | None = None
         self._refused: tuple[Words, bool, AlignmentError] | None = None
         self._opened: Words | None = None  # the words first timed: those opened
         self.alignments = 0  # how many times the words were aligned (tests, status)
@@ -99,18 +128,34 @@ class RecordingSource:
         they do not time)."""
         return lambda: self.load(markup, plain, coded)
 
+    def use(self, choice: AlignChoice) -> None:
+        """Align with ``choice`` from the next job on (a new language or aligner aligns
+        again; going on with misfits reuses the alignment the fit check refused)."""
+        with self._lock:
+            if (choice.language, choice.aligner) != (self.choice.language, self.choice.aligner):
+                self._aligned, self._report, self._refused = None, None, None
+            self.choice = choice
+
     def load(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Loaded:
         with self._lock:
+            self.refusal = None
             audio = self._read()
+            report: FitReport | None = None
             if coded is not None and coded.interval_tier("words") is not None:
                 aligned = self._coded(markup, coded, audio)
             else:
                 aligned = self._align(markup, audio)
+            words = tuple(w.text for w in markup.words)
+            if self._aligned is not None and self._aligned[0] == words and self._judged:
+                report = self._report  # the words the coder went on with stay marked
             if self._opened is None:
                 self._opened = tuple(w.text for w in markup.words)
         if plain:
             markup = with_pause_tones(markup, aligned)
-        schedule = derive_schedule(markup, with_prosody(markup, aligned), self.path.name)
+        marked = markup
+        if report is not None and report.problems:  # the coder chose to go on with them
+            marked, _ = marked_misfits(markup, Aligned(aligned, report), self.path.name)
+        schedule = derive_schedule(marked, with_prosody(markup, aligned), self.path.name)
         return Loaded(schedule, audio.samples, audio.rate_hz, audio.pitch, markup)
 
     def take_coding(self) -> None:
@@ -133,20 +178,52 @@ class RecordingSource:
         """The aligner's utterance of ``markup``, kept while its words stay (a refusal
         too); ``force``: without the fit check (an alignment made with it serves too)."""
         words = tuple(w.text for w in markup.words)
+        go_on = force or self.choice.force
         if self._aligned is not None and self._aligned[0] == words and \
-                (force or not self._forced):
+                (go_on or not self._forced):
+            self._judged = self._judged or not force
+            self._judge(go_on)
             return self._aligned[1]
-        if self._refused is not None and self._refused[:2] == (words, force):
+        if self._refused is not None and self._refused[:2] == (words, go_on):
             raise self._refused[2]
+        options: dict[str, Any] = {"force": True} if go_on else {}
+        if self.choice.language is not None:
+            options["language"] = self.choice.language
+        if self.choice.aligner is not None:
+            options["aligner"] = self.choice.aligner
         try:
-            utterance = self._aligner(samples, rate, markup, source=self.path.name,
-                                      **({"force": True} if force else {}))
+            result = self._aligner(samples, rate, markup, source=self.path.name, **options)
         except AlignmentError as exc:
-            self._refused = (words, force, exc)
+            self._refused = (words, go_on, exc)
             raise
-        self._aligned, self._forced = (words, utterance), force
+        utterance, self._report = (result.utterance, result.fit) if isinstance(result, Aligned) \
+            else (result, None)
+        # An alignment with its fit report serves either way: the report judges it.
+        self._aligned, self._forced = (words, utterance), go_on and self._report is None
+        self._judged = not force  # (force: a coding's words, taken without the check)
         self.alignments += 1
+        self._judge(go_on)
         return utterance
+
+    def _judge(self, go_on: bool) -> None:
+        """Refuse the alignment kept if its words do not fit and the coder did not choose
+        to go on with them."""
+        report = self._report
+        if report is None or go_on or not report.problems:
+            return
+        self.refusal = report
+        try:
+            check_fit(report, self.path.name)
+        except AlignmentError as exc:
+            raise MisfitRefusal(str(exc).replace("--force aligns anyway and marks the words",
+                                                 "the coder may go on with them marked"),
+                                report) from None
+
+    @property
+    def misfits(self) -> FitReport | None:
+        """The fit report of the alignment kept, where some words did not fit."""
+        report = self._report
+        return report if report is not None and report.problems else None
 
     def _coded(self, markup: Markup, coded: TierSet, audio: _Audio) -> TimedUtterance:
         """The recording timed by the coding (the engine's coded alignment). Words changed

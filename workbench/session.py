@@ -10,6 +10,7 @@ from ruth_engine.errors import RuthError
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.reader import read_markup
 from ruth_engine.speech.voices import VOICES
+from workbench.alignchoice import AlignChoice, alignment_choice
 from workbench.docfile import RECORDING, Media, Setting
 from workbench.document import Document
 from workbench.events import Event
@@ -81,12 +82,17 @@ class Session:
                 return None
         if self.media.mode == RECORDING and self.recording is not None:
             doc = self.document
+            self.recording.use(self.align_choice())
             coded = doc.tiers if doc.coded else None
             return self._request(self.recording.job(markup, coded=coded),
                                  f"Timing the markup on {self.recording.path.name}")
         voice = getattr(self.synthesiser, "voice", "")
         return self._request(synthesis_job(markup, self.synthesiser),
                              f"Synthesising with Festival {voice}".rstrip())
+
+    def align_choice(self) -> AlignChoice:
+        """How recording mode aligns: the document's settings, else its template's."""
+        return alignment_choice(self.settings, self.document.template)
 
     def _request(self, job: Job, what: str) -> int:
         request_id = self.document.new_request()

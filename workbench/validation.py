@@ -16,6 +16,7 @@ from ruth_engine.errors import Problem
 from ruth_engine.markup.model import Markup
 from ruth_engine.markup.validate import check_markup
 from ruth_engine.tiers.errors import TierError
+from ruth_engine.schedule.model import Schedule
 from ruth_engine.tiers.model import Interval, IntervalTier, Point, TierSet
 from ruth_engine.tiers.template import Template
 from ruth_engine.vocab import is_baton
@@ -28,6 +29,8 @@ SPOKEN = frozenset(tier_names())  # the tiers RUTH reads; any other is the coder
 
 
 PROBLEM, NOTE = "problem", "note"
+FIT = "fit"  # a word the aligner's fit check found not to fit, aligned as the coder chose
+FIT_ATTRIBUTE = "fit"  # the schedule word's attribute that says so (ruth align --force)
 
 
 @dataclass(frozen=True)
@@ -48,7 +51,25 @@ class TierProblem:
 
     @property
     def is_note(self) -> bool:
-        return self.severity == NOTE
+        """Not a fault of the annotation (nothing is refused for it): a note, or a fit
+        warning."""
+        return self.severity in (NOTE, FIT)
+
+    @property
+    def is_fit(self) -> bool:
+        return self.severity == FIT
+
+
+def fit_warnings(schedule: Schedule) -> tuple[TierProblem, ...]:
+    """One warning on the words tier per scheduled word with a ``fit`` attribute: the
+    word the recording did not fit, with the scores the aligner gave it."""
+    out = []
+    for i, word in enumerate(schedule.words):
+        note = word.attr(FIT_ATTRIBUTE)
+        if note is not None:
+            out.append(TierProblem("words", word.start, word.end,
+                                   f"word {i + 1} {word.text!r} {note}", FIT))
+    return tuple(out)
 
 
 @dataclass(frozen=True)

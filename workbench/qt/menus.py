@@ -176,6 +176,10 @@ class FileActions(QObject):
                                  lambda p: open_path(self.window, self.session, p))
         self._add(menu, "open_recording", "Open recording…", self.open_recording_dialog)
         self._add(menu, "attach_recording", "Attach recording…", self.attach_recording_dialog)
+        from workbench.qt.aligndialog import AlignmentActions  # language, aligner, misfits
+
+        self.alignment = AlignmentActions(self.window, self.session, self.qdoc, self._add, menu,
+                                          self._changed)
         self._add(menu, "open_footage", "Open footage…", self.open_footage_dialog)
         menu.addSeparator()
         self._add(menu, "save", "Save", self.save, "Ctrl+S")

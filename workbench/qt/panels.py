@@ -80,10 +80,11 @@ class ProblemList(QListWidget):
         for problem in problems if isinstance(problems, tuple) else ():
             assert isinstance(problem, TierProblem)
             note = problem.is_note
-            item = QListWidgetItem(f"{problem.where()}: {'note: ' if note else ''}"
-                                   f"{problem.message}")
+            kind = "does not fit: " if problem.is_fit else "note: " if note else ""
+            item = QListWidgetItem(f"{problem.where()}: {kind}{problem.message}")
             item.setData(Qt.ItemDataRole.UserRole, problem.start)
-            item.setForeground(QBrush(QColor(160, 95, 0) if note else QColor(190, 0, 0)))
+            item.setForeground(QBrush(QColor(130, 30, 180) if problem.is_fit else
+                                      QColor(160, 95, 0) if note else QColor(190, 0, 0)))
             self.addItem(item)
         if not any(not p.is_note for p in problems if isinstance(p, TierProblem)) \
                 if isinstance(problems, tuple) else True:

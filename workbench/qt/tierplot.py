@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QRectF
+from PySide6.QtCore import QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QFont, QPen
 from PySide6.QtWidgets import QGraphicsRectItem
 
@@ -31,6 +31,8 @@ PROBLEM = QColor(225, 20, 20)
 PROBLEM_FILL = QColor(255, 60, 60, 45)
 NOTE = QColor(215, 140, 0)
 NOTE_FILL = QColor(255, 190, 40, 40)
+FIT = QColor(150, 40, 200)  # a word the recording did not fit (aligned as the coder chose)
+FIT_FILL = QColor(170, 60, 230, 50)
 CHOSEN = QColor(90, 150, 255, 80)
 CURRENT_ROW = QColor(255, 240, 170, 90)
 ENVELOPE_FILL = {"brow": QColor(230, 160, 40, 90), "smile": QColor(60, 170, 90, 90),
@@ -169,10 +171,17 @@ class TierRows:
             if row is None:
                 continue
             note = problem.is_note  # what RUTH does instead of a label: amber, not red
-            box = self._box(row, problem.start, problem.end, seconds_per_px,
-                            NOTE if note else PROBLEM, 1.5 if note else 2.0,
-                            NOTE_FILL if note else PROBLEM_FILL, z=14 if note else 15)
-            box.setToolTip(f"{problem.where()}: {'note: ' if note else ''}{problem.message}")
+            if problem.is_fit:  # a word that did not fit the recording: violet, dashed
+                box = self._box(row, problem.start, problem.end, seconds_per_px, FIT, 2.0,
+                                FIT_FILL, z=14)
+                box.setPen(pg.mkPen(FIT, width=2.0, style=Qt.PenStyle.DashLine))
+                box.setToolTip(f"{problem.where()}: does not fit the recording: "
+                               f"{problem.message}")
+            else:
+                box = self._box(row, problem.start, problem.end, seconds_per_px,
+                                NOTE if note else PROBLEM, 1.5 if note else 2.0,
+                                NOTE_FILL if note else PROBLEM_FILL, z=14 if note else 15)
+                box.setToolTip(f"{problem.where()}: {'note: ' if note else ''}{problem.message}")
             self._add(self._problems, box)
             self.problem_boxes.append((problem.tier, box))
 
