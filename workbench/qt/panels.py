@@ -80,7 +80,7 @@ class ProblemList(QListWidget):
         for problem in problems if isinstance(problems, tuple) else ():
             assert isinstance(problem, TierProblem)
             note = problem.is_note
-            kind = "does not fit: " if problem.is_fit else "note: " if note else ""
+            kind = "" if problem.is_fit else "note: " if note else ""  # (fit: says so)
             item = QListWidgetItem(f"{problem.where()}: {kind}{problem.message}")
             item.setData(Qt.ItemDataRole.UserRole, problem.start)
             item.setForeground(QBrush(QColor(130, 30, 180) if problem.is_fit else

@@ -175,8 +175,8 @@ class TierRows:
                 box = self._box(row, problem.start, problem.end, seconds_per_px, FIT, 2.0,
                                 FIT_FILL, z=14)
                 box.setPen(pg.mkPen(FIT, width=2.0, style=Qt.PenStyle.DashLine))
-                box.setToolTip(f"{problem.where()}: does not fit the recording: "
-                               f"{problem.message}")
+                box.setToolTip(f"{problem.where()}: the recording does not fit "
+                               f"{problem.message} (aligned as you chose: File ▸ Alignment…)")
             else:
                 box = self._box(row, problem.start, problem.end, seconds_per_px,
                                 NOTE if note else PROBLEM, 1.5 if note else 2.0,
