@@ -7,7 +7,10 @@
 2. **Speech onsets after a pause.** The first phone after a pause (or at the start of
    the recording) is often stretched back into the silence or a voice bar, by 25-65 ms.
    Its start is moved to the largest 10 ms rise of the energy above 1 kHz (a burst, a
-   fricative's noise, a vowel's formants) within +-80 ms, if that rise is at least 3 dB.
+   fricative's noise, a vowel's formants; a voice bar is below it) from 80 ms before its
+   start to its end, if that rise is at least 3 dB. The energy is floored at the
+   recording's own noise (its 5th percentile, digital silence aside), so the edge of
+   digital silence (padding, the cuts of a long recording) is not taken for an onset.
 
 Boundaries between spoken phones, apart from (1), are left as pocketsphinx found them: a
 spectral-change refinement of those made them worse (benchmarks/align_refine.py).
@@ -30,6 +33,8 @@ RISE_LAG_S = 0.01
 RISE_MIN_DB = 3.0
 BAND_HZ = 1000.0
 HOP_S = 0.0025
+DIGITAL_SILENCE_DB = -100.0
+NOISE_PERCENTILE = 5.0
 ENVELOPE_WINDOW_S = 0.01
 
 
@@ -64,6 +69,11 @@ def band_energy(samples: npt.NDArray[np.float32]) -> tuple[npt.NDArray[np.float6
     power = np.abs(np.fft.rfft(frames, axis=1)) ** 2
     keep = np.fft.rfftfreq(size, 1.0 / SAMPLE_RATE_HZ) >= BAND_HZ
     db = 10.0 * np.log10(power[:, keep].sum(axis=1) + 1e-12)
+    # Floored at the recording's own noise (digital silence, as between the parts of a
+    # long recording or in padding, is not a noise floor to rise from).
+    sounding = db[db > DIGITAL_SILENCE_DB]
+    if len(sounding):
+        db = np.maximum(db, np.percentile(sounding, NOISE_PERCENTILE))
     return np.arange(count) * HOP_S + ENVELOPE_WINDOW_S / 2, db
 
 
@@ -84,7 +94,7 @@ def onsets_refined(alignment: SphinxAlignment,
             continue
         before = phones[i - 1] if i > 0 else None
         lo = max(before.start + SHORTEST_S if before else 0.0, phone.start - REACH_S)
-        hi = min(phone.end - SHORTEST_S, phone.start + REACH_S)
+        hi = max(phone.end - SHORTEST_S, lo)  # the phone's own span: its burst is in it
         at = _largest_rise(times, rise, lo, hi, RISE_LAG_S / 2)
         if at is None:
             continue

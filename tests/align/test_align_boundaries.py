@@ -50,6 +50,18 @@ def test_onset_after_a_pause_moves_to_the_burst() -> None:
     assert out.phones[2] == a.phones[2]  # a boundary between spoken phones stays
 
 
+def test_digital_silence_before_the_noise_floor_is_not_an_onset() -> None:
+    """As between the parts of a long recording: digital zeros, then the recording's own
+    noise floor, then the burst; the onset is the burst, not where the noise begins."""
+    rng = np.random.default_rng(4)
+    samples = rng.normal(0, 3e-3, RATE).astype(np.float32)
+    samples[:int(0.2 * RATE)] = 0.0
+    samples[int(0.33 * RATE):int(0.6 * RATE)] += rng.normal(0, 0.2, int(0.27 * RATE)).astype(np.float32)
+    a = alignment([("pau", 0.0, 0.15, None), ("b", 0.15, 0.4, 0), ("iy", 0.4, 0.6, 0),
+                   ("pau", 0.6, 1.0, None)])
+    assert onsets_refined(a, samples).phones[1].start == pytest.approx(0.33, abs=0.006)
+
+
 def test_onset_in_flat_noise_stays() -> None:
     samples = np.random.default_rng(2).normal(0, 0.1, RATE).astype(np.float32)
     a = alignment([("pau", 0.0, 0.25, None), ("s", 0.25, 0.45, 0), ("pau", 0.45, 1.0, None)])

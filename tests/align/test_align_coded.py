@@ -94,7 +94,12 @@ def test_untimed_words_are_aligned_and_realign_aligns_everything(tmp_path: Path)
     assert coded is not None
     assert [(w.start, w.end) for w in again.utterance.words] != \
         [(w.start, w.end) for w in coded.items]
-    assert all(abs(w.start * 100 - round(w.start * 100)) < 1e-6 for w in again.utterance.words)
+    # the aligner's own times (pocketsphinx's, corrected as align/boundaries.py says)
+    from ruth_engine.align.aligner import align_markup
+
+    fresh = align_markup(samples, rate, Markup(tuple(Word(w.label) for w in coded.items)))
+    assert [(w.start, w.end) for w in again.utterance.words] == \
+        [(w.start, w.end) for w in fresh.words]
 
 
 def test_a_tier_of_phones_is_refused_as_words(tmp_path: Path,
