@@ -4,6 +4,7 @@ refused naming the file, the word and the reason."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ import soundfile
 
 from ruth_engine.align import AlignmentError, align
 from ruth_engine.align.aligner import resample
-from ruth_engine.align.chunks import pause_cuts, plan
+from ruth_engine.align.chunks import LONG_S, PART_S, pause_cuts, plan, words_in_part
 from ruth_engine.audio import read_audio
 from ruth_engine.speech.festival import FestivalProcess
 
@@ -53,11 +54,27 @@ def test_pauses_are_found_and_parts_cut_there(tmp_path: Path) -> None:
 
 
 def test_a_long_recording_aligns_in_parts_like_its_pieces(tmp_path: Path,
-                                                         festival: FestivalProcess) -> None:
-    words, starts = _long(75.0, tmp_path / "long.wav")
+                                                         festival: FestivalProcess,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """The parts' machinery at a fifth of its scale (a recording over 12 s in parts of 6 s,
+    instead of over 60 s in parts of 30 s: the same four or so parts, the same code, a
+    fifth of the audio to align; the real sizes' cuts are checked above)."""
+    import ruth_engine.align.aligner as aligner
+
+    monkeypatch.setattr(aligner, "LONG_S", LONG_S / 5)
+    monkeypatch.setattr(aligner, "plan", lambda samples: plan(samples, PART_S / 5))
+    counted: list[int] = []  # the parts' word counts: proof the parts are what aligned
+
+    def counting(*args: Any) -> int:
+        counted.append(words_in_part(*args))
+        return counted[-1]
+    monkeypatch.setattr(aligner, "words_in_part", counting)
+    words, starts = _long(75.0 / 5, tmp_path / "long.wav")
+    assert len(plan(read_audio(tmp_path / "long.wav")[0], PART_S / 5)) >= 3
     alone = {k: align(DATA / wav, text.split(), festival) for k, (wav, text) in enumerate(CLIPS)}
     utterance = align(tmp_path / "long.wav", words, festival)
     assert [w.text for w in utterance.words] == words
+    assert len(counted) >= 2 and sum(counted) < len(words)  # all parts but the last counted
     expected = [round(at + w.start, 3) for k, at in starts for w in alone[k].words]
     errors = [abs(w.start - e) for w, e in zip(utterance.words, expected)]
     assert max(errors) <= 0.05, max(errors)
