@@ -19,7 +19,7 @@ from workbench.docfile import WorkbenchFile, load_document, save_document
 from workbench.recording import MisfitRefusal, RecordingSource
 from workbench.validation import fit_warnings
 from workbench_fakes import figure6_markup
-from misfit_fakes import MISFIT, MisfitAligner
+from misfit_fakes import GERMAN, MISFIT, MisfitAligner, german_speech
 from recording_fakes import recording_wav, sync_session
 
 
@@ -101,3 +101,26 @@ def test_the_document_shows_the_warnings_with_the_speech(tmp_path: Path) -> None
     session.resynthesise(files.with_attribute(figure6_markup(), 0, "accent", "H*"))
     assert [(p.tier, p.is_fit) for p in document.problems] == [("words", True)]
     assert session.recording.alignments == 1
+
+
+def test_a_german_recording_aligns_with_praat_in_recording_mode(tmp_path: Path) -> None:
+    """The real aligner: German speech (Praat's eSpeak, as tests/align/test_align_praat.py
+    makes it), a document whose template says German, its words back one for one."""
+    import soundfile
+
+    from ruth_engine.align.text import text_markup
+
+    samples, rate, reference = german_speech()
+    audio = tmp_path / "nordwind.wav"
+    soundfile.write(str(audio), samples, rate)
+    session, document, replies = sync_session()
+    session.aligner = None  # the engine's
+    document.template = replace(document.template, language="German")
+    markup = text_markup(GERMAN, "<typed>")
+    files.open_recording(session, audio, markup, plain=True)
+    assert replies[-1].error is None and document.loaded is not None
+    words = document.loaded.schedule.words
+    assert [w.text for w in words] == [w.text for w in markup.words]
+    assert len(words) == len(reference) == 13
+    assert all(abs(w.start - r[0]) < 0.1 for w, r in zip(words, reference))
+    assert session.recording is not None and session.recording.choice.language == "German"
