@@ -41,6 +41,17 @@ def default_template() -> Template:
     return load_template(DEFAULT_TEMPLATE)
 
 
+def document_template(name: str) -> Template:
+    """The corpus template a document names (its .ruthwb ``template``), else the default
+    (the name was checked when the document was read: one gone since falls back)."""
+    from ruth_engine.tiers.errors import TierError
+
+    try:
+        return load_template(name)
+    except TierError:
+        return default_template()
+
+
 def coding_tiers(schedule: Schedule, markup: Markup | None, template: Template) -> TierSet:
     """The template's tiers, in its order, of ``schedule`` spoken from ``markup``."""
     full = schedule_to_tiers(schedule, markup or markup_of(schedule))

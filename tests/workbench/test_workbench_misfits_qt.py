@@ -70,3 +70,36 @@ def test_the_alignment_dialog_keeps_the_choice(workbench, qtbot, tmp_path: Path)
     assert aligner.asked[-1] == {"language": "German", "force": True}
     assert wb.document.loaded is not None
     actions.close()
+
+
+def test_a_document_aligns_in_its_templates_language(workbench, qtbot, tmp_path: Path,  # type: ignore[no-untyped-def]
+                                                      monkeypatch) -> None:
+    """A .ruthwb naming a corpus template whose language is German: opened in the window,
+    its recording is aligned in German (the document's settings say nothing)."""
+    import shutil
+
+    import ruth_engine.tiers.template as template
+    from workbench.docfile import RECORDING, Media, WorkbenchFile, save_document
+
+    shipped = template.TEMPLATE_DIR
+    mine = tmp_path / "templates"
+    mine.mkdir()
+    for toml in shipped.glob("*.toml"):
+        shutil.copy(toml, mine / toml.name)
+    text = (shipped / "ruth-coding.toml").read_text("utf-8").replace(
+        'name = "ruth-coding"', 'name = "german-coding"\nlanguage = "German"')
+    (mine / "german-coding.toml").write_text(text, "utf-8")
+    monkeypatch.setattr(template, "TEMPLATE_DIR", mine)
+    wb = workbench
+    aligner = MisfitAligner()
+    wb.session.aligner = aligner
+    audio = recording_wav(tmp_path)
+    doc = tmp_path / "take1.ruthwb"
+    save_document(WorkbenchFile(figure6_markup(), Media(RECORDING, recording=audio,
+                                                        template="german-coding"),
+                                {FORCE_KEY: True}), doc)
+    with idle(qtbot, wb):
+        wb.session.open(doc)
+    assert wb.document.template.language == "German"
+    assert aligner.asked[-1] == {"language": "German", "force": True}
+    assert wb.document.loaded is not None

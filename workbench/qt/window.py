@@ -31,7 +31,7 @@ from workbench.qt.playback import Playback
 from workbench.qt.timeline import TimelineView
 from workbench.qt.viewport import GLViewport, ImageViewport, make_viewport
 from workbench.session import Session
-from workbench.tiers import default_template
+from workbench.tiers import document_template
 
 class AspectBox(QWidget):
     """Holds one widget at the 4:3 of RUTH's video frames, centred in whatever space it gets."""
@@ -194,11 +194,13 @@ class MainWindow(QMainWindow):
         return export
 
     def _opened(self, _path: object) -> None:
-        """The document's own settings: its pitch range and the vocabularies it chose."""
+        """The document's own settings: its pitch range, its template (whose language
+        recording mode aligns in, unless the settings say otherwise) and the vocabularies
+        it chose."""
         self.timeline.set_pitch_range(*pitch_range(self.session.settings))
         doc = self.qdoc.document
-        doc.set_template(vocabularies.applied(default_template(), doc.tiers,
-                                              self.session.settings))
+        doc.set_template(vocabularies.applied(document_template(self.session.media.template),
+                                              doc.tiers, self.session.settings))
 
     def _follow(self, t: float) -> None:
         if self.playback.playing:
