@@ -1,0 +1,58 @@
+"""An aligner that answers as the engine's does in the workbench (an ``Aligned`` with its
+fit report, never refusing), with one word that does not fit, and that keeps the language
+and aligner it was asked for."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ruth_engine.align.aligner import Aligned
+from ruth_engine.align.fit import FitReport, WordFit
+from ruth_engine.markup.model import Markup
+from recording_fakes import FakeAligner
+
+MISFIT = 2  # Figure 6's third word
+GERMAN = "Der Nordwind und die Sonne stritten sich, wer von ihnen der Stärkere wäre."
+
+
+def german_speech() -> tuple[Any, int, list[tuple[float, float, str]]]:
+    """eSpeak's German speech of :data:`GERMAN` through Praat, and its own word intervals
+    (as tests/align/test_align_praat.py makes its recordings)."""
+    import numpy as np
+    import parselmouth
+    from parselmouth.praat import call
+
+    synth = call("Create SpeechSynthesizer", "German", "Male1")
+    call(synth, "Speech output settings", 44100, 0.01, 1.2, 1.0, 175, "IPA")
+    made = call(synth, "To Sound", GERMAN, "yes")  # [TextGrid, Sound]
+    grid = next(o for o in made if isinstance(o, parselmouth.TextGrid))
+    sound = next(o for o in made if isinstance(o, parselmouth.Sound))
+    tier = next(t for t in range(1, int(call(grid, "Get number of tiers")) + 1)
+                if str(call(grid, "Get tier name", t)).lower() == "word")
+    words = []
+    for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1):
+        label = str(call(grid, "Get label of interval", tier, i)).strip()
+        if label:
+            words.append((float(call(grid, "Get start time of interval", tier, i)),
+                          float(call(grid, "Get end time of interval", tier, i)), label))
+    return sound.values[0].astype(np.float32), int(sound.sampling_frequency), words
+
+
+class MisfitAligner(FakeAligner):
+    def __init__(self) -> None:
+        super().__init__()
+        self.asked: list[dict[str, Any]] = []
+
+    def __call__(self, samples: Any, rate: int, markup: Markup, source: str = "",  # type: ignore[override]
+                 force: bool = False, **options: Any) -> Aligned:
+        self.asked.append(dict(options, force=force))
+        utterance = FakeAligner.__call__(self, samples, rate, markup, source, True)
+        words = []
+        for i, w in enumerate(utterance.words):
+            bad = i == MISFIT
+            words.append(WordFit(i, w.text, w.start, w.end, 30, -90.0 if bad else -2.0, -4.0,
+                                 "scores -90.0 per frame, the free phone loop -4.0 over the "
+                                 "same 0.30 s: 86.0 worse (limit 55)" if bad else None))
+        labels = tuple(f"word {i + 1} {w.text!r} at {w.start:.2f}-{w.end:.2f} s"
+                       for i, w in enumerate(utterance.words))
+        return Aligned(utterance, FitReport(-6.0, -4.0, tuple(words), (), labels))
