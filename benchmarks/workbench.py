@@ -13,13 +13,17 @@
     recording bobby.wav ("Bobby ripped the ledger", brow 1+2 underliner; aligned once,
     never again). Each edit waits for the last to settle (no gathering of edits).
 (b) Viewport frames per second during playback at 640x480, in the real window under Xvfb
-    (the GL viewport), target >= 30. Baseline: the bare renderer (draw + read back).
+    (the window's own viewport), target >= 30 in every second and >= 0.7 x the bare
+    renderer; the 99th percentile of the time between frames <= 1.5 video frame intervals
+    (1/30 s); dropped frames (video frame intervals of media time no frame showed) counted.
+    Baseline: the bare renderer (draw + read back), in the same run.
 (c) Animation clock against the audio clock during playback: at each frame painted, the
     media time it shows less the sound heard by then, target within one frame (33 ms).
     On a PulseAudio null sink started here (plain process) when pulseaudio is installed,
     else on the system clock (then said so).
 
     .venv/bin/python benchmarks/workbench.py [--repeat N] [--seconds S] [--json FILE]
+                                             [--playback-only]
 
 (b) and (c) run in a child process under ``xvfb-run`` when there is no display. Exit 0
 whether the targets are met or not; 1 only when something fails to run.
@@ -47,7 +51,8 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 EXAMPLE = ROOT / "examples" / "figure6.ruth"
 SIZE = (640, 480)
 FRAME_S = 1 / 30
-TARGETS = {"recording_ms": 100.0, "festival_ms": 300.0, "fps": 30.0, "agreement_ms": 1000 * FRAME_S}
+TARGETS = {"recording_ms": 100.0, "festival_ms": 300.0, "fps": 30.0, "agreement_ms": 1000 * FRAME_S,
+           "fps_ratio": 0.7, "p99_intervals": 1.5}
 
 
 def main() -> int:
@@ -56,13 +61,16 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=4.0, help="of playback for (b), (c)")
     parser.add_argument("--json", metavar="FILE")
     parser.add_argument("--gui-repeat", type=int, default=10, help="edits in the window, per mode")
+    parser.add_argument("--playback-only", action="store_true", help="only (b) and (c)")
     parser.add_argument("--window-probe", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.window_probe:
         print(json.dumps(_window_probe(args.seconds, args.gui_repeat)))
         return 0
-    results: dict[str, Any] = {"edits": _edit_latency(args.repeat)}
-    results["window"] = _window(args.seconds, args.gui_repeat)
+    results: dict[str, Any] = {}
+    if not args.playback_only:
+        results["edits"] = _edit_latency(args.repeat)
+    results["window"] = _window(args.seconds, 0 if args.playback_only else args.gui_repeat)
     _report(results)
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2) + "\n", "utf-8")
@@ -170,8 +178,11 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
     from workbench.qt.build import build_workbench
     from workbench_fakes import FakeSynthesiser  # Figure 6's golden timing, no Festival
 
+    from workbench.framestats import FrameStats
+
     app = QApplication([])
-    gui = _gui_edits(gui_repeat)  # first: app.quit() below would end every later event loop
+    # first: app.quit() below would end every later event loop
+    gui = _gui_edits(gui_repeat) if gui_repeat else None
     wb = build_workbench(synthesiser=FakeSynthesiser())
     wb.window.resize(1900, 1050)
     wb.window.show()
@@ -180,11 +191,19 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
     samples: list[tuple[float, float]] = []  # (media time painted, sound heard by then)
     sound = wb.playback.sound
     state: dict[str, Any] = {}
+    stats = FrameStats(1 / FRAME_S)
+    walls: list[float] = []  # when each frame was painted
 
     def painted() -> None:
-        if wb.playback.playing and sound is not None and state.get("moving"):
+        if not (wb.playback.playing and state.get("moving")):
+            return
+        shown = getattr(viewport, "shown_time", wb.document.cursor)  # the frame's own time
+        wall = time.perf_counter()
+        stats.presented(shown, wall)
+        walls.append(wall)
+        if sound is not None:
             heard = state["start"] + (sound.played() - state["origin"])
-            samples.append((wb.document.cursor, heard))
+            samples.append((shown, heard))
 
     def loaded(_: object) -> None:
         QTimer.singleShot(200, start)  # after the document has placed its cursor
@@ -207,6 +226,7 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
 
     def finish() -> None:
         state["fps"] = (viewport.frames_painted - state["frames0"]) / (time.perf_counter() - state["t0"])
+        state["label"] = wb.window.frames_label.text() if hasattr(wb.window, "frames_label") else ""
         wb.playback.stop()
         app.quit()
 
@@ -218,12 +238,30 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
     wb.close()
     duration = 4.26  # Figure 6; a loop wraps media time, so compare modulo it
     lags = [((heard - shown + duration / 2) % duration) - duration / 2 for shown, heard in samples]
+    p99 = stats.percentile_interval(99)
     return {"fps": state.get("fps", 0.0), "viewport": list(size), "viewport_kind": type(viewport).__name__,
+            "worst_second_fps": _worst_second(walls),
+            "p99_interval_ms": 1000 * p99 if p99 is not None else None,
+            "dropped": stats.dropped, "shown": stats.shown, "status_bar": state.get("label", ""),
             "agreement_ms": {"median": 1000 * statistics.median(map(abs, lags)) if lags else None,
                              "p95": 1000 * sorted(map(abs, lags))[int(0.95 * len(lags))] if lags else None,
                              "max": 1000 * max(map(abs, lags)) if lags else None,
                              "frames": len(lags)},
             "gui_edits": gui}
+
+
+def _worst_second(walls: list[float]) -> float | None:
+    """The fewest frames painted in any one second of the measured playback."""
+    if not walls or walls[-1] - walls[0] < 1.0:
+        return None
+    counts, j = [], 0
+    for i, start in enumerate(walls):
+        if start > walls[-1] - 1.0:
+            break
+        while j < len(walls) and walls[j] < start + 1.0:
+            j += 1
+        counts.append(j - i)
+    return float(min(counts))
 
 
 RECORDING = ROOT / "tests" / "fixtures" / "recordings" / "bobby.wav"
@@ -339,21 +377,44 @@ def _gui_edits(repeat: int) -> dict[str, Any]:
     return {"festival": festival, "recording": recording, "align_s": aligned}
 
 
+def _playback_row(w: dict[str, Any]) -> str:
+    """(b): frames/s, the ratio to the bare renderer, the worst second, p99 and drops."""
+    ratio = w["fps"] / w["bare_fps"]
+    p99 = w.get("p99_interval_ms")
+    p99_frames = p99 / (1000 * FRAME_S) if p99 is not None else None
+    worst = w.get("worst_second_fps")
+    ok = (w["fps"] >= TARGETS["fps"] and ratio >= TARGETS["fps_ratio"]
+          and (worst is None or worst >= TARGETS["fps"])
+          and p99_frames is not None and p99_frames <= TARGETS["p99_intervals"])
+    worst_text = f"{worst:.0f}" if worst is not None else "n/a"
+    p99_text = f"{p99:.1f} ms = {p99_frames:.2f} frame intervals" if p99_frames is not None else "n/a"
+    return (f"  (b) viewport during playback, {w['viewport'][0]}x{w['viewport'][1]} {w['viewport_kind']}: "
+            f"{w['fps']:.1f} frames/s, {ratio:.2f} x the bare renderer ({w['bare_fps']:.0f} frames/s), "
+            f"worst second {worst_text} frames; p99 frame time {p99_text}; "
+            f"{w.get('dropped', 'n/a')} dropped of {w.get('shown', 0) + w.get('dropped', 0)} video frames "
+            f"(targets >= {TARGETS['fps']:.0f} frames/s in every second, >= {TARGETS['fps_ratio']} x, "
+            f"p99 <= {TARGETS['p99_intervals']} intervals) {'PASS' if ok else 'FAIL'}"
+            + (f"\n      status bar: {w['status_bar']}" if w.get("status_bar") else ""))
+
+
 def _report(r: dict[str, Any]) -> None:
-    e, w = r["edits"], r["window"]
+    w = r["window"]
 
     def verdict(ok: bool) -> str:
         return "PASS" if ok else "FAIL"
-    print("RUTH workbench benchmark (issue 5)")
-    print(f"  baseline: one bare 640x480 frame {e['frame_ms']:.1f} ms; bare renderer {w['bare_fps']:.0f} frames/s")
+    print("RUTH workbench benchmark (issue 5, playback issue 14)")
+    print(f"  baseline: bare renderer {w['bare_fps']:.0f} frames/s (640x480 draw + read back, this run)")
+    print(_playback_row(w))
+    _report_agreement(w)
+    if "edits" not in r:
+        return
+    e = r["edits"]
+    print(f"  baseline: one bare 640x480 frame {e['frame_ms']:.1f} ms")
     print(f"  (a) edit -> viewport, recording mode: {e['recording_ms']:.1f} ms "
           f"(target <= {TARGETS['recording_ms']:.0f}; {e['recording_ms'] / e['frame_ms']:.1f} x a frame) "
           f"{verdict(e['recording_ms'] <= TARGETS['recording_ms'])}")
     print(f"  (a) edit -> viewport, Festival kal, Figure 6: {e['festival_ms']:.1f} ms "
           f"(target <= {TARGETS['festival_ms']:.0f}) {verdict(e['festival_ms'] <= TARGETS['festival_ms'])}")
-    print(f"  (b) viewport during playback, {w['viewport'][0]}x{w['viewport'][1]} {w['viewport_kind']}: "
-          f"{w['fps']:.1f} frames/s (target >= {TARGETS['fps']:.0f}; {w['fps'] / w['bare_fps']:.2f} x the bare "
-          f"renderer) {verdict(w['fps'] >= TARGETS['fps'])}")
     for mode, name, target in (("festival", "Festival kal, Figure 6", "festival_ms"),
                                ("recording", "recording bobby.wav", "recording_ms")):
         g = w["gui_edits"][mode]
@@ -361,13 +422,16 @@ def _report(r: dict[str, Any]) -> None:
               f"max {g['max']:.1f} ms over {g['n']} relabels (target <= {TARGETS[target]:.0f}; "
               f"edit call {g['edit_call_median']:.1f} ms, loaded at {g['loaded_median']:.1f} ms) "
               f"{verdict(g['max'] <= TARGETS[target])}")
+
+
+def _report_agreement(w: dict[str, Any]) -> None:
     a = w["agreement_ms"]
     if a["median"] is None:
         print(f"  (c) animation against audio clock: not measured (audio: {w['audio']})")
     else:
         print(f"  (c) animation against audio clock ({w['audio']}, {a['frames']} frames): median "
               f"{a['median']:.1f} ms, 95% {a['p95']:.1f} ms, max {a['max']:.1f} ms "
-              f"(target within {TARGETS['agreement_ms']:.1f}) {verdict(a['p95'] <= TARGETS['agreement_ms'])}")
+              f"(target within {TARGETS['agreement_ms']:.1f}) {'PASS' if a['p95'] <= TARGETS['agreement_ms'] else 'FAIL'}")
 
 
 if __name__ == "__main__":

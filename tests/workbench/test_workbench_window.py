@@ -8,7 +8,7 @@ import pytest
 from PySide6.QtGui import QImage
 
 from workbench.qt.build import Workbench, build_workbench
-from workbench.qt.viewport import GLViewport
+from workbench.qt.viewport import DisplayViewport
 from workbench_fakes import EXAMPLE, close_workbench, FakeSynthesiser, figure6_markup
 
 pytestmark = pytest.mark.usefixtures("qapp")
@@ -36,7 +36,7 @@ def fresh_frame(wb: Workbench, qtbot) -> np.ndarray:  # type: ignore[no-untyped-
 def test_the_window_has_every_part(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
     open_example(workbench, qtbot)
     w = workbench.window
-    assert isinstance(w.viewport, GLViewport)
+    assert isinstance(w.viewport, DisplayViewport)
     assert w.viewport.isVisible() and w.timeline.isVisible()
     assert len(w.timeline.wave_curve.getData()[0]) == len(workbench.document.loaded.samples)  # type: ignore[union-attr]
     assert np.isfinite(w.timeline.pitch_curve.getData()[1]).sum() > 50

@@ -7,7 +7,7 @@ from dataclasses import fields
 
 import shiboken6
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QAction, QBrush, QColor, QFontDatabase, QKeySequence
+from PySide6.QtGui import QAction, QBrush, QColor, QFontDatabase, QKeySequence, QShowEvent
 from PySide6.QtWidgets import (QDockWidget, QListWidget, QListWidgetItem, QMainWindow,
                                QPlainTextEdit, QTableWidget, QTableWidgetItem, QWidget)
 
@@ -22,7 +22,9 @@ SHOWN = ("brow_inner", "brow_outer", "frown", "smile", "blink", "jaw", "stretch"
 
 
 class FaceTable(QTableWidget):
-    """The face parameters (``SHOWN``) at the cursor, following the document."""
+    """The face parameters (``SHOWN``) at the cursor, following the document; while
+    playing, only when :meth:`refresh_now` is called (a few times a second, not every
+    frame) and not while hidden (it catches up when shown)."""
 
     def __init__(self, qdoc: QtDocument, parent: QWidget | None = None) -> None:
         super().__init__(len(SHOWN), 1, parent)
@@ -34,11 +36,30 @@ class FaceTable(QTableWidget):
         self.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         for row in range(len(SHOWN)):
             self.setItem(row, 0, QTableWidgetItem(""))
+        self.playing = False
+        self._stale = True
         qdoc.cursor.connect(self._refresh)
         qdoc.loaded.connect(self._refresh)
-        self._refresh()
+        self.refresh_now()
+
+    def set_playing(self, on: bool) -> None:
+        self.playing = on
+
+    def showEvent(self, event: QShowEvent) -> None:
+        super().showEvent(event)
+        if self._stale:
+            self.refresh_now()
 
     def _refresh(self, *_: object) -> None:
+        self._stale = True
+        if not self.playing:
+            self.refresh_now()
+
+    def refresh_now(self) -> None:
+        """Show the face at the cursor now (while playing and hidden: when next shown)."""
+        if self.playing and not self.isVisible():
+            return
+        self._stale = False
         doc = self.qdoc.document
         params = doc.face_at(doc.cursor)
         values = {f.name: getattr(params, f.name) for f in fields(FaceParams)}

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
+from workbench.qt.cursoroverlay import CursorOverlay
 from workbench.qt.measured import MeasuredRows
 from workbench.qt.model import QtDocument
 from workbench.qt.pitchrange import PitchTracker
@@ -85,6 +86,7 @@ class TimelineView(QWidget):
         # the measured rows' own (not in self.plots: hidden until something is measured)
         self.measured_cursor = self._cursor_line(self.measured.plot)
         self.measured_region = self._region(self.measured.plot)
+        self.overlay = CursorOverlay(self.graphics, self._shown_plots, CURSOR)
         self.tier_rows = TierRows(self.tiers)
         self.tier_rows.draw(empty_coding_tiers(qdoc.document.template), None)
         self.editor = TierEditor(qdoc, self.tiers, self.tier_rows, self)
@@ -101,6 +103,23 @@ class TimelineView(QWidget):
     @property
     def plots(self) -> list[pg.PlotItem]:
         return [self.wave, self.spectrum, self.pitch, self.tiers]
+
+    def _shown_plots(self) -> list[pg.PlotItem]:
+        return [*self.plots, self.measured.plot]
+
+    def set_playing(self, on: bool) -> None:
+        """While playing, the cursor is the overlay's (the plots are not drawn again for
+        it); when stopped, the plots' own lines, which can be dragged, are back."""
+        lines = [*self.cursors, self.measured_cursor]
+        if on:
+            self.overlay.start(self.qdoc.document.cursor)
+            for line in lines:
+                line.setVisible(False)
+        else:
+            self.overlay.stop()
+            for line in lines:
+                line.setVisible(True)
+            self._move_cursor(self.qdoc.document.cursor)
 
     def show_spectrogram(self, on: bool) -> None:
         """Show or hide the spectrogram row (View menu)."""
@@ -201,6 +220,9 @@ class TimelineView(QWidget):
             self.pitch.setYRange(max(0.0, lo - 20.0), hi + 20.0, padding=0)
 
     def _move_cursor(self, t: float) -> None:
+        if self.overlay.active:  # playing: the lines wait, hidden, until it stops
+            self.overlay.move_to(t)
+            return
         for line in [*self.cursors, self.measured_cursor]:
             if line.value() != t:
                 line.blockSignals(True)

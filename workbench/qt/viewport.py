@@ -1,24 +1,31 @@
-"""The live RUTH viewport: the engine's HeadRenderer in a QOpenGLWidget, or, where Qt has
-no OpenGL platform (``offscreen``), frames rendered through EGL and shown as an image."""
+"""The live RUTH viewport. By default the face is drawn by a display process of its own
+(``workbench.display_process``: its own EGL context, frames paced by the animation clock
+while playing) and shown as an image, so that neither rendering nor a GL-composited window
+weighs on the GUI thread. ``RUTH_WORKBENCH_VIEWPORT=gl`` asks for the engine's renderer in
+a QOpenGLWidget instead, ``image`` for EGL frames rendered on the GUI thread."""
 
 from __future__ import annotations
 
 import os
+import time
 
 import moderngl
 import numpy as np
-from PySide6.QtCore import QSize, Signal
+from PySide6.QtCore import QSize, Qt, Signal, SignalInstance
 from PySide6.QtGui import (QGuiApplication, QImage, QOffscreenSurface, QOpenGLContext, QPainter,
-                           QPaintEvent, QSurfaceFormat)
+                           QPaintEvent, QResizeEvent, QSurfaceFormat)
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from ruth_engine.face.params import FaceParams
 from ruth_engine.render.offscreen import Offscreen
 from ruth_engine.render.renderer import HeadRenderer
+from workbench.framestats import FrameStats
+from workbench.sampledfaces import SampledFaces
+from workbench.qt.display import Clock, FaceDisplay
 from workbench.qt.model import QtDocument
 
-VIEWPORT_ENV = "RUTH_WORKBENCH_VIEWPORT"  # "gl" or "image" forces one kind
+VIEWPORT_ENV = "RUTH_WORKBENCH_VIEWPORT"  # "process" (the default), "gl" or "image"
 NO_GL_PLATFORMS = {"offscreen", "minimal", "vnc"}
 
 
@@ -64,6 +71,12 @@ class _FaceFollower:
         doc = self.qdoc.document
         self.params = doc.face_at(doc.cursor)
         self.update()  # type: ignore[attr-defined]
+
+    def attach_playback(self, state: SignalInstance, clock: Clock) -> None:
+        """These viewports redraw from the cursor, also while playing."""
+
+    def release(self) -> None:
+        """Nothing of their own to end."""
 
 
 class GLViewport(QOpenGLWidget, _FaceFollower):
@@ -121,13 +134,145 @@ class ImageViewport(QWidget, _FaceFollower):
         return QImage(rgb.data, w, h, 3 * w, QImage.Format.Format_RGB888).copy()
 
 
+class DisplayViewport(QWidget):
+    """Shows the frames of a :class:`FaceDisplay`. When paused, it follows the document's
+    cursor (each placing asks the display process for a still); while playing, frames
+    come on their own schedule from the animation clock, and this widget only paints what
+    arrives. ``painted`` fires when what is on screen is the face asked for last (a paint
+    of an older frame while a still is on its way does not count)."""
+
+    painted = Signal()
+    renderer_name = "EGL display process"
+
+    def __init__(self, qdoc: QtDocument, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.qdoc = qdoc
+        self.frames_painted = 0
+        self.stats = FrameStats()
+        self.playing = False
+        self.shown_params = FaceParams()  # the face on screen, and its media time
+        self.shown_time = 0.0
+        self._params: FaceParams | None = FaceParams()  # None: the cursor's, not yet computed
+        self._image: QImage | None = None
+        self._fresh = False  # the image arrived since it was last painted
+        self._wanted = 0  # the request whose frame would be current
+        self._arrived = -1
+        self._clock: Clock | None = None
+        self._faces = SampledFaces()
+        self._failure = ""
+        self._display = FaceDisplay(self._size(), self)
+        self._display.frame.connect(self._frame)
+        self._display.failed.connect(self._failed)
+        self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
+        _size_like_a_viewport(self)
+        qdoc.cursor.connect(self._refresh)
+        qdoc.loaded.connect(self._refresh)
+        qdoc.tiers.connect(self._refresh)
+        self._ask_still()
+
+    @property
+    def params(self) -> FaceParams:
+        """The face at the document's cursor (while playing: at the last tick's cursor)."""
+        if self._params is None:
+            doc = self.qdoc.document
+            self._params = doc.face_at(doc.cursor)
+        return self._params
+
+    def attach_playback(self, state: SignalInstance, clock: Clock) -> None:
+        """Follow a playback: ``state`` says when it plays, ``clock`` is its animation clock."""
+        self._clock = clock
+        state.connect(self._playing)
+
+    def release(self) -> None:
+        """End the display process (the window closes)."""
+        self._display.close()
+
+    def _size(self) -> tuple[int, int]:
+        return (max(1, self.width()), max(1, self.height()))
+
+    def _playing(self, on: bool) -> None:
+        if on == self.playing or self._clock is None:
+            return
+        self.playing = on
+        if on:
+            self.stats.reset()
+            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+        else:
+            self._ask_still()
+
+    def _face_at(self, t: float) -> FaceParams:
+        """While playing: the face at ``t`` of the schedule shown (sampled)."""
+        doc = self.qdoc.document
+        return self._faces.face_at((doc.loaded, doc.tiers, doc.animate), doc.driven_schedule, t)
+
+    def _refresh(self, *_: object) -> None:
+        self._params = None
+        if not self.playing:  # while playing, the frames follow the clock by themselves
+            self._ask_still()
+
+    def _ask_still(self) -> None:
+        doc = self.qdoc.document
+        self._wanted = self._display.show_still(self.params, doc.cursor, self._size())
+
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        super().resizeEvent(event)
+        if self.playing and self._clock is not None:
+            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+        else:
+            self._ask_still()
+
+    def _frame(self, image: QImage, params: FaceParams, media_t: float, number: int) -> None:
+        if self._fresh:  # the one before was never painted: passed over
+            self._display.presented(painted=False)
+        self._image, self.shown_params, self.shown_time = image, params, media_t
+        self._arrived, self._fresh = number, True
+        self.repaint()
+
+    def _failed(self, message: str) -> None:
+        self._failure = message
+        self.qdoc.status.emit(f"RUTH's face cannot be drawn: {message}")
+        self.update()
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        if self._image is None:
+            painter.fillRect(self.rect(), Qt.GlobalColor.black)
+            painter.setPen(Qt.GlobalColor.white)
+            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, self._failure)
+            return
+        painter.drawImage(self.rect(), self._image)
+        painter.end()
+        if not self._fresh:
+            return
+        self._fresh = False
+        self._display.presented()
+        if self._arrived < self._wanted:
+            return  # an older frame: the one asked for is on its way
+        self.frames_painted += 1
+        if self.playing:
+            self.stats.presented(self.shown_time, time.perf_counter())
+        self.painted.emit()
+
+    def frame(self) -> QImage:
+        if self._image is None:
+            image = QImage(self._size()[0], self._size()[1], QImage.Format.Format_RGB888)
+            image.fill(Qt.GlobalColor.black)
+            return image
+        return self._image.copy()
+
+
 def _size_like_a_viewport(widget: QWidget) -> None:
     widget.setMinimumSize(QSize(160, 120))
     widget.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
 
 
-def make_viewport(qdoc: QtDocument) -> GLViewport | ImageViewport:
+Viewport = DisplayViewport | GLViewport | ImageViewport
+
+
+def make_viewport(qdoc: QtDocument) -> Viewport:
     wanted = os.environ.get(VIEWPORT_ENV, "")
-    if wanted == "image" or (wanted != "gl" and not gl_platform_available()):
+    if wanted == "image":
         return ImageViewport(qdoc)
-    return GLViewport(qdoc)
+    if wanted == "gl":
+        return GLViewport(qdoc) if gl_platform_available() else ImageViewport(qdoc)
+    return DisplayViewport(qdoc)

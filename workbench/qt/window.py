@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, QTimer
 from PySide6.QtCore import QMimeData
 from PySide6.QtGui import (QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QKeySequence,
                            QResizeEvent)
@@ -29,7 +29,7 @@ from workbench.qt.model import QtDocument, SpeechAfterEdits
 from workbench.qt.panels import FaceTable, MarkupText, ProblemList, problem_dock, undo_actions
 from workbench.qt.playback import Playback
 from workbench.qt.timeline import TimelineView
-from workbench.qt.viewport import GLViewport, ImageViewport, make_viewport
+from workbench.qt.viewport import Viewport, make_viewport
 from workbench.session import Session
 from workbench.tiers import default_template
 
@@ -60,6 +60,7 @@ class AspectBox(QWidget):
         super().resizeEvent(event)
 
 
+SLOW_REFRESH_MS = 250  # the face table and the frame counter, while playing
 FILE_FILTER = "RUTH markup or schedule (*.ruth *.json);;All files (*)"
 VIDEO_SUFFIXES = {".mp4", ".mov", ".mkv", ".webm", ".avi", ".m4v"}
 
@@ -78,7 +79,8 @@ class MainWindow(QMainWindow):
         self.playback = playback
         self.closing_for_good = False  # set when the program itself ends (nothing asked)
         self.timeline = TimelineView(qdoc)
-        self.viewport: GLViewport | ImageViewport = make_viewport(qdoc)
+        self.viewport: Viewport = make_viewport(qdoc)
+        self.viewport.attach_playback(playback.state, playback.clock)
         self.footage = Footage(qdoc, playback, self)
         self.footage_panel = FootagePanel(self.footage)
         self.face_table = FaceTable(qdoc)
@@ -171,6 +173,14 @@ class MainWindow(QMainWindow):
         self.qdoc.times.connect(self._show_times)
         self.statusBar().addPermanentWidget(self.times_label)
         self.statusBar().addPermanentWidget(QLabel(f"viewport: {type(self.viewport).__name__}"))
+        self.frames_label = QLabel()
+        self.frames_label.setToolTip("During playback: frames of the face shown, and the "
+                                     "video frames (1/30 s of the animation) none was shown in")
+        self.statusBar().addPermanentWidget(self.frames_label)
+        # while playing, what need not follow every frame follows at a few Hz
+        self.slow_timer = QTimer(self)
+        self.slow_timer.setInterval(SLOW_REFRESH_MS)
+        self.slow_timer.timeout.connect(self._slow_refresh)
 
     def set_footage(self, path: Path | None, offset: float = 0.0) -> None:
         """Show the recording's video beside the viewport (None: none), ``offset`` seconds
@@ -217,6 +227,19 @@ class MainWindow(QMainWindow):
 
     def _show_playing(self, playing: bool) -> None:
         self.actions_by_name["play"].setText("❚❚ Pause" if playing else "▶ Play")
+        self.face_table.set_playing(playing)
+        self.timeline.set_playing(playing)
+        if playing:
+            self.slow_timer.start()
+        else:
+            self.slow_timer.stop()
+        self._slow_refresh()
+
+    def _slow_refresh(self) -> None:
+        self.face_table.refresh_now()
+        stats = getattr(self.viewport, "stats", None)
+        if stats is not None and (stats.shown or self.playback.playing):
+            self.frames_label.setText(f"frames: {stats.shown} shown, {stats.dropped} dropped")
 
     def _show_time(self, *_: object) -> None:
         doc = self.qdoc.document
@@ -254,6 +277,8 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event: QCloseEvent) -> None:
         save_window(self)
         self.playback.stop()
+        self.slow_timer.stop()
+        self.viewport.release()
         self.footage.player.stop()
         self.timeline.spectrogram.close()
         self.timeline.pitch_tracker.close()

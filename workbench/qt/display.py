@@ -1,0 +1,200 @@
+"""The GUI side of the display process (``workbench.display_process``): asks it for
+frames and hands them to the viewport as QImages.
+
+While playing, at most ``IN_FLIGHT`` frames are on their way (one being drawn while the
+viewport paints the one before); the next is asked for only when the viewport has painted
+(:meth:`FaceDisplay.presented`), so a busy GUI never queues stale frames. Each frame is
+asked for the media time at which it is expected on screen: the animation clock's time now
+plus the media time that passed, for the frames before it, between asking and painting.
+The face at that time is evaluated here, while the display process draws the frame before.
+At most ``MAX_FPS`` frames a second. A still (the cursor placed, an edit landed) is drawn
+once, alone.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable
+from typing import Any, Protocol
+
+from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtGui import QImage
+
+from ruth_engine.face.params import FaceParams
+
+MAX_FPS = 120.0  # frames a second at most while playing (software GL draws fewer)
+IN_FLIGHT = 2  # frames on their way at once while playing
+MAX_AHEAD_S = 0.1  # the most a frame is drawn ahead of the clock
+LATENCY_WEIGHT = 0.2  # of the newest frame, in the running estimate of the latency
+
+
+class Clock(Protocol):
+    """What the display needs of the animation clock."""
+
+    @property
+    def span(self) -> tuple[float, float]: ...
+
+    @property
+    def loop(self) -> bool: ...
+
+    def now(self) -> float: ...
+
+
+def ahead(clock: Clock, seconds: float) -> float:
+    """The clock's media time ``seconds`` from now, wrapped as a loop wraps (else held at
+    the end of the span)."""
+    start, end = clock.span
+    t = clock.now() + max(0.0, seconds)
+    if t < end:
+        return t
+    if clock.loop and end > start:
+        return start + math.fmod(t - start, end - start)
+    return end
+
+
+class FaceDisplay(QObject):
+    frame = Signal(object, object, float, int)  # QImage, FaceParams, media time, number
+    failed = Signal(str)
+    _arrived = Signal(object)  # a message of the display process (from the reader thread)
+
+    def __init__(self, size: tuple[int, int], parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._size = size
+        self._number = 0
+        self._in_flight: list[float] = []  # the media time asked for, of each frame on its way
+        self._asked_at = 0.0
+        self._latency = 0.0  # media seconds between asking for a frame and painting it
+        self._still: tuple[FaceParams, float, int] | None = None
+        self._clock: Clock | None = None  # set while playing
+        self._playing_number = 0
+        self._closed = False
+        self._pixels = b""
+        self._face_at: Callable[[float], FaceParams] = lambda t: FaceParams()
+        self._pace = QTimer(self)
+        self._pace.setSingleShot(True)
+        self._pace.timeout.connect(self._pump)
+        self._arrived.connect(self._take)
+        self._proc = subprocess.Popen([sys.executable, "-m", "workbench.display_process"],
+                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        self._reader = threading.Thread(target=self._read, name="ruth-display-reader",
+                                        daemon=True)
+        self._reader.start()
+
+    # -- what the viewport asks -------------------------------------------------------
+
+    def show_still(self, params: FaceParams, media_t: float, size: tuple[int, int]) -> int:
+        """Draw ``params`` at ``size`` (stops following the clock); the request's number."""
+        self._number += 1
+        self._size, self._clock = size, None
+        self._still = (params, media_t, self._number)
+        self._pump()
+        return self._number
+
+    def play(self, clock: Clock, face_at: Callable[[float], FaceParams],
+             size: tuple[int, int]) -> int:
+        """Follow ``clock``, frame after frame, each the face ``face_at`` its time."""
+        self._number += 1
+        self._size, self._clock, self._still = size, clock, None
+        self._face_at = face_at
+        self._playing_number = self._number
+        self._pump()
+        return self._number
+
+    def presented(self, painted: bool = True) -> None:
+        """The oldest frame on its way is on screen (``painted``) or was passed over for a
+        newer one: the next may be asked for."""
+        if not self._in_flight:
+            return
+        asked = self._in_flight.pop(0)
+        if painted and self._clock is not None:
+            lag = self._clock.now() - asked
+            if 0.0 <= lag <= MAX_AHEAD_S:  # not across a loop's wrap
+                self._latency += LATENCY_WEIGHT * (lag - self._latency)
+        self._pump()
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        self._pace.stop()
+        self._send(("quit",))
+        try:
+            self._proc.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:
+            self._proc.kill()
+            self._proc.wait()
+        self._reader.join(timeout=5.0)
+        for pipe in (self._proc.stdin, self._proc.stdout):
+            if pipe is not None:
+                pipe.close()
+
+    # -- the requests -----------------------------------------------------------------
+
+    def _pump(self) -> None:
+        if self._closed:
+            return
+        w, h = self._size
+        if self._still is not None:
+            if self._in_flight:
+                return
+            params, t, number = self._still
+            self._still = None
+            self._ask(("draw", number, params, t, w, h), t)
+        elif self._clock is not None and len(self._in_flight) < IN_FLIGHT:
+            wait = self._asked_at + 1.0 / MAX_FPS - time.perf_counter()
+            if wait > 0:
+                self._pace.start(max(1, round(1000 * wait)))
+                return
+            t = ahead(self._clock, self._latency)
+            self._ask(("draw", self._playing_number, self._face_at(t), t, w, h), t)
+
+    def _ask(self, message: tuple[Any, ...], media_t: float) -> None:
+        self._in_flight.append(media_t)
+        self._asked_at = time.perf_counter()
+        self._send(message)
+        if self._clock is not None:
+            self._pump()  # the next, while this one is drawn
+
+    def _send(self, message: tuple[Any, ...]) -> None:
+        pipe = self._proc.stdin
+        if pipe is None or (self._closed and message[0] != "quit"):
+            return
+        try:
+            pickle.dump(message, pipe, protocol=pickle.HIGHEST_PROTOCOL)
+            pipe.flush()
+        except (BrokenPipeError, OSError, ValueError):  # the process is gone
+            pass
+
+    # -- the frames -------------------------------------------------------------------
+
+    def _read(self) -> None:
+        """On the reader thread: every message, until the process ends."""
+        pipe = self._proc.stdout
+        assert pipe is not None
+        while True:
+            try:
+                message = pickle.load(pipe)
+            except (EOFError, OSError, ValueError, pickle.UnpicklingError):
+                message = ("gone",)
+            try:
+                self._arrived.emit(message)
+            except RuntimeError:  # the display went with its window
+                return
+            if message[0] in ("gone", "failed"):
+                return
+
+    def _take(self, message: tuple[Any, ...]) -> None:
+        kind = message[0]
+        if kind == "frame":
+            _, number, t, params, w, h, rgb = message
+            self._pixels = rgb  # the image's pixels, kept until the next frame replaces it
+            image = QImage(rgb, w, h, 3 * w, QImage.Format.Format_RGB888)
+            self.frame.emit(image, params, t, number)
+        elif kind == "failed" or (kind == "gone" and not self._closed):
+            self._in_flight.clear()
+            self.failed.emit(message[1] if kind == "failed" else "the display process ended")
