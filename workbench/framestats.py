@@ -46,4 +46,4 @@ class FrameStats:
         if not self.intervals:
             return None
         ordered = sorted(self.intervals)
-        return ordered[min(len(ordered) - 1, math.ceil(q / 100 * len(ordered)) - 1)]
+        return ordered[min(len(ordered) - 1, max(0, math.ceil(q / 100 * len(ordered)) - 1))]

@@ -139,7 +139,8 @@ class DisplayViewport(QWidget):
     cursor (each placing asks the display process for a still); while playing, frames
     come on their own schedule from the animation clock, and this widget only paints what
     arrives. ``painted`` fires when what is on screen is the face asked for last (a paint
-    of an older frame while a still is on its way does not count)."""
+    of an older frame while a still is on its way does not count); ``frames_painted``
+    counts the frames that came and were painted."""
 
     painted = Signal()
     renderer_name = "EGL display process"
@@ -242,16 +243,16 @@ class DisplayViewport(QWidget):
             return
         painter.drawImage(self.rect(), self._image)
         painter.end()
-        if not self._fresh:
-            return
-        self._fresh = False
-        self._display.presented()
-        if self._arrived < self._wanted:
-            return  # an older frame: the one asked for is on its way
-        self.frames_painted += 1
-        if self.playing:
-            self.stats.presented(self.shown_time, time.perf_counter())
-        self.painted.emit()
+        current = self._arrived >= self._wanted  # not an older frame, the one asked for on its way
+        fresh, self._fresh = self._fresh, False
+        if fresh:
+            self._display.presented()
+            if current:
+                self.frames_painted += 1
+                if self.playing:
+                    self.stats.presented(self.shown_time, time.perf_counter())
+        if current and (fresh or not self.playing):  # a repaint of a still counts as painted
+            self.painted.emit()
 
     def frame(self) -> QImage:
         if self._image is None:
