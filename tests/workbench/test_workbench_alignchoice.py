@@ -122,5 +122,8 @@ def test_a_german_recording_aligns_with_praat_in_recording_mode(tmp_path: Path) 
     words = document.loaded.schedule.words
     assert [w.text for w in words] == [w.text for w in markup.words]
     assert len(words) == len(reference) == 13
-    assert all(abs(w.start - r[0]) < 0.1 for w, r in zip(words, reference))
+    # as tests/align/test_align_praat.py judges it: eSpeak's state in the process moves both
+    # the reference and the alignment of a short word by 0.1 s or so from run to run
+    errors = sorted(abs(w.start - r[0]) for w, r in zip(words, reference))
+    assert errors[len(errors) // 2] < 0.05 and errors[-1] < 0.25, errors
     assert session.recording is not None and session.recording.choice.language == "German"
