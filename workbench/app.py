@@ -10,9 +10,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ruth_engine import __version__
+from ruth_engine.errors import RuthError
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 if TYPE_CHECKING:
+    from ruth_engine.speech.festival import FestivalProcess
     from workbench.qt.build import Workbench
     from workbench.qt.menus import FileActions
 
@@ -118,10 +120,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not has_display():
         print(NO_DISPLAY, file=sys.stderr)
         return EXIT_NO_DISPLAY
+    festival = early_festival(args)  # loads its voice (0.2-0.4 s) while Python imports Qt
     try:
         from PySide6.QtGui import QGuiApplication
         from PySide6.QtWidgets import QApplication
     except ImportError as exc:
+        if festival is not None:
+            festival.close()
         print(NO_GUI.format(exc), file=sys.stderr)
         return EXIT_NO_GUI
 
@@ -136,19 +141,41 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setApplicationName(APPLICATION)
     app.setApplicationVersion(__version__)
     QGuiApplication.setDesktopFileName(DESKTOP_ID)
-    return run(args)
+    return run(args, festival)
 
 
-def run(args: argparse.Namespace) -> int:
+# What is opened with Festival: markup, and a saved workbench document (which may hold it).
+SPOKEN_SUFFIXES = (".ruth", ".ruthwb")
+
+
+def early_festival(args: argparse.Namespace) -> FestivalProcess | None:
+    """Festival started now, with the voice selected, where the file opened is spoken by
+    it (markup, the bundled example); None for a schedule, a recording or an EAF."""
+    if args.test_transcript is not None:
+        return None
+    if args.file is not None and args.file.suffix.lower() not in SPOKEN_SUFFIXES:
+        return None
+    from ruth_engine.speech.festival import FestivalProcess
+
+    festival = FestivalProcess()
+    try:
+        festival.start(preload=VOICES[args.voice].selection_call())
+    except RuthError:  # not installed: said again, in the window, when it is needed
+        return None
+    return festival
+
+
+def run(args: argparse.Namespace, festival: FestivalProcess | None = None) -> int:
     from PySide6.QtWidgets import QApplication
 
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
     from workbench.qt.build import build_workbench
     from workbench.qt.menus import FileActions
     from workbench.qt.screenshot import arrange_screenshot, when_loaded
     from workbench.qt.settings import restore_window
     from workbench.session import bundled_example
 
-    wb = build_workbench(args.voice)
+    wb = build_workbench(args.voice, FestivalSynthesiser(args.voice, festival))
     wb.document.set_animate(args.animate)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))

@@ -15,11 +15,15 @@ Synthesiser = Callable[[Markup], Speech]
 
 
 class FestivalSynthesiser:
-    """Festival through the engine; one child process, started on first use."""
+    """Festival through the engine; one child process, started on first use.
 
-    def __init__(self, voice: str = DEFAULT_VOICE) -> None:
+    ``festival``: a child already started with this voice's selection (the workbench
+    starts one before it imports Qt, so that Festival loads while Python imports).
+    """
+
+    def __init__(self, voice: str = DEFAULT_VOICE, festival: FestivalProcess | None = None) -> None:
         self.voice = voice
-        self._festival: FestivalProcess | None = None
+        self._festival: FestivalProcess | None = festival
         self._lock = threading.Lock()
 
     def start(self) -> None:

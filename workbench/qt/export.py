@@ -9,13 +9,16 @@ from __future__ import annotations
 
 import threading
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QProgressDialog, QWidget
 
 from ruth_engine.errors import RuthError
 from workbench.document import Loaded
-from workbench.export import ExportCancelled, ExportJob, export_video
+
+if TYPE_CHECKING:  # workbench.export imports PyAV and moderngl: only when a video is made
+    from workbench.export import ExportJob
 
 
 class VideoExport(QObject):
@@ -53,6 +56,8 @@ class VideoExport(QObject):
         return not self._thread.is_alive()
 
     def _run(self) -> None:
+        from workbench.export import ExportCancelled, export_video
+
         try:
             info = export_video(self.job, self.progressed.emit, self._cancel.is_set)
         except ExportCancelled:
@@ -78,6 +83,8 @@ def export_document(parent: QWidget, loaded: Loaded | None, path: Path, footage:
     nothing is loaded."""
     if loaded is None:
         return None
+    from workbench.export import ExportJob
+
     job = ExportJob(loaded.schedule, loaded.samples, loaded.sample_rate_hz, path,
                     footage=footage, footage_offset=footage_offset)
     export = VideoExport(job, parent)
