@@ -50,6 +50,9 @@ class Loaded:
     pitch: Sampled  # F0 in Hz, NaN when unvoiced
     markup: Markup | None = None  # None for a schedule opened without its markup
     warnings: tuple[str, ...] = ()
+    # True: ``pitch`` is empty and the view tracks the pitch itself, off the GUI thread
+    # (synthesised speech is new on every edit: its track must not hold up the face).
+    pitch_deferred: bool = False
 
     @property
     def duration(self) -> float:
@@ -96,6 +99,8 @@ class Document:
         self.animate = "rule"
         self.animate_changed: Event[str] = Event()
         self._with_coding: tuple[object, object, Schedule] | None = None
+        # the last face_at: (coded schedule it came from, animate, t, face)
+        self._face: tuple[Schedule | None, str, float, FaceParams] | None = None
         self.times_changed: Event[str] = Event()  # what the tiers' times are (shown)
         self.loaded_changed: Event[Loaded] = Event()
         self.markup_changed: Event[Markup | None] = Event()
@@ -445,9 +450,16 @@ class Document:
 
     def face_at(self, t: float) -> FaceParams:
         """The face at ``t`` seconds of the current schedule, by rule or as coded; neutral
-        before any."""
-        schedule = self.driven_schedule()
-        return FaceParams() if schedule is None else params_at(schedule, t)
+        before any. The last face is kept: the viewport and the face table ask for the same
+        one (on a new result and on the cursor placed after it), it is evaluated once."""
+        schedule = self.coded_schedule()
+        last = self._face
+        if last is not None and last[0] is schedule and last[1] == self.animate and last[2] == t:
+            return last[3]
+        driven = self.driven_schedule()
+        face = FaceParams() if driven is None else params_at(driven, t)
+        self._face = (schedule, self.animate, t, face)
+        return face
 
     # -- coded against predicted ------------------------------------------------------------
 

@@ -16,6 +16,7 @@ recording does not say is refused, and shown as a problem).
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -42,6 +43,8 @@ from workbench.sampled import Sampled, pitch_track
 # passed only when True: no fit check); tests pass a fake
 Aligner = Callable[..., TimedUtterance]
 Words = tuple[str, ...]
+_QuickKey = tuple[Words, bool, object]  # words, plain, the coded timing (words, phones)
+QUICK_S = 0.05  # a load this fast runs again on the GUI thread (Session.resynthesise)
 
 
 def is_recording(path: Path) -> bool:
@@ -91,6 +94,7 @@ class RecordingSource:
         self._opened: Words | None = None  # the words first timed: those opened
         self.alignments = 0  # how many times the words were aligned (tests, status)
         self.how = ""  # how the coding was timed last (align_coding's ``how``), if coded
+        self._quick_for: _QuickKey | None = None  # see quick()
 
     def job(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Job:
         """The loader job: the recording with ``markup``'s schedule. ``plain``: the markup
@@ -101,22 +105,46 @@ class RecordingSource:
 
     def load(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> Loaded:
         with self._lock:
+            read, alignments = self._audio is not None, self.alignments
+            started = time.perf_counter()
+            key = self._quick_key(markup, plain, coded)
+            self._quick_for = None
             audio = self._read()
-            if coded is not None and coded.interval_tier("words") is not None:
+            if coded is not None and key[2] is not None:
                 aligned = self._coded(markup, coded, audio)
             else:
                 aligned = self._align(markup, audio)
             if self._opened is None:
                 self._opened = tuple(w.text for w in markup.words)
+            took = time.perf_counter() - started
+            if read and alignments == self.alignments and took < QUICK_S:
+                self._quick_for = key  # these words again: nothing read, nothing aligned
         if plain:
             markup = with_pause_tones(markup, aligned)
         schedule = derive_schedule(markup, with_prosody(markup, aligned), self.path.name)
         return Loaded(schedule, audio.samples, audio.rate_hz, audio.pitch, markup)
 
+    def quick(self, markup: Markup, plain: bool = False, coded: TierSet | None = None) -> bool:
+        """Whether loading ``markup`` would only derive its schedule again (milliseconds):
+        the last load had the same words the same way, and read and aligned nothing, and no
+        load is running, and it took under ``QUICK_S``. A relabel in recording mode is
+        that; new words, or words retimed, are not."""
+        return not self._lock.locked() and self._quick_for == self._quick_key(markup, plain, coded)
+
+    @staticmethod
+    def _quick_key(markup: Markup, plain: bool, coded: TierSet | None) -> _QuickKey:
+        """What decides the aligner's part of a load: the words, and the coded words and
+        phones (their times) where the coding has words."""
+        words = coded.interval_tier("words") if coded is not None else None
+        timing = None if words is None or coded is None else \
+            (words, tuple(t for t in coded.tiers if t.name.lower() in PHONE_TIER_NAMES))
+        return (tuple(w.text for w in markup.words), plain, timing)
+
     def take_coding(self) -> None:
         """The next coding's words are the coder's (an import), not typed in the window:
         they are timed as opened, without the fit check where all are timed."""
         self._opened = None
+        self._quick_for = None
 
     def _read(self) -> _Audio:
         if self._audio is None:

@@ -13,7 +13,7 @@ from ruth_engine.speech.voices import VOICES
 from workbench.docfile import RECORDING, Media, Setting
 from workbench.document import Document
 from workbench.events import Event
-from workbench.loader import Job, Request
+from workbench.loader import Job, Request, run_job
 from workbench.recording import Aligner, RecordingSource
 from workbench.sources import Synthesiser, schedule_file_job, synthesis_job
 
@@ -82,8 +82,10 @@ class Session:
         if self.media.mode == RECORDING and self.recording is not None:
             doc = self.document
             coded = doc.tiers if doc.coded else None
-            return self._request(self.recording.job(markup, coded=coded),
-                                 f"Timing the markup on {self.recording.path.name}")
+            job = self.recording.job(markup, coded=coded)
+            if self.recording.quick(markup, coded=coded):
+                return self._now(job)  # a relabel: milliseconds, shown in the next frame
+            return self._request(job, f"Timing the markup on {self.recording.path.name}")
         voice = getattr(self.synthesiser, "voice", "")
         return self._request(synthesis_job(markup, self.synthesiser),
                              f"Synthesising with Festival {voice}".rstrip())
@@ -92,6 +94,14 @@ class Session:
         request_id = self.document.new_request()
         self.document.status_changed.emit(f"{what}…")
         self._submit(Request(request_id, job))
+        return request_id
+
+    def _now(self, job: Job) -> int:
+        """Run a job that only derives a schedule again on this thread and take its reply
+        at once: the window's next frame has the new face (no frame waits for the loader
+        thread's reply, and no frame shows the edit without it)."""
+        request_id = self.document.new_request()
+        self.document.accept(run_job(Request(request_id, job)))
         return request_id
 
     def set_media(self, media: Media, recording: RecordingSource | None) -> None:

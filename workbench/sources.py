@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from ruth_engine.audio import read_audio
 from ruth_engine.markup.model import Markup
 from ruth_engine.schedule.derive import derive_schedule
@@ -15,9 +17,11 @@ from ruth_engine.schedule.io import load_schedule
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
 from workbench.document import Loaded
 from workbench.loader import Job
-from workbench.sampled import pitch_track
+from workbench.sampled import PITCH_STEP_S, Sampled, pitch_track
 
 AUDIO_NAME = "speech.wav"  # what a synthesised document's schedule names as its audio
+# Synthesised speech's pitch is tracked by the view (it costs more than Festival's answer).
+NO_PITCH = Sampled(0.0, PITCH_STEP_S, np.zeros(0))
 
 __all__ = ["AUDIO_NAME", "FestivalSynthesiser", "Synthesiser", "schedule_file_job",
            "synthesis_job"]
@@ -27,8 +31,8 @@ def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:
     def job() -> Loaded:
         speech = synthesiser(markup)
         schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, voice=speech.voice)
-        return Loaded(schedule, speech.samples, speech.sample_rate_hz,
-                      pitch_track(speech.samples, speech.sample_rate_hz), markup, speech.warnings)
+        return Loaded(schedule, speech.samples, speech.sample_rate_hz, NO_PITCH, markup,
+                      speech.warnings, pitch_deferred=True)
     return job
 
 

@@ -72,9 +72,10 @@ def test_pitch_settings_are_the_documents(workbench: Workbench, qtbot, tmp_path)
     from workbench.qt.mainmenus import set_pitch_settings
     from workbench.qt.pitchrange import CEILING_KEY, FLOOR_KEY
 
-    with qtbot.waitSignal(workbench.qdoc.loaded, timeout=10000):
-        workbench.session.open(EXAMPLE)
     tl = workbench.window.timeline
+    # synthesised speech: its pitch is tracked off the GUI thread once the speech is shown
+    with qtbot.waitSignals([workbench.qdoc.loaded, tl.pitch_tracker.ready], timeout=20000):
+        workbench.session.open(EXAMPLE)
     before = tl.pitch_curve.getData()[1]
     voiced = before[np.isfinite(before)]
     assert len(voiced) > 50 and np.median(voiced) > 90

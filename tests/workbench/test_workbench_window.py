@@ -39,7 +39,10 @@ def test_the_window_has_every_part(workbench: Workbench, qtbot) -> None:  # type
     assert isinstance(w.viewport, GLViewport)
     assert w.viewport.isVisible() and w.timeline.isVisible()
     assert len(w.timeline.wave_curve.getData()[0]) == len(workbench.document.loaded.samples)  # type: ignore[union-attr]
-    assert np.isfinite(w.timeline.pitch_curve.getData()[1]).sum() > 50
+    # synthesised speech's pitch is tracked off the GUI thread, after the face is shown
+    assert workbench.document.loaded.pitch_deferred  # type: ignore[union-attr]
+    qtbot.waitUntil(lambda: w.timeline.pitch_curve.getData()[1] is not None
+                    and np.isfinite(w.timeline.pitch_curve.getData()[1]).sum() > 50, timeout=20000)
     ticks = w.timeline.tiers.getAxis("left")._tickLevels[0]
     assert [name for _, name in ticks] == [t.name for t in workbench.document.template.tiers]
     assert w.windowTitle().replace("[*]", "") == "figure6.ruth — RUTH Workbench"  # [*]: unsaved

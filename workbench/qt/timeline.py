@@ -156,9 +156,9 @@ class TimelineView(QWidget):
             self.wave.setYRange(-peak, peak, padding=0.05)
             self.spectrogram.show(loaded.samples, loaded.sample_rate_hz)
         if shown is None or shown[2] is not loaded.pitch or shown[0] is not loaded.samples:
-            if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+            if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ) and not loaded.pitch_deferred:
                 self._show_pitch(loaded.pitch)
-            else:  # the document's own range: the loader's track is Praat's default one
+            else:  # the document's own range (the loader's track is Praat's default), or none
                 self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz,
                                            *self.pitch_range)
         self._shown_sound = (loaded.samples, loaded.sample_rate_hz, loaded.pitch)
@@ -187,7 +187,7 @@ class TimelineView(QWidget):
         loaded = self.qdoc.document.loaded
         if loaded is None:
             return
-        if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ):
+        if self.pitch_range == (PITCH_FLOOR_HZ, PITCH_CEILING_HZ) and not loaded.pitch_deferred:
             self._show_pitch(loaded.pitch)
         else:
             self.pitch_tracker.compute(loaded.samples, loaded.sample_rate_hz, floor, ceiling)
