@@ -6,9 +6,16 @@ imports OpenGL. Pipeline (each arrow a pure function in its own module):
     markup -> timed utterance -> animation schedule -> face parameters(t) -> frame
 """
 
-from importlib import metadata
+def __getattr__(name: str) -> str:
+    """``__version__``, read from the installed metadata when first asked for (importing
+    ``importlib.metadata`` costs 0.1 s: not on the way to Festival's start)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'ruth_engine' has no attribute {name!r}")
+    from importlib import metadata
 
-try:
-    __version__ = metadata.version("ruth-workbench")  # written once, in pyproject.toml
-except metadata.PackageNotFoundError:  # run from a source tree that was never installed
-    __version__ = "0+unknown"
+    try:
+        version = metadata.version("ruth-workbench")  # written once, in pyproject.toml
+    except metadata.PackageNotFoundError:  # run from a source tree that was never installed
+        version = "0+unknown"
+    globals()["__version__"] = version
+    return version

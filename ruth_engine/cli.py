@@ -9,7 +9,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from ruth_engine import __version__
+from ruth_engine.speech import early
+
+early.start_for_command(sys.argv)  # ruth synth: Festival loads while the rest is imported
+
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.animate.errors import AnimationConfigError, AnimationError
 from ruth_engine.audio import AudioError
@@ -42,8 +45,10 @@ MAX_VIDEO_FRAMES = 24 * 3600 * 30  # a day at 30 fps
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    given = list(sys.argv[1:] if argv is None else argv)
+    # ``ruth synth``: only its own parser (the others import the live engine: 0.3 s)
+    parser = build_parser(only_synth=given[:1] == ["synth"])
+    args = parser.parse_args(given)
     run = getattr(args, "run", None) or getattr(args, "func", None)
     if run is None:
         parser.print_help()
@@ -66,13 +71,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILED
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only_synth: bool = False) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ruth", description="RUTH: annotated text to speech and a timed facial-animation "
         "schedule (DeCarlo, Stone, Revilla and Venditti 2004).")
-    parser.add_argument("--version", action="version", version=f"ruth {__version__}")
+    parser.add_argument("--version", action=_Version, nargs=0, default=argparse.SUPPRESS,
+                        help="show the version and exit")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
     _add_synth(commands)
+    if only_synth:
+        return parser
     _add_align(commands)
     _add_batch(commands)
     _add_stimuli(commands)
@@ -88,6 +96,17 @@ def build_parser() -> argparse.ArgumentParser:
     _add_live_and_applications(commands)
     _add_compare(commands)
     return parser
+
+
+class _Version(argparse.Action):
+    """``--version``, the installed metadata read only when asked for (0.1 s to import)."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        from ruth_engine import __version__
+
+        print(f"ruth {__version__}")
+        parser.exit()
 
 
 def _add_live_and_applications(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -115,8 +134,8 @@ def _add_synth(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def _synth(args: argparse.Namespace) -> int:
     # Festival loads (0.2-0.4 s) while Python imports numpy and reads the markup.
-    with FestivalProcess() as festival:
-        festival.start(preload=VOICES[args.voice].selection_call())
+    with early.take(args.voice) or FestivalProcess() as festival:
+        festival.start(preload=VOICES[args.voice].selection_call())  # (if not yet started)
         return _synth_with(args, festival)
 
 

@@ -9,7 +9,6 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ruth_engine import __version__
 from ruth_engine.errors import RuthError
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
@@ -139,6 +138,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setOrganizationName(ORGANISATION)
     app.setOrganizationDomain(DOMAIN)
     app.setApplicationName(APPLICATION)
+    from ruth_engine import __version__
+
     app.setApplicationVersion(__version__)
     QGuiApplication.setDesktopFileName(DESKTOP_ID)
     return run(args, festival)
