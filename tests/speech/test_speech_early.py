@@ -35,7 +35,7 @@ def test_ruth_synth_starts_the_voice_it_names_and_hands_it_over_once() -> None:
     assert festival is not None
     try:
         assert festival.running
-        speech = synthesize(Markup((Word("hello", (Attribute("tone", "L-L%"),)),), "<test>"), "ked", festival)
+        speech = synthesize(Markup((Word("hello", (Attribute("accent", "H*"), Attribute("tone", "L-L%"))),), "<test>"), "ked", festival)
         assert speech.voice.startswith("ked") and len(speech.samples) > 1000
         assert early.take("ked") is None  # handed over once
     finally:
