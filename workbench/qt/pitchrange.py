@@ -48,6 +48,9 @@ class PitchTracker(QObject):
         super().__init__(parent)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ruth-pitch")
         self._wanted = 0
+        self._delivered = 0
+        self._arrived = 0  # the newest ticket whose track reached the GUI thread
+        self.ready.connect(self._took)  # (queued from the worker, before the views' slots)
 
     def compute(self, samples: npt.NDArray[np.float32], rate: int, floor: float,
                 ceiling: float) -> None:
@@ -57,10 +60,21 @@ class PitchTracker(QObject):
                                                        floor, ceiling)
         future.add_done_callback(lambda f: self._deliver(ticket, f))
 
+    @property
+    def pending(self) -> bool:
+        """Whether a track asked for has not come yet (a screenshot waits for it)."""
+        return 0 < self._wanted != self._arrived
+
+    def _took(self, _: object) -> None:
+        self._arrived = self._delivered
+
     def _deliver(self, ticket: int, future: Future[Sampled]) -> None:
         if ticket != self._wanted or future.cancelled() or future.exception() is not None:
+            if future.exception() is not None and ticket == self._wanted:
+                self._wanted = self._arrived = 0  # failed: nothing to wait for
             return
         try:
+            self._delivered = ticket
             self.ready.emit(future.result())
         except RuntimeError:  # deleted with its window
             pass

@@ -51,6 +51,10 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
             print(f"ruth-workbench: {reason or 'loading failed'}", file=sys.stderr)
             done(FAILED)
             return
+        pitch = wb.window.timeline.pitch_tracker
+        if pitch.pending:  # synthesised speech: its pitch track comes after the face
+            QTimer.singleShot(20, lambda: loaded(True))
+            return
         place(wb, at, select)
         viewport = wb.window.viewport
         armed = [True]
