@@ -91,11 +91,12 @@ test: setup
 	$(BIN)/python -m mypy
 	$(BIN)/lint-imports
 
+# benchmarks/speed.py prints issue 14's table (it runs run.py, render.py and workbench.py);
+# `make bench SPEED_ARGS=--quick` for fewer repetitions.
+SPEED_ARGS ?=
 bench: setup
-	$(BIN)/python benchmarks/run.py
-	$(BIN)/python benchmarks/render.py
+	$(BIN)/python benchmarks/speed.py $(SPEED_ARGS)
 	$(BIN)/python benchmarks/align.py
-	$(BIN)/python benchmarks/workbench.py
 	$(BIN)/python benchmarks/live.py
 	$(BIN)/python benchmarks/corpus.py
 

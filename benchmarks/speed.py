@@ -137,6 +137,8 @@ def _json_of(root: Path, env: dict[str, str], script: str, *args: str) -> Any:
         if done.returncode != 0 or not numbers.exists():
             raise BenchError(f"{script} exited {done.returncode}\n{done.stdout[-2000:]}"
                              f"\n{done.stderr[-2000:]}")
+        for line in done.stdout.splitlines():  # its own report, as it prints it
+            print(f"    | {line}")
         return json.loads(numbers.read_text("utf-8"))
 
 

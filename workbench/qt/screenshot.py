@@ -73,7 +73,7 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
             print(f"ruth-workbench: cannot write {out}", file=sys.stderr)
             done(FAILED)
             return
-        print(f"screenshot: {out}")
+        print(f"screenshot: {out}", flush=True)  # (a pipe: the benchmark times this line)
         done(0)
     when_loaded(wb, loaded)
 
