@@ -13,6 +13,7 @@ from ruth_engine.errors import RuthError
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 if TYPE_CHECKING:
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
     from ruth_engine.speech.festival import FestivalProcess
     from workbench.qt.build import Workbench
     from workbench.qt.menus import FileActions
@@ -120,12 +121,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(NO_DISPLAY, file=sys.stderr)
         return EXIT_NO_DISPLAY
     festival = early_festival(args)  # loads its voice (0.2-0.4 s) while Python imports Qt
+    synthesiser = early_synthesiser(args, festival)  # and speaks the file meanwhile
     try:
         from PySide6.QtGui import QGuiApplication
         from PySide6.QtWidgets import QApplication
     except ImportError as exc:
-        if festival is not None:
-            festival.close()
+        if synthesiser is not None:
+            synthesiser.close()
         print(NO_GUI.format(exc), file=sys.stderr)
         return EXIT_NO_GUI
 
@@ -138,11 +140,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setOrganizationName(ORGANISATION)
     app.setOrganizationDomain(DOMAIN)
     app.setApplicationName(APPLICATION)
+    QGuiApplication.setDesktopFileName(DESKTOP_ID)
+    from PySide6.QtCore import QTimer
+
+    # The version (importlib.metadata, 40 ms) once the event loop runs: while the window
+    # waits for Festival's answer, not before it is built.
+    QTimer.singleShot(0, lambda: app.setApplicationVersion(version()))
+    return run(args, synthesiser)
+
+
+def version() -> str:
     from ruth_engine import __version__
 
-    app.setApplicationVersion(__version__)
-    QGuiApplication.setDesktopFileName(DESKTOP_ID)
-    return run(args, festival)
+    return __version__
 
 
 # What is opened with Festival: markup, and a saved workbench document (which may hold it).
@@ -166,7 +176,27 @@ def early_festival(args: argparse.Namespace) -> FestivalProcess | None:
     return festival
 
 
-def run(args: argparse.Namespace, festival: FestivalProcess | None = None) -> int:
+def early_synthesiser(args: argparse.Namespace,
+                      festival: FestivalProcess | None) -> FestivalSynthesiser | None:
+    """The synthesiser on the early Festival; for markup (or the bundled example) it
+    already synthesises the file, on a thread, while Qt is imported and the window built
+    (the window's first request then finds the speech made)."""
+    if festival is None:
+        return None
+    # (imported here, not on the thread: two threads importing one graph of modules could
+    # meet a module half made)
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
+    from ruth_engine.markup.reader import read_markup
+    from workbench.session import bundled_example
+
+    synthesiser = FestivalSynthesiser(args.voice, festival)
+    path = args.file or bundled_example()
+    if path.suffix.lower() == ".ruth":
+        synthesiser.prefetch(lambda: read_markup(path))
+    return synthesiser
+
+
+def run(args: argparse.Namespace, synthesiser: FestivalSynthesiser | None = None) -> int:
     from PySide6.QtWidgets import QApplication
 
     from ruth_engine.live.synthesiser import FestivalSynthesiser
@@ -176,7 +206,7 @@ def run(args: argparse.Namespace, festival: FestivalProcess | None = None) -> in
     from workbench.qt.settings import restore_window
     from workbench.session import bundled_example
 
-    wb = build_workbench(args.voice, FestivalSynthesiser(args.voice, festival))
+    wb = build_workbench(args.voice, synthesiser or FestivalSynthesiser(args.voice))
     wb.document.set_animate(args.animate)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))

@@ -25,6 +25,23 @@ class FestivalSynthesiser:
         self.voice = voice
         self._festival: FestivalProcess | None = festival
         self._lock = threading.Lock()
+        self._early: tuple[Markup, Speech] | None = None  # what prefetch() synthesised
+
+    def prefetch(self, read: Callable[[], Markup]) -> threading.Thread:
+        """Synthesise ``read()`` now, on a thread of its own, so that the first call with
+        that markup gets it at once (the workbench asks for its file's speech while it
+        builds its window instead of after). A failure keeps nothing: the call then
+        synthesises and raises as ever."""
+        def run() -> None:
+            with self._lock:
+                try:
+                    markup = read()
+                    self._early = (markup, synthesize(markup, self.voice, self._process()))
+                except Exception:  # said by the call that needs it, if one does
+                    self._early = None
+        thread = threading.Thread(target=run, name="ruth-festival-prefetch", daemon=True)
+        thread.start()
+        return thread
 
     def start(self) -> None:
         """Start Festival now (it loads its voice while the caller does other things)."""
@@ -39,12 +56,16 @@ class FestivalSynthesiser:
 
     def __call__(self, markup: Markup) -> Speech:
         with self._lock:
+            early, self._early = self._early, None
+            if early is not None and early[0] == markup:
+                return early[1]
             return synthesize(markup, self.voice, self._process())
 
     def set_voice(self, voice: str) -> None:
         """Speak with ``voice`` from the next call (Festival is started again)."""
         if voice != self.voice:
             self.close()
+            self._early = None
             self.voice = voice
 
     def close(self) -> None:

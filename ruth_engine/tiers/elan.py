@@ -13,7 +13,6 @@ so that a coding opened from ELAN and saved again as EAF still has them
 from __future__ import annotations
 
 import urllib.parse
-import urllib.request
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -77,7 +76,9 @@ class MediaLink:
                 return candidate.resolve()
         parsed = urllib.parse.urlparse(self.url)
         if parsed.scheme == "file":
-            return Path(urllib.request.url2pathname(parsed.path))
+            from urllib.request import url2pathname  # (0.1 s of imports: only here)
+
+            return Path(url2pathname(parsed.path))
         if parsed.scheme == "" and self.url:
             return Path(self.url)
         return None

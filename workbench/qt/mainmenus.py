@@ -8,7 +8,6 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QMainWindow, QMenu,
                                QMessageBox, QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget)
 
-from ruth_engine import __version__
 from workbench.qt.keys import KEYS, cheat_sheet
 from workbench.qt.layout import arrange
 from workbench.qt.pitchrange import (CEILING_KEY, FLOOR_KEY, PitchSettingsDialog,
@@ -63,7 +62,7 @@ def install_menus(window: QMainWindow, actions: dict[str, QAction],
     window.addAction(shortcuts)
     actions["shortcuts"] = shortcuts
     about = QAction("About RUTH Workbench", window)
-    about.triggered.connect(lambda _c=False: QMessageBox.about(window, "RUTH Workbench", ABOUT))
+    about.triggered.connect(lambda _c=False: QMessageBox.about(window, "RUTH Workbench", about_text()))
     actions["about"] = about
     menus["Help"].addActions([shortcuts, about])
     return menus
@@ -92,9 +91,13 @@ def _fill(menu: QMenu, actions: dict[str, QAction], names: tuple[str | None, ...
             menu.addAction(actions[name])
 
 
-ABOUT = (f"<b>RUTH Workbench</b> {__version__}<br>After DeCarlo, Stone, Revilla and Venditti "
-         "(2004), <i>Specifying and animating facial signals for discourse in embodied "
-         "conversational agents</i>.<br>GPL-3.0-or-later.")
+def about_text() -> str:
+    """Help > About (the version read from the metadata when asked for, not at start-up)."""
+    from ruth_engine import __version__
+
+    return (f"<b>RUTH Workbench</b> {__version__}<br>After DeCarlo, Stone, Revilla and Venditti "
+            "(2004), <i>Specifying and animating facial signals for discourse in embodied "
+            "conversational agents</i>.<br>GPL-3.0-or-later.")
 
 
 class CheatSheet(QDialog):
