@@ -74,9 +74,18 @@ def main() -> int:
     parser.add_argument("--json", metavar="FILE", help="also write the numbers to FILE")
     parser.add_argument("--compare", metavar="DIR", type=Path,
                         help="also measure the code of this checkout, in the same run")
+    parser.add_argument("--table", metavar="FILE", type=Path,
+                        help="print the table of an earlier run's --json FILE and exit")
     parser.add_argument("--only", metavar="ROWS", help="comma-separated: playback (also the "
                         "window's edits), festival, render, synth, screenshot")
     args = parser.parse_args()
+    if args.table is not None:
+        earlier = json.loads(args.table.read_text("utf-8"))
+        for name, root in earlier["roots"].items():
+            print(f"\n== {name}: {root} ==")
+            _report(earlier["rows"][name])
+        print(f"\nload average before {earlier['load_before']}, after {earlier.get('load_after')}")
+        return 0
     roots = {"this": ROOT}
     if args.compare is not None:
         roots["compare"] = args.compare.resolve()
@@ -240,6 +249,10 @@ def _verdict(ok: bool) -> str:
     return "PASS" if ok else "FAIL"
 
 
+def _num(value: float | int | None, spec: str) -> str:
+    return "n/a" if value is None else format(value, spec)
+
+
 def _report(r: dict[str, Any]) -> None:
     t = TARGETS
     w = r.get("workbench")
@@ -247,17 +260,26 @@ def _report(r: dict[str, Any]) -> None:
     if w:
         win = w["window"]
         of_bare = win["fps"] / win["bare_fps"]
+        # The worst second, the 99th percentile and the dropped frames where workbench.py
+        # reports them (the display process's branch adds them); judged on what is there.
+        worst, p99_ms = win.get("worst_second_fps"), win.get("p99_interval_ms")
+        p99 = p99_ms / (1000 / 30) if p99_ms is not None else None
+        ok = (of_bare >= t["playback_of_bare"] and win["fps"] >= t["playback_fps"]
+              and (worst is None or worst >= t["playback_fps"])
+              and (p99 is None or p99 <= t["playback_p99_intervals"]))
         print(f"viewport during playback, 640x480, window under Xvfb: {win['fps']:.1f} frames/s "
               f"= {of_bare:.2f} x the bare renderer ({win['bare_fps']:.0f} frames/s) "
-              f"[target >= {t['playback_of_bare']} x and >= {t['playback_fps']:.0f} frames/s] "
-              f"{_verdict(of_bare >= t['playback_of_bare'] and win['fps'] >= t['playback_fps'])}")
-        extra = {k: v for k, v in win.items() if any(s in k for s in ("p99", "dropped", "interval"))}
-        if extra:
-            print(f"    frame times: {json.dumps(extra)} [target p99 <= "
-                  f"{t['playback_p99_intervals']} frame intervals]")
+              f"[target >= {t['playback_of_bare']} x and >= {t['playback_fps']:.0f} frames/s at "
+              f"all times, p99 <= {t['playback_p99_intervals']} frame intervals] {_verdict(ok)}")
+        if p99 is not None or worst is not None or "dropped" in win:
+            dropped, shown = win.get("dropped"), win.get("shown")
+            of = shown + dropped if shown is not None and dropped is not None else None
+            print(f"    worst second {_num(worst, '.0f')} frames/s; frame-time p99 "
+                  f"{_num(p99_ms, '.1f')} ms = {_num(p99, '.2f')} frame intervals; dropped "
+                  f"{_num(dropped, 'd')} of {_num(of, 'd')} video frames")
         else:
-            print("    frame-time 99th percentile, dropped frames: not reported by "
-                  "benchmarks/workbench.py here")
+            print("    worst second, frame-time 99th percentile, dropped frames: not reported "
+                  "by benchmarks/workbench.py here (judged on frames/s alone)")
         rec = win["gui_edits"]["recording"]
         ratio = rec["median"] / frame_ms
         print(f"edit -> painted frame, recording (brow relabel): median {rec['median']:.1f} ms "
