@@ -9,10 +9,12 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ruth_engine import __version__
+from ruth_engine.errors import RuthError
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 if TYPE_CHECKING:
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
+    from ruth_engine.speech.festival import FestivalProcess
     from workbench.qt.build import Workbench
     from workbench.qt.menus import FileActions
 
@@ -118,10 +120,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not has_display():
         print(NO_DISPLAY, file=sys.stderr)
         return EXIT_NO_DISPLAY
+    festival = early_festival(args)  # loads its voice (0.2-0.4 s) while Python imports Qt
+    synthesiser = early_synthesiser(args, festival)  # and speaks the file meanwhile
     try:
         from PySide6.QtGui import QGuiApplication
         from PySide6.QtWidgets import QApplication
     except ImportError as exc:
+        if synthesiser is not None:
+            synthesiser.close()
         print(NO_GUI.format(exc), file=sys.stderr)
         return EXIT_NO_GUI
 
@@ -134,21 +140,73 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setOrganizationName(ORGANISATION)
     app.setOrganizationDomain(DOMAIN)
     app.setApplicationName(APPLICATION)
-    app.setApplicationVersion(__version__)
     QGuiApplication.setDesktopFileName(DESKTOP_ID)
-    return run(args)
+    from PySide6.QtCore import QTimer
+
+    # The version (importlib.metadata, 40 ms) once the event loop runs: while the window
+    # waits for Festival's answer, not before it is built.
+    QTimer.singleShot(0, lambda: app.setApplicationVersion(version()))
+    return run(args, synthesiser)
 
 
-def run(args: argparse.Namespace) -> int:
+def version() -> str:
+    from ruth_engine import __version__
+
+    return __version__
+
+
+# What is opened with Festival: markup, and a saved workbench document (which may hold it).
+SPOKEN_SUFFIXES = (".ruth", ".ruthwb")
+
+
+def early_festival(args: argparse.Namespace) -> FestivalProcess | None:
+    """Festival started now, with the voice selected, where the file opened is spoken by
+    it (markup, the bundled example); None for a schedule, a recording or an EAF."""
+    if args.test_transcript is not None:
+        return None
+    if args.file is not None and args.file.suffix.lower() not in SPOKEN_SUFFIXES:
+        return None
+    from ruth_engine.speech.festival import FestivalProcess
+
+    festival = FestivalProcess()
+    try:
+        festival.start(preload=VOICES[args.voice].selection_call())
+    except RuthError:  # not installed: said again, in the window, when it is needed
+        return None
+    return festival
+
+
+def early_synthesiser(args: argparse.Namespace,
+                      festival: FestivalProcess | None) -> FestivalSynthesiser | None:
+    """The synthesiser on the early Festival; for markup (or the bundled example) it
+    already synthesises the file, on a thread, while Qt is imported and the window built
+    (the window's first request then finds the speech made)."""
+    if festival is None:
+        return None
+    # (imported here, not on the thread: two threads importing one graph of modules could
+    # meet a module half made)
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
+    from ruth_engine.markup.reader import read_markup
+    from workbench.session import bundled_example
+
+    synthesiser = FestivalSynthesiser(args.voice, festival)
+    path = args.file or bundled_example()
+    if path.suffix.lower() == ".ruth":
+        synthesiser.prefetch(lambda: read_markup(path))
+    return synthesiser
+
+
+def run(args: argparse.Namespace, synthesiser: FestivalSynthesiser | None = None) -> int:
     from PySide6.QtWidgets import QApplication
 
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
     from workbench.qt.build import build_workbench
     from workbench.qt.menus import FileActions
     from workbench.qt.screenshot import arrange_screenshot, when_loaded
     from workbench.qt.settings import restore_window
     from workbench.session import bundled_example
 
-    wb = build_workbench(args.voice)
+    wb = build_workbench(args.voice, synthesiser or FestivalSynthesiser(args.voice))
     wb.document.set_animate(args.animate)
     file_actions = FileActions(wb.window, wb.session, wb.qdoc)
     file_actions.recovery_offered.connect(lambda path: offered(file_actions, path, args.recover))
