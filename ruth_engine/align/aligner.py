@@ -42,7 +42,7 @@ def align(audio_path: str | Path, words: Sequence[str] | Markup,
 @dataclass(frozen=True)
 class Aligned:
     utterance: TimedUtterance
-    fit: FitReport | None  # None where the aligner has no fit check (Praat's)
+    fit: FitReport | None  # None where the aligner has no fit check (Praat's) or check=False
 
 
 def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
@@ -55,9 +55,12 @@ def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
 def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
                   festival: FestivalProcess | None = None, source: str = "<audio>",
                   limits: FitThresholds = DEFAULT_FIT, force: bool = False,
-                  aligner: str = "sphinx", language: str = ENGLISH) -> Aligned:
+                  aligner: str = "sphinx", language: str = ENGLISH,
+                  check: bool = True) -> Aligned:
     """As :func:`align_markup`, with the fit report; ``force``: a transcript that does
     not fit is aligned all the same (the report names the words that did not fit).
+    ``check=False`` (with ``force``): no fit check at all and no report (``fit`` None);
+    the phone loop the check needs costs three times the alignment.
 
     ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
     (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
@@ -66,6 +69,8 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
         raise AlignmentError(f"{source}: the transcript has no words")
     if aligner == "praat":
         return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
+    if not check and not force:
+        raise AlignmentError("an alignment without the fit check must be forced")
     if aligner != "sphinx":
         raise AlignmentError(f"aligner {aligner!r}: expected sphinx or praat")
     if not resolve(language).startswith("English"):
@@ -81,12 +86,14 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     lexicon = lookup(parts, festival)
     audio = resample(samples, rate)
     pronounce = _pronouncer(lexicon)
+    report: FitReport | None = None
     if len(audio) > LONG_S * SAMPLE_RATE_HZ:
-        alignment, report = _in_parts(audio, parts, pronounce, source, limits)
+        alignment, report = _in_parts(audio, parts, pronounce, source, limits, check)
     else:
         alignment = _sphinx(audio, parts, pronounce, source)
-        report = assess_fit(alignment, loop_alignment(audio), parts, limits)
-    if not force:
+        if check:
+            report = assess_fit(alignment, loop_alignment(audio), parts, limits)
+    if report is not None and not force:
         check_fit(report, source)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
@@ -108,8 +115,10 @@ def _sphinx(audio: npt.NDArray[np.float32], parts: Sequence[str],
 
 def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
               pronounce: Callable[[list[str]], dict[str, str]], source: str,
-              limits: FitThresholds) -> tuple[SphinxAlignment, FitReport]:
-    """A long recording, aligned part by part (:mod:`.chunks`)."""
+              limits: FitThresholds,
+              check: bool = True) -> tuple[SphinxAlignment, FitReport | None]:
+    """A long recording, aligned part by part (:mod:`.chunks`); ``check``: each part
+    fit checked against its own phone loop."""
     pieces = plan(audio)
     aligned: list[SphinxAlignment] = []
     loops: list[float] = []
@@ -131,18 +140,21 @@ def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
             except AlignmentError as exc:
                 raise AlignmentError(f"{where}: {exc}") from exc
         part = _sphinx(piece, rest, pronounce, where)
-        loop = loop_alignment(piece)
-        report = assess_fit(part, loop, rest, limits)
-        problems += [f"(in the part at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} s) {p}"
-                     for p in report.recording_problems]
         aligned.append(shifted(part, a / SAMPLE_RATE_HZ, placed, frames))
-        loops += list(loop.frame_scores if loop is not None else part.frame_scores)
+        if check:
+            loop = loop_alignment(piece)
+            report = assess_fit(part, loop, rest, limits)
+            problems += [f"(in the part at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} "
+                         f"s) {p}" for p in report.recording_problems]
+            loops += list(loop.frame_scores if loop is not None else part.frame_scores)
         frames += len(part.frame_scores)
         placed += len(rest)
     if placed != len(words):
         raise AlignmentError(f"{source}: the recording ends before the transcript does: "
                              f"{len(words) - placed} words left, from {words[placed]!r}")
     whole = joined(aligned)
+    if not check:
+        return whole, None
     loop_whole = SphinxAlignment((), (), 0.0, True, tuple(loops))
     report = assess_fit(whole, loop_whole, words, limits)
     return whole, replace(report, recording_problems=tuple(problems))

@@ -133,7 +133,9 @@ def _default_aligner(samples: npt.NDArray[np.float32], rate: int, markup: Markup
                      force: bool = False) -> TimedUtterance:
     from ruth_engine.align.aligner import align_checked
 
-    return align_checked(samples, rate, markup, festival, source, force=force).utterance
+    # Forced here means every word is timed by the coder: no fit check, so no phone loop.
+    return align_checked(samples, rate, markup, festival, source, force=force,
+                         check=not force).utterance
 
 
 def _festival(festival: FestivalProcess | None) -> FestivalProcess:

@@ -85,3 +85,8 @@ def test_the_report_scores_every_word_against_the_loop(festival: FestivalProcess
     report = align_checked(samples, rate, markup, festival).fit
     assert report is not None and report.fits and report.loop is not None
     assert [w.word for w in report.words] == ["bobby", "ripped", "the", "ledger"]
+    # Without the check (a coding whose words are all timed): no phone loop, no report,
+    # the same words.
+    unchecked = align_checked(samples, rate, markup, festival, force=True, check=False)
+    assert unchecked.fit is None
+    assert [w.text for w in unchecked.utterance.words] == [w.word for w in report.words]

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import numpy as np
 import pytest
 
 from ruth_engine.align.errors import AlignmentError
@@ -12,6 +15,7 @@ from ruth_engine.align.sphinx import SphinxAlignment, SphinxPhone, SphinxWord
 from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.syllables import syllable_of_phones
 from ruth_engine.align.text import text_markup, with_pause_tones
+from ruth_engine.markup.model import Markup, Word
 from ruth_engine.markup.reader import parse_markup
 
 DISCOVERED = parse_entry('("discovered" nil (((d ih) 0) ((s k ah) 1) ((v er d) 0)))')
@@ -120,3 +124,27 @@ def test_without_a_loop_the_absolute_limits_stand_in() -> None:
     report = assess_fit(_with_scores(ALIGNMENT, [-25.0] * 160), None, ["they", "discovered", "it"])
     assert report.loop is None and not report.fits
     assert "no phone loop could be decoded" in report.problems[0]
+
+
+def test_an_alignment_without_the_fit_check_must_be_forced() -> None:
+    from ruth_engine.align.aligner import align_checked
+
+    markup = Markup((Word("they"),))
+    with pytest.raises(AlignmentError, match="without the fit check must be forced"):
+        align_checked(np.zeros(1600, dtype=np.float32), 16000, markup, check=False)
+
+
+def test_a_word_squeezed_into_its_fewest_frames_that_scores_badly_is_named() -> None:
+    loop = _with_scores(ALIGNMENT, [-20.0] * 160)
+
+    def squeezed(worse: float) -> SphinxAlignment:
+        scores = [-20.0] * 10 + [-20.0 - worse] * 20 + [-20.0] * 130
+        al = _with_scores(ALIGNMENT, scores)
+        first = replace(al.words[0], min_frames=20)  # 20 frames: one per HMM state
+        return replace(al, words=(first,) + al.words[1:])
+
+    # 24 worse per frame: under the word limits (55 per frame, 500 in all: 480), but squeezed.
+    report = assess_fit(squeezed(24.0), loop, ["they", "discovered", "it"])
+    assert [w.index for w in report.misfits] == [0]
+    assert "squeezed into 0.20 s" in (report.misfits[0].problem or "")
+    assert assess_fit(squeezed(10.0), loop, ["they", "discovered", "it"]).fits
