@@ -84,7 +84,8 @@ def shifted(alignment: SphinxAlignment, seconds: float, first_word: int,
         return round(x + seconds, 6)
 
     words = tuple(SphinxWord(w.index + first_word, t(w.start), t(w.end), w.score, w.frames,
-                             w.first_frame + first_frame) for w in alignment.words)
+                             w.first_frame + first_frame, w.min_frames)
+                  for w in alignment.words)
     phones = tuple(SphinxPhone(p.phone, t(p.start), t(p.end),
                                None if p.word is None else p.word + first_word)
                    for p in alignment.phones)

@@ -12,7 +12,11 @@ A transcript is refused when, against the loop,
 
 - the whole recording scores worse than ``utterance`` per frame, or
 - a word of ``word_min_frames`` frames or more scores worse than ``word`` per frame, or
-- a word's frames together score worse than ``word_total``;
+- a word's frames together score worse than ``word_total``, or
+- a word is squeezed into the fewest frames its phones allow (one 10 ms frame per HMM
+  state: "the" in 60 ms) and scores worse than ``squeezed_word`` per frame: a transcript
+  that says more than was spoken (an inserted or changed function word) squeezes a word
+  so; no word of a right transcript was, in the calibration;
 
 the limits were calibrated on real and synthetic speech, right and wrong transcripts
 (docs/alignment.md, ``benchmarks/align_fit.py``). Where the loop could not be decoded at
@@ -25,7 +29,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment
+from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
 
 
 @dataclass(frozen=True)
@@ -34,6 +38,7 @@ class FitThresholds:
     word: float = -55.0  # least score per frame of a word, against the loop
     word_total: float = -500.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
+    squeezed_word: float = -20.0  # least score per frame of a word at its fewest frames
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
     fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
     fallback_word: float = -60.0
@@ -106,7 +111,7 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
         a, b = word.first_frame, word.first_frame + word.frames
         own = sum(scores[a:b]) / max(word.frames, 1)
         other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
-        problem = _word_problem(word.frames, own, other, limits)
+        problem = _word_problem(word, own, other, limits)
         labels.append(f"word {word.index + 1} {words[word.index]!r} at "
                       f"{word.start:.2f}-{word.end:.2f} s")
         fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
@@ -120,8 +125,9 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
                      tuple(fits), tuple(problems), tuple(labels))
 
 
-def _word_problem(frames: int, own: float, loop: float | None,
+def _word_problem(word: SphinxWord, own: float, loop: float | None,
                   limits: FitThresholds) -> str | None:
+    frames = word.frames
     if loop is None:
         if frames >= limits.word_min_frames and own < limits.fallback_word:
             return f"scores {own:.1f} per frame (limit {limits.fallback_word:.0f})"
@@ -134,6 +140,11 @@ def _word_problem(frames: int, own: float, loop: float | None,
         return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
                 f"{frames * FRAME_S:.2f} s: {worse * frames:.0f} worse in all "
                 f"(limit {-limits.word_total:.0f})")
+    if 0 < frames <= word.min_frames and own - loop < limits.squeezed_word:
+        return (f"is squeezed into {frames * FRAME_S:.2f} s, the least its phones can last "
+                f"(one 10 ms frame per HMM state), and scores {own:.1f} per frame, the free "
+                f"phone loop {loop:.1f} over the same frames: {worse:.1f} worse (limit "
+                f"{-limits.squeezed_word:.0f} for a word squeezed so)")
     return None
 
 

@@ -46,6 +46,9 @@ class SphinxWord:
     score: int  # acoustic score summed over the word's frames (pocketsphinx units)
     frames: int
     first_frame: int = 0  # index into SphinxAlignment.frame_scores
+    # The fewest frames its phones' HMM states allow (one frame each); 0 where unknown.
+    # A word aligned in no more is squeezed: the transcript may say more than was spoken.
+    min_frames: int = 0
 
     @property
     def score_per_frame(self) -> float:
@@ -185,9 +188,11 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
             if len(out_words) >= len(words) or name != words[len(out_words)]:
                 raise AlignmentError(f"pocketsphinx aligned {name!r} where the transcript "
                                      f"has {list(words)[len(out_words):][:1]}")
+            states = sum(1 for phone in entry for _ in phone)
             out_words.append(SphinxWord(len(out_words), _time(entry.start, duration),
                                         _time(entry.start + entry.duration, duration),
-                                        int(entry.score), int(entry.duration), int(entry.start)))
+                                        int(entry.score), int(entry.duration), int(entry.start),
+                                        states))
         for phone in entry:
             for state in phone:
                 _spread(frame_scores, int(state.start), int(state.duration), float(state.score))
