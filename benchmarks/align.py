@@ -62,13 +62,22 @@ def sphinx_refined(samples: np.ndarray, rate: int, markup: Markup,
     return replace(utterance, phones=refined(utterance.phones, samples, rate)), refused
 
 
+def sphinx_unchecked(samples: np.ndarray, rate: int, markup: Markup,
+                     source: str) -> tuple[TimedUtterance, int]:
+    """The alignment alone, as for a coding whose words are all timed (no phone loop)."""
+    aligned = align_checked(samples, rate, markup, source=source, force=True, check=False)
+    return aligned.utterance, 0
+
+
 def praat(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[TimedUtterance, int]:
     aligned = align_checked(samples, rate, markup, source=source, aligner="praat",
                             language="English (America)")
     return aligned.utterance, 0
 
 
-ALIGNERS: dict[str, Aligner] = {"pocketsphinx": sphinx, "pocketsphinx+refine": sphinx_refined,
+ALIGNERS: dict[str, Aligner] = {"pocketsphinx": sphinx,
+                                "pocketsphinx, no fit check": sphinx_unchecked,
+                                "pocketsphinx+refine": sphinx_refined,
                                 "praat (eSpeak)": praat}
 
 
@@ -102,12 +111,12 @@ def main() -> None:
     for name, aligner in ALIGNERS.items():
         pooled: list[float] = []
         refused = 0
-        seconds = 0.0
+        seconds = cpu_s = 0.0
         print(f"\n{name}")
         for wav, grid, tier, text in cases:
             samples, rate = read_audio(wav)
             markup = Markup(tuple(Word(w) for w in text.split()))
-            started = time.perf_counter()
+            started, cpu_started = time.perf_counter(), time.process_time()
             try:
                 utterance, misfits = aligner(samples, rate, markup, str(wav))
             except AlignmentError as exc:
@@ -115,12 +124,14 @@ def main() -> None:
                 refused += len(markup.words)
                 continue
             seconds += time.perf_counter() - started
+            cpu_s += time.process_time() - cpu_started
             refused += misfits
             errors = boundary_errors(read_reference(grid, tier), utterance.phones)
             pooled += errors
             print(f"  {wav.name:34s} {summary(errors)}  words refused {misfits}")
         print(f"  {'pooled':34s} {summary(pooled)}  words refused {refused}  "
-              f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s)")
+              f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s; "
+              f"CPU time {audio_s / max(cpu_s, 1e-9):.1f}x)")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,13 @@ slt, made here), and any ``--recording WAV "transcript"`` (repeatable; e.g. pars
 the_north_wind_and_the_sun.wav, a British speaker). Each wrong transcript is made from
 the right one by a fixed rule (below), so the table is the same on every run.
 
+The table is printed for every recording and for two halves (alternate recordings in the
+order above: the calibration half and the held-out half), so that limits fitted to one
+half can be judged on the other. The phone loop does not depend on the transcript, so it
+is decoded once per recording here (``align()`` decodes it on every call); the verdicts are
+those of ``align_checked``. Speed: seconds of audio per second of work for the right
+transcripts, alignment alone and with the fit check, in CPU time and wall-clock time.
+
     python benchmarks/align_fit.py [--recording WAV TEXT]... [--details]
 """
 
@@ -19,15 +26,24 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
+
+import numpy as np
+import numpy.typing as npt
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from ruth_engine.align import AlignmentError  # noqa: E402
-from ruth_engine.align.aligner import align_checked  # noqa: E402
+from ruth_engine.align.aligner import _pronouncer, resample  # noqa: E402
+from ruth_engine.align.fit import FitReport, assess_fit  # noqa: E402
+from ruth_engine.align.lexicon import lookup  # noqa: E402
+from ruth_engine.align.loop import loop_alignment  # noqa: E402
+from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, sphinx_align  # noqa: E402
 from ruth_engine.audio import read_audio  # noqa: E402
-from ruth_engine.markup.model import Markup, Word  # noqa: E402
+from ruth_engine.speech.synthesize import shared_festival  # noqa: E402
 
 FIXTURES = ROOT / "tests" / "fixtures" / "recordings"
 TESTDATA = Path("/usr/share/pocketsphinx/test/data")
@@ -94,46 +110,83 @@ def variants(text: str) -> dict[str, list[str]]:
     return {k: v for k, v in out.items() if v != w}
 
 
+T = TypeVar("T")
+
+
+class Clock:
+    """CPU and wall-clock seconds spent in the blocks timed."""
+
+    def __init__(self) -> None:
+        self.cpu = self.wall = 0.0
+
+    def time(self, work: Callable[[], T]) -> T:
+        cpu, wall = time.process_time(), time.perf_counter()
+        try:
+            return work()
+        finally:
+            self.cpu += time.process_time() - cpu
+            self.wall += time.perf_counter() - wall
+
+
+def judged(audio: npt.NDArray[np.float32], words: list[str], loop: SphinxAlignment | None,
+           clock: Clock) -> tuple[bool, str]:
+    """Refused?, and why: the forced alignment judged against the recording's loop."""
+    pronounce = _pronouncer(lookup(words, shared_festival()))
+    try:
+        alignment = clock.time(lambda: sphinx_align(audio, words, pronounce))
+    except AlignmentError as exc:
+        return True, str(exc)[:150]
+    fit: FitReport = assess_fit(alignment, loop, words)
+    return not fit.fits, "; ".join(fit.problems)[:150]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--recording", nargs=2, action="append", default=[],
                         metavar=("WAV", "TRANSCRIPT"))
     parser.add_argument("--details", action="store_true", help="print every transcript's scores")
     args = parser.parse_args()
-    table: dict[str, list[int]] = defaultdict(lambda: [0, 0])
-    audio_s = seconds = 0.0
+    tables: dict[str, dict[str, list[int]]] = {
+        h: defaultdict(lambda: [0, 0]) for h in ("all", "calibration", "held out")}
+    aligning, looping = Clock(), Clock()
+    audio_s = 0.0
+    shared_festival()
     with tempfile.TemporaryDirectory() as folder:
         cases = corpus(args.recording, Path(folder))
-        for wav, text in cases:
+        for n, (wav, text) in enumerate(cases):
             samples, rate = read_audio(wav)
+            audio = resample(samples, rate)
+            audio_s += len(audio) / SAMPLE_RATE_HZ
+            loop = looping.time(lambda: loop_alignment(audio))
+            half = "calibration" if n % 2 == 0 else "held out"
             for kind, words in [("correct", text.split())] + list(variants(text).items()):
-                markup = Markup(tuple(Word(x) for x in words))
-                started = time.perf_counter()
-                try:
-                    fit = align_checked(samples, rate, markup, source=wav.name, force=True).fit
-                    refused = fit is not None and not fit.fits
-                    why = "; ".join(fit.problems)[:150] if fit is not None else ""
-                except AlignmentError as exc:
-                    refused, why = True, str(exc)[:150]
-                if kind == "correct":
-                    seconds += time.perf_counter() - started
-                    audio_s += len(samples) / rate
-                table[kind][0] += refused
-                table[kind][1] += 1
+                clock = aligning if kind == "correct" else Clock()
+                refused, why = judged(audio, words, loop, clock)
+                for h in ("all", half):
+                    tables[h][kind][0] += refused
+                    tables[h][kind][1] += 1
                 if args.details or (kind == "correct" and refused):
                     print(f"{wav.name:48s} {kind:16s} {'REFUSED' if refused else 'passed '} {why}")
-    print(f"\n{len(cases)} recordings; right transcripts aligned at "
-          f"{audio_s / max(seconds, 1e-9):.1f}x real time (fit check included)\n")
-    print("| transcript | refused | passed |\n|---|---|---|")
-    wrong = [0, 0]
-    for kind in KINDS:
-        refused, total = table[kind]
-        print(f"| {kind} | {refused} | {total - refused} |")
-        if kind != "correct":
-            wrong[0] += refused
-            wrong[1] += total
-    print(f"| **all wrong ones** | **{wrong[0]} ({100 * wrong[0] / max(wrong[1], 1):.0f}%)** | "
-          f"{wrong[1] - wrong[0]} |")
+    print(f"\n{len(cases)} recordings, {audio_s:.1f} s of audio. Right transcripts, seconds of "
+          f"audio per second of work (CPU / wall-clock):")
+    print(f"  alignment alone       {audio_s / max(aligning.cpu, 1e-9):6.1f}x / "
+          f"{audio_s / max(aligning.wall, 1e-9):6.1f}x")
+    both_cpu, both_wall = aligning.cpu + looping.cpu, aligning.wall + looping.wall
+    print(f"  with the fit check    {audio_s / max(both_cpu, 1e-9):6.1f}x / "
+          f"{audio_s / max(both_wall, 1e-9):6.1f}x (the phone loop: "
+          f"{looping.cpu / max(aligning.cpu, 1e-9):.1f} times the alignment's CPU)")
+    for h, table in tables.items():
+        print(f"\n{h} ({'every recording' if h == 'all' else 'alternate recordings'})\n")
+        print("| transcript | refused | passed |\n|---|---|---|")
+        wrong = [0, 0]
+        for kind in KINDS:
+            caught, total = table[kind]
+            print(f"| {kind} | {caught} | {total - caught} |")
+            if kind != "correct":
+                wrong[0] += caught
+                wrong[1] += total
+        print(f"| **all wrong ones** | **{wrong[0]} ({100 * wrong[0] / max(wrong[1], 1):.0f}%)** | "
+              f"{wrong[1] - wrong[0]} |")
 
 
 if __name__ == "__main__":
