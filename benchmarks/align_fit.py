@@ -12,7 +12,7 @@ The table is printed for every recording and for two halves (alternate recording
 order above: the calibration half and the held-out half), so that limits fitted to one
 half can be judged on the other. The phone loop does not depend on the transcript, so it
 is decoded once per recording here (``align()`` decodes it on every call); the verdicts are
-those of ``align_checked``. Speed: seconds of audio per second of work for the right
+those of ``align_checked`` (``fit_report``: the loop, then the edit grammar). Speed: seconds of audio per second of work for the right
 transcripts, alignment alone and with the fit check, in CPU time and wall-clock time.
 
     python benchmarks/align_fit.py [--recording WAV TEXT]... [--details]
@@ -37,8 +37,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from ruth_engine.align import AlignmentError  # noqa: E402
-from ruth_engine.align.aligner import _pronouncer, resample  # noqa: E402
-from ruth_engine.align.fit import FitReport, assess_fit  # noqa: E402
+from ruth_engine.align.aligner import _pronouncer, fit_report, resample  # noqa: E402
+from ruth_engine.align.edits import edit_words  # noqa: E402
+from ruth_engine.align.fit import FitReport  # noqa: E402
 from ruth_engine.align.lexicon import lookup  # noqa: E402
 from ruth_engine.align.loop import loop_alignment  # noqa: E402
 from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, sphinx_align  # noqa: E402
@@ -129,15 +130,16 @@ class Clock:
 
 
 def judged(audio: npt.NDArray[np.float32], words: list[str], loop: SphinxAlignment | None,
-           clock: Clock) -> tuple[bool, str]:
-    """Refused?, and why: the forced alignment judged against the recording's loop."""
-    pronounce = _pronouncer(lookup(words, shared_festival()))
+           clock: Clock, checking: Clock) -> tuple[bool, str]:
+    """Refused?, and why: the forced alignment judged against the recording's loop, then
+    by the edit grammar (``fit_report``, as ``align_checked`` does)."""
+    pronounce = _pronouncer(lookup(edit_words(words), shared_festival()))
     try:
         alignment = clock.time(lambda: sphinx_align(audio, words, pronounce))
     except AlignmentError as exc:
         return True, str(exc)[:150]
-    fit: FitReport = assess_fit(alignment, loop, words)
-    return not fit.fits, "; ".join(fit.problems)[:150]
+    fit: FitReport = checking.time(lambda: fit_report(audio, words, pronounce, alignment, loop))
+    return not fit.fits, "; ".join(fit.problems)[:200]
 
 
 def main() -> None:
@@ -148,7 +150,7 @@ def main() -> None:
     args = parser.parse_args()
     tables: dict[str, dict[str, list[int]]] = {
         h: defaultdict(lambda: [0, 0]) for h in ("all", "calibration", "held out")}
-    aligning, looping = Clock(), Clock()
+    aligning, looping, editing = Clock(), Clock(), Clock()
     audio_s = 0.0
     shared_festival()
     with tempfile.TemporaryDirectory() as folder:
@@ -160,21 +162,24 @@ def main() -> None:
             loop = looping.time(lambda: loop_alignment(audio))
             half = "calibration" if n % 2 == 0 else "held out"
             for kind, words in [("correct", text.split())] + list(variants(text).items()):
-                clock = aligning if kind == "correct" else Clock()
-                refused, why = judged(audio, words, loop, clock)
+                right = kind == "correct"
+                refused, why = judged(audio, words, loop, aligning if right else Clock(),
+                                      editing if right else Clock())
                 for h in ("all", half):
                     tables[h][kind][0] += refused
                     tables[h][kind][1] += 1
-                if args.details or (kind == "correct" and refused):
+                if args.details or refused == (kind == "correct"):  # the table's errors
                     print(f"{wav.name:48s} {kind:16s} {'REFUSED' if refused else 'passed '} {why}")
     print(f"\n{len(cases)} recordings, {audio_s:.1f} s of audio. Right transcripts, seconds of "
           f"audio per second of work (CPU / wall-clock):")
     print(f"  alignment alone       {audio_s / max(aligning.cpu, 1e-9):6.1f}x / "
           f"{audio_s / max(aligning.wall, 1e-9):6.1f}x")
-    both_cpu, both_wall = aligning.cpu + looping.cpu, aligning.wall + looping.wall
+    both_cpu = aligning.cpu + looping.cpu + editing.cpu
+    both_wall = aligning.wall + looping.wall + editing.wall
     print(f"  with the fit check    {audio_s / max(both_cpu, 1e-9):6.1f}x / "
-          f"{audio_s / max(both_wall, 1e-9):6.1f}x (the phone loop: "
-          f"{looping.cpu / max(aligning.cpu, 1e-9):.1f} times the alignment's CPU)")
+          f"{audio_s / max(both_wall, 1e-9):6.1f}x (the phone loop "
+          f"{looping.cpu / max(aligning.cpu, 1e-9):.1f} and the edit grammar "
+          f"{editing.cpu / max(aligning.cpu, 1e-9):.1f} times the alignment's CPU)")
     for h, table in tables.items():
         print(f"\n{h} ({'every recording' if h == 'all' else 'alternate recordings'})\n")
         print("| transcript | refused | passed |\n|---|---|---|")

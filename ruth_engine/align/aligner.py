@@ -12,7 +12,9 @@ import numpy.typing as npt
 from ruth_engine.align.build import bare_utterance
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.languages import ENGLISH, resolve
-from ruth_engine.align.fit import DEFAULT_FIT, FitReport, FitThresholds, assess_fit, check_fit
+from ruth_engine.align.edits import edit_words, transcript_edits
+from ruth_engine.align.fit import (DEFAULT_FIT, FitReport, FitThresholds, assess_fit, check_fit,
+                                   with_edits)
 from ruth_engine.align.chunks import LONG_S, joined, plan, shifted, words_in_part
 from ruth_engine.align.lexicon import Pronunciation, lookup, sphinx_phones
 from ruth_engine.align.loop import loop_alignment
@@ -83,7 +85,7 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
         from ruth_engine.speech.synthesize import shared_festival
 
         festival = shared_festival()
-    lexicon = lookup(parts, festival)
+    lexicon = lookup(edit_words(parts) if check else parts, festival)
     audio = resample(samples, rate)
     pronounce = _pronouncer(lexicon)
     report: FitReport | None = None
@@ -92,13 +94,27 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     else:
         alignment = _sphinx(audio, parts, pronounce, source)
         if check:
-            report = assess_fit(alignment, loop_alignment(audio), parts, limits)
+            report = fit_report(audio, parts, pronounce, alignment, loop_alignment(audio),
+                                limits)
     if report is not None and not force:
         check_fit(report, source)
     duration = round(len(samples) / rate, 6)
     bare = bare_utterance([w.text for w in markup.words], owner, parts, alignment, lexicon,
                           duration)
     return Aligned(with_prosody(markup, bare), report)
+
+
+def fit_report(audio: npt.NDArray[np.float32], words: Sequence[str],
+               pronounce: Callable[[list[str]], dict[str, str]], alignment: SphinxAlignment,
+               loop: SphinxAlignment | None, limits: FitThresholds = DEFAULT_FIT) -> FitReport:
+    """The fit check of a recording (16 kHz) of at most :data:`.chunks.LONG_S`: every word
+    against the phone loop (:func:`.fit.assess_fit`), then the edit grammar
+    (:mod:`.edits`); ``pronounce`` must know :func:`.edits.edit_words`."""
+    report = assess_fit(alignment, loop, words, limits)
+    if limits.edit_penalty is None:
+        return report
+    edits = transcript_edits(audio, words, pronounce, limits.edit_penalty)
+    return with_edits(report, [(e.index, e.message) for e in edits])
 
 
 def _pronouncer(lexicon: dict[str, Pronunciation]) -> Callable[[list[str]], dict[str, str]]:

@@ -17,6 +17,10 @@ A transcript is refused when, against the loop,
   state: "the" in 60 ms) and scores worse than ``squeezed_word`` per frame: a transcript
   that says more than was spoken (an inserted or changed function word) squeezes a word
   so; no word of a right transcript was, in the calibration;
+- a grammar that allows one small edit of the transcript anywhere (a word left out, a
+  function word added or replaced by another of its class, each at a probability of
+  ``edit_penalty``) takes an edit (:mod:`.edits`): the check for short function words,
+  which the loop cannot judge;
 
 the limits were calibrated on real and synthetic speech, right and wrong transcripts
 (docs/alignment.md, ``benchmarks/align_fit.py``). Where the loop could not be decoded at
@@ -26,7 +30,7 @@ all, absolute limits (``fallback_*``, scores against the best senone of each fra
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
@@ -38,10 +42,12 @@ class FitThresholds:
     word: float = -55.0  # least score per frame of a word, against the loop
     word_total: float = -500.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
-    squeezed_word: float = -20.0  # least score per frame of a word at its fewest frames
+    squeezed_word: float = -30.0  # least score per frame of a word at its fewest frames
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
     fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
     fallback_word: float = -60.0
+    # The probability of one edit in the grammar of :mod:`.edits` (None: no such check).
+    edit_penalty: float | None = 1e-25
 
 
 DEFAULT_FIT = FitThresholds()
@@ -146,6 +152,19 @@ def _word_problem(word: SphinxWord, own: float, loop: float | None,
                 f"phone loop {loop:.1f} over the same frames: {worse:.1f} worse (limit "
                 f"{-limits.squeezed_word:.0f} for a word squeezed so)")
     return None
+
+
+def with_edits(report: FitReport, edits: Sequence[tuple[int, str]]) -> FitReport:
+    """``report`` with each edit (word index, why) of :mod:`.edits` named on its word."""
+    if not edits:
+        return report
+    words = list(report.words)
+    for index, why in edits:
+        for k, w in enumerate(words):
+            if w.index == index:
+                problem = why if w.problem is None else f"{w.problem}; {why}"
+                words[k] = replace(w, problem=problem)
+    return replace(report, words=tuple(words))
 
 
 def check_fit(report: FitReport, source: str) -> None:

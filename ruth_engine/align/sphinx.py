@@ -139,6 +139,40 @@ def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
     return len([w for w in said if not w.startswith(("<", "+", "["))])
 
 
+@dataclass(frozen=True)
+class Said:
+    word: str  # lower case, without pocketsphinx's variant number
+    start: float
+    end: float
+
+
+def decode_grammar(samples: npt.NDArray[np.float32], final: int,
+                   transitions: Sequence[tuple[int, int, float] | tuple[int, int, float, str]],
+                   pronounce: Callable[[list[str]], dict[str, str]]) -> list[Said] | None:
+    """The words said, best path through a grammar of ``transitions`` (from state 0 to
+    ``final``; optional pauses and fillers between words); None where no path was found."""
+    pcm = pcm_of(samples)
+    words = sorted({t[3] for t in transitions if len(t) == 4})
+    duration = len(samples) / SAMPLE_RATE_HZ
+    with _lock:
+        decoder = _decoder(True)
+        _add_words(decoder, words, pronounce)
+        try:
+            decoder.add_fsg("ruth_grammar", decoder.create_fsg("ruth_grammar", 0, final,
+                                                               list(transitions)))
+            decoder.activate_search("ruth_grammar")
+            _run(decoder, pcm)
+            if decoder.hyp() is None:
+                return None
+            segments = [(_VARIANT.sub("", seg.word).lower(), seg.start_frame, seg.end_frame)
+                        for seg in decoder.seg()]
+        except RuntimeError:
+            _decoders.pop(True, None)
+            return None
+    return [Said(w, _time(a, duration), _time(b + 1, duration)) for w, a, b in segments
+            if not (w.startswith(("<", "+", "[")) or w == "sil")]
+
+
 def pcm_of(samples: npt.NDArray[np.float32]) -> bytes:
     pad = np.random.default_rng(0).normal(0.0, PAD_LEVEL, int(PAD_S * SAMPLE_RATE_HZ))
     padded = np.concatenate([pad, samples, pad])

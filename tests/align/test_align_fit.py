@@ -61,6 +61,22 @@ def test_real_speakers_right_pass_wrong_refused(wav: str, right: str, wrong: str
         align(DATA / wav, wrong.split(), festival)
 
 
+@pytest.mark.parametrize("wrong, word, heard", [
+    ("mary rolled a barrel", "word 3 'a' at", r"sounds like 'the' at \d\.\d\d-\d\.\d\d s, not 'a'"),
+    ("mary rolled barrel", "word 2 'rolled' at", r"is followed by 'the'|"
+                                                 r"word 3 'barrel' at .* is preceded by 'the'"),
+])
+def test_a_changed_or_dropped_function_word_is_caught_by_the_edit_grammar(
+        wrong: str, word: str, heard: str, festival: FestivalProcess) -> None:
+    # The phone loop passes both (a few frames of a reduced vowel); the grammar that
+    # allows one edit of the transcript hears the speaker's "the".
+    with pytest.raises(AlignmentError) as caught:
+        align(DATA / "mary.wav", wrong.split(), festival)
+    message = str(caught.value)
+    assert re.search(heard, message), message
+    assert word in message or "preceded" in message, message
+
+
 def test_force_aligns_and_marks_the_word(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "out"
     args = ["align", str(DATA / "bobby.wav"), "--text", "Bobby rolled the ledger.", "-o", str(out)]

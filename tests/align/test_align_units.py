@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.fit import assess_fit, check_fit
+from ruth_engine.align.fit import FitThresholds, assess_fit, check_fit
 from ruth_engine.align.lexicon import LexSyllable, parse_entry, sphinx_phones
 from ruth_engine.align.prosody import with_prosody
 from ruth_engine.align.sphinx import SphinxAlignment, SphinxPhone, SphinxWord
@@ -143,8 +143,41 @@ def test_a_word_squeezed_into_its_fewest_frames_that_scores_badly_is_named() -> 
         first = replace(al.words[0], min_frames=20)  # 20 frames: one per HMM state
         return replace(al, words=(first,) + al.words[1:])
 
-    # 24 worse per frame: under the word limits (55 per frame, 500 in all: 480), but squeezed.
-    report = assess_fit(squeezed(24.0), loop, ["they", "discovered", "it"])
+    # 24 worse per frame: under the word limits (55 per frame, 500 in all: 480), but squeezed
+    # (a limit of 20 for a squeezed word here; the calibrated default is 30).
+    limits = FitThresholds(squeezed_word=-20.0)
+    report = assess_fit(squeezed(24.0), loop, ["they", "discovered", "it"], limits)
     assert [w.index for w in report.misfits] == [0]
     assert "squeezed into 0.20 s" in (report.misfits[0].problem or "")
-    assert assess_fit(squeezed(10.0), loop, ["they", "discovered", "it"]).fits
+    assert assess_fit(squeezed(10.0), loop, ["they", "discovered", "it"], limits).fits
+    assert assess_fit(squeezed(24.0), loop, ["they", "discovered", "it"]).fits
+
+
+def test_the_edit_grammar_names_each_edit_on_the_word_it_concerns() -> None:
+    from ruth_engine.align.edits import _differences, alternatives, edit_words
+    from ruth_engine.align.fit import with_edits
+    from ruth_engine.align.sphinx import Said
+
+    assert set(alternatives("the")) == {"a", "an"} and alternatives("ledger") == ()
+    assert {"a", "an", "of", "ledger"} <= set(edit_words(["the", "ledger"]))
+    words = ["they", "discovered", "the", "it"]
+
+    def said(*heard: str) -> list[Said]:
+        return [Said(w, 0.1 * k, 0.1 * k + 0.1) for k, w in enumerate(heard)]
+
+    assert _differences(words, said(*words)) == []
+    changed = _differences(words, said("they", "discovered", "a", "it"))
+    assert [e.index for e in changed] == [2]
+    assert "sounds like 'a' at 0.20-0.30 s, not 'the'" in changed[0].message
+    left_out = _differences(words, said("they", "discovered", "it"))
+    assert [e.index for e in left_out] == [2] and "is not heard" in left_out[0].message
+    added = _differences(words, said("the", "they", "discovered", "the", "it"))
+    assert [e.index for e in added] == [0] and "preceded by 'the' at 0.00-0.10 s" in added[0].message
+    at_end = _differences(words, said(*words, "of"))
+    assert [e.index for e in at_end] == [3] and "followed by 'of'" in at_end[0].message
+    # On the report: the word's problem, so the transcript does not fit.
+    loop = _with_scores(ALIGNMENT, [-20.0] * 160)
+    report = assess_fit(_with_scores(ALIGNMENT, [-21.0] * 160), loop, ["they", "discovered", "it"])
+    marked = with_edits(report, [(1, "sounds like 'a'")])
+    assert report.fits and not marked.fits and [w.index for w in marked.misfits] == [1]
+    assert "word 2 'discovered' at 0.30-0.90 s sounds like 'a'" in marked.problems[0]
