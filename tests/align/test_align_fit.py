@@ -106,3 +106,17 @@ def test_the_report_scores_every_word_against_the_loop(festival: FestivalProcess
     unchecked = align_checked(samples, rate, markup, festival, force=True, check=False)
     assert unchecked.fit is None
     assert [w.text for w in unchecked.utterance.words] == [w.word for w in report.words]
+
+
+def test_force_marks_a_word_the_edit_grammar_named(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    args = ["align", str(DATA / "mary.wav"), "--text", "Mary rolled a barrel.", "-o", str(out),
+            "--force"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert re.search(r"ruth: warning: .*mary\.wav: word 3 'a' does not fit at \d\.\d\d-\d\.\d\d "
+                     r"s: sounds like 'the'", err), err
+    fits = [w.attr("fit") for w in load_schedule(out / "schedule.json").words]
+    assert fits[:2] == [None, None] and fits[3] is None
+    assert fits[2] is not None and "sounds like 'the'" in fits[2]
