@@ -75,6 +75,13 @@ def sphinx_refined(samples: np.ndarray, rate: int, markup: Markup,
     return replace(utterance, phones=refined(utterance.phones, samples, rate)), refused
 
 
+def sphinx_unchecked(samples: np.ndarray, rate: int, markup: Markup,
+                     source: str) -> tuple[TimedUtterance, int]:
+    """The alignment alone, as for a coding whose words are all timed (no phone loop)."""
+    aligned = align_checked(samples, rate, markup, source=source, force=True, check=False)
+    return aligned.utterance, 0
+
+
 def praat(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[TimedUtterance, int]:
     aligned = align_checked(samples, rate, markup, source=source, aligner="praat",
                             language="English (America)")
@@ -82,6 +89,7 @@ def praat(samples: np.ndarray, rate: int, markup: Markup, source: str) -> tuple[
 
 
 ALIGNERS: dict[str, Aligner] = {"pocketsphinx (ruth align)": sphinx,
+                                "pocketsphinx, no fit check": sphinx_unchecked,
                                 "pocketsphinx raw": sphinx_raw,
                                 "pocketsphinx raw + spectral refine": sphinx_refined,
                                 "praat (eSpeak)": praat}
@@ -118,12 +126,12 @@ def main() -> None:
         pooled: list[float] = []
         split: dict[str, list[float]] = {"calibration": [], "held-out": []}
         refused = 0
-        seconds = 0.0
+        seconds = cpu_s = 0.0
         print(f"\n{name}")
         for wav, grid, tier, text in cases:
             samples, rate = read_audio(wav)
             markup = Markup(tuple(Word(w) for w in text.split()))
-            started = time.perf_counter()
+            started, cpu_started = time.perf_counter(), time.process_time()
             try:
                 utterance, misfits = aligner(samples, rate, markup, str(wav))
             except AlignmentError as exc:
@@ -131,6 +139,7 @@ def main() -> None:
                 refused += len(markup.words)
                 continue
             seconds += time.perf_counter() - started
+            cpu_s += time.process_time() - cpu_started
             refused += misfits
             errors = boundary_errors(read_reference(grid, tier), utterance.phones)
             pooled += errors
@@ -140,7 +149,8 @@ def main() -> None:
             if errors:
                 print(f"  {'pooled, ' + part:34s} {summary(errors)}")
         print(f"  {'pooled':34s} {summary(pooled)}  words refused {refused}  "
-              f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s)")
+              f"{audio_s / seconds:.1f}x real time ({seconds:.2f} s for {audio_s:.2f} s; "
+              f"CPU time {audio_s / max(cpu_s, 1e-9):.1f}x)")
 
 
 if __name__ == "__main__":

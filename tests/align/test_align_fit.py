@@ -61,6 +61,22 @@ def test_real_speakers_right_pass_wrong_refused(wav: str, right: str, wrong: str
         align(DATA / wav, wrong.split(), festival)
 
 
+@pytest.mark.parametrize("wrong, word, heard", [
+    ("mary rolled a barrel", "word 3 'a' at", r"sounds like 'the' at \d\.\d\d-\d\.\d\d s, not 'a'"),
+    ("mary rolled barrel", "word 2 'rolled' at", r"is followed by 'the'|"
+                                                 r"word 3 'barrel' at .* is preceded by 'the'"),
+])
+def test_a_changed_or_dropped_function_word_is_caught_by_the_edit_grammar(
+        wrong: str, word: str, heard: str, festival: FestivalProcess) -> None:
+    # The phone loop passes both (a few frames of a reduced vowel); the grammar that
+    # allows one edit of the transcript hears the speaker's "the".
+    with pytest.raises(AlignmentError) as caught:
+        align(DATA / "mary.wav", wrong.split(), festival)
+    message = str(caught.value)
+    assert re.search(heard, message), message
+    assert word in message or "preceded" in message, message
+
+
 def test_force_aligns_and_marks_the_word(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "out"
     args = ["align", str(DATA / "bobby.wav"), "--text", "Bobby rolled the ledger.", "-o", str(out)]
@@ -85,3 +101,22 @@ def test_the_report_scores_every_word_against_the_loop(festival: FestivalProcess
     report = align_checked(samples, rate, markup, festival).fit
     assert report is not None and report.fits and report.loop is not None
     assert [w.word for w in report.words] == ["bobby", "ripped", "the", "ledger"]
+    # Without the check (a coding whose words are all timed): no phone loop, no report,
+    # the same words.
+    unchecked = align_checked(samples, rate, markup, festival, force=True, check=False)
+    assert unchecked.fit is None
+    assert [w.text for w in unchecked.utterance.words] == [w.word for w in report.words]
+
+
+def test_force_marks_a_word_the_edit_grammar_named(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    args = ["align", str(DATA / "mary.wav"), "--text", "Mary rolled a barrel.", "-o", str(out),
+            "--force"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert re.search(r"ruth: warning: .*mary\.wav: word 3 'a' does not fit at \d\.\d\d-\d\.\d\d "
+                     r"s: sounds like 'the'", err), err
+    fits = [w.attr("fit") for w in load_schedule(out / "schedule.json").words]
+    assert fits[:2] == [None, None] and fits[3] is None
+    assert fits[2] is not None and "sounds like 'the'" in fits[2]
