@@ -18,7 +18,7 @@ from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 ON_OFF = ("on", "off")
 CHANNEL_FACTORS = ("brow", "smile", "jog", "blink")  # on: the item's actions; off: none
 VIEWS = ("front", "three-quarter", "profile")  # ruth_engine.render.camera.VIEWS
-OUTPUTS = ("mp4",)
+OUTPUTS = ("mp4", "web")  # web: the folder `ruth export web` writes (front view)
 CODED_SUFFIXES = (".eaf", ".textgrid")  # codings whose tiers carry the coder's times
 FACTOR_LEVELS: dict[str, tuple[str, ...]] = {
     **{name: ON_OFF for name in CHANNEL_FACTORS},
@@ -81,6 +81,11 @@ class Condition:
 
     def level(self, factor: str) -> str:
         return dict(self.levels).get(factor, DEFAULTS[factor])
+
+    def file(self, item: str) -> str:
+        """Where the item's stimulus in this condition goes, relative to the output folder:
+        ``<item>/<condition>.mp4``, or the folder ``<item>/<condition>`` of a web page."""
+        return f"{item}/{self.name}" + (".mp4" if self.level("output") == "mp4" else "")
 
     @property
     def channels_off(self) -> frozenset[str]:

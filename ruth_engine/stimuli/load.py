@@ -233,9 +233,6 @@ class _Reader:
                 if level not in FACTOR_LEVELS[name]:
                     good = False
                     message = f"factor {name!r} has no level {level!r}"
-                    if name == "output":
-                        message += (": ruth stimuli writes mp4 video only so far (a web "
-                                    "page of an item's schedule: `ruth export web`)")
                     self.problem(self.at.value(line, level), message, level,
                                  FACTOR_LEVELS[name])
             if len(set(levels)) != len(levels):
@@ -308,6 +305,13 @@ class _Reader:
                     self.problem(item.line, f"item {item.name!r} is a recording: its voice "
                                  "is the speaker's, so it cannot take factor voice (line "
                                  f"{named['voice'].line})")
+        if "web" in named.get("output", Factor("output", (DEFAULTS["output"],), 0)).levels:
+            views = named.get("view", Factor("view", (DEFAULTS["view"],), 0))
+            if any(v != "front" for v in views.levels):
+                self.problem(views.line, "the web page shows RUTH's front view only, so "
+                             f"`output = \"web\"` (line {named['output'].line}) cannot be "
+                             "crossed with another view: drop the view factor, or render the "
+                             "views as mp4 in a design of their own")
         n_conditions = 1
         for factor in factors:
             n_conditions *= len(factor.levels)

@@ -3,9 +3,14 @@
 The speech is made once per item and voice (Festival for markup, the aligned recording
 for a recording) and every condition reuses it, so conditions differ only in the face:
 a channel that is ``off`` loses its actions, ``timing`` picks the rule-timed or the coded
-actions, ``view`` the camera. Each video is written whole or not at all (render_video
-writes beside it and renames), then its state file records its checksum; a run that
-finds the state file and the checksum matching skips the video.
+actions, ``view`` the camera, ``output`` an mp4 video or the web page's folder (what
+``ruth export web`` writes). Each stimulus is written whole or not at all (render_video
+and write_folder build beside it and rename), then its state file records its checksum;
+a run that finds the state file and the checksum matching skips the stimulus.
+
+The checksum of a file is the SHA-256 of its bytes; of a folder (a web page), the SHA-256
+of the lines ``sha256sum`` prints for its files in byte order of their paths, i.e.
+``cd FOLDER && find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum | sha256sum``.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import shutil
 import tempfile
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -63,6 +69,16 @@ def state_path(out: Path, file: str) -> Path:
 
 
 def sha256_of(path: Path) -> str:
+    """A file's SHA-256, or a folder's (the module's docstring says how)."""
+    if path.is_dir():
+        files = sorted((p.relative_to(path).as_posix() for p in path.rglob("*") if p.is_file()),
+                       key=lambda name: name.encode("utf-8"))
+        lines = "".join(f"{_file_sha256(path / name)}  {name}\n" for name in files)
+        return hashlib.sha256(lines.encode("utf-8")).hexdigest()
+    return _file_sha256(path)
+
+
+def _file_sha256(path: Path) -> str:
     digest = hashlib.sha256()
     with path.open("rb") as handle:
         for block in iter(lambda: handle.read(1 << 20), b""):
@@ -102,11 +118,15 @@ def render_item(task: ItemTask) -> ItemResult:
 
 
 def _clear_leftovers(task: ItemTask) -> None:
-    """Parts left by a worker killed mid-video (a killed process cannot clean up)."""
+    """Parts left by a worker killed mid-stimulus (a killed process cannot clean up): a
+    video's ``.NAME.part``, a web folder's ``.NAME.XXXX/`` (write_folder's)."""
     folder = task.out / task.item.name
     if folder.is_dir():
-        for part in folder.glob(".*.part"):
-            part.unlink(missing_ok=True)
+        for part in folder.glob(".*"):
+            if part.is_dir() and not part.is_symlink():
+                shutil.rmtree(part, ignore_errors=True)
+            elif part.name.endswith(".part"):
+                part.unlink(missing_ok=True)
 
 
 def _speech(item: Item, voice: str, tmp: Path) -> tuple[Schedule, Path]:
@@ -144,15 +164,47 @@ def _speech(item: Item, voice: str, tmp: Path) -> tuple[Schedule, Path]:
 
 
 def _render(task: ItemTask, job: Job, schedule: Schedule, audio: Path) -> Rendered:
-    from ruth_engine.render.video import render_video
-
     target = task.out / job.file
     target.parent.mkdir(parents=True, exist_ok=True)
-    info = render_video(condition_schedule(schedule, job.condition), audio, target,
-                        size=task.size, fps=task.fps, view=job.condition.level("view"))
-    rendered = Rendered(task.item.name, job.condition.name, job.file,
-                        round(info.video_seconds, 3), sha256_of(target), job.key)
+    face = condition_schedule(schedule, job.condition)
+    if job.condition.level("output") == "web":
+        duration = _write_web(task, job, face, audio, target)
+    else:
+        from ruth_engine.render.video import render_video
+
+        duration = render_video(face, audio, target, size=task.size, fps=task.fps,
+                                view=job.condition.level("view")).video_seconds
+    rendered = Rendered(task.item.name, job.condition.name, job.file, round(duration, 3),
+                        sha256_of(target), job.key)
     state = state_path(task.out, job.file)
     state.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(state, json.dumps(asdict(rendered), indent=1) + "\n")
     return rendered
+
+
+def _write_web(task: ItemTask, job: Job, face: Schedule, audio: Path, target: Path) -> float:
+    """The web page's folder, as ``ruth export web`` writes it; its duration (the speech's,
+    which the page plays). Its settings name the condition, never a path or a time, so
+    the same design gives the same bytes."""
+    from ruth_engine.export.command import export_schedule
+    from ruth_engine.export.web import write_folder
+
+    settings = {"fps": float(task.fps), "animate": job.condition.level("timing"),
+                "item": task.item.name, "condition": job.condition.name}
+    write_folder(target, export_schedule(face, "web", target.name, audio, fps=task.fps,
+                                         settings=settings))
+    return face.duration
+
+
+def stimuli_worker_check(voices: tuple[str, ...], paths: tuple[str, ...], web: bool) -> str:
+    """What a worker needs for a design: ``worker_can_run``, and three.js for web pages."""
+    from ruth_engine.executor import worker_can_run
+
+    if web:
+        from ruth_engine.export.web import three_dir
+
+        try:
+            three_dir()
+        except RuthError as exc:
+            return str(exc)
+    return worker_can_run(voices, paths)

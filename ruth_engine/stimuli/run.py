@@ -1,10 +1,11 @@
 """``ruth stimuli DESIGN.toml -o DIR``: every item in every condition, a manifest, lists.
 
-The design is read and checked whole before anything renders. Videos already finished
+The design is read and checked whole before anything renders. Stimuli already finished
 (state file present, fingerprint and checksum matching) are kept; the rest run as one
 task per item (ruth_engine.executor: local processes or a Dask cluster). Then
-DIR/manifest.csv lists every finished video once, and, when every video exists,
-DIR/lists/list-NN.csv holds the Latin-square presentation lists.
+DIR/manifest.csv lists every finished stimulus (an mp4 video, or a web page's folder)
+once, and, when every stimulus exists, DIR/lists/list-NN.csv holds the Latin-square
+presentation lists.
 """
 
 from __future__ import annotations
@@ -19,13 +20,13 @@ from functools import partial
 from pathlib import Path
 
 from ruth_engine import __version__
-from ruth_engine.executor import run_tasks, worker_can_run
+from ruth_engine.executor import run_tasks
 from ruth_engine.fileio import atomic_write_text
 from ruth_engine.stimuli.design import FACTOR_LEVELS, Condition, Design, Item
 from ruth_engine.stimuli.latin import latin_square_lists
 from ruth_engine.stimuli.load import load_design
 from ruth_engine.stimuli.render import (
-    ItemTask, Job, Rendered, render_item, sha256_of, state_path)
+    ItemTask, Job, Rendered, render_item, sha256_of, state_path, stimuli_worker_check)
 
 FORMAT_VERSION = 1
 MANIFEST = "manifest.csv"
@@ -48,6 +49,11 @@ class StimuliOutcome:
 def run_stimuli(design_path: Path, out: Path, jobs: int = 0, cluster: str | None = None,
                 progress: Progress | None = None) -> StimuliOutcome:
     design = load_design(design_path)  # refuses a bad design before anything renders
+    web = any(c.level("output") == "web" for c in design.conditions)
+    if web:  # three.js missing here: refused before anything renders
+        from ruth_engine.export.web import three_dir
+
+        three_dir()
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     conditions = design.conditions
@@ -56,7 +62,7 @@ def run_stimuli(design_path: Path, out: Path, jobs: int = 0, cluster: str | None
     for item in design.items:
         todo = []
         for condition in conditions:
-            file = f"{item.name}/{condition.name}.mp4"
+            file = condition.file(item.name)
             key = fingerprint(design, item, condition)
             kept = _finished(out, file, key)
             if kept is not None:
@@ -68,7 +74,8 @@ def run_stimuli(design_path: Path, out: Path, jobs: int = 0, cluster: str | None
     skipped = len(finished)
     synthesised = any(not item.is_recording for item in design.items)
     inputs = tuple(sorted({str(p.parent) for item in design.items for p in item.inputs}))
-    check = partial(worker_can_run, design.voices if synthesised else (), (*inputs, str(out)))
+    check = partial(stimuli_worker_check, design.voices if synthesised else (),
+                    (*inputs, str(out)), web)
     failures = []
     for end in run_tasks(render_item, tasks, jobs, cluster, check, progress):
         if end.result is None:
@@ -97,28 +104,33 @@ def fingerprint(design: Design, item: Item, condition: Condition) -> str:
     for path in item.inputs:
         digest.update(f" {path.name} ".encode())
         digest.update(sha256_of(path).encode())
+    if condition.level("output") == "web":  # the page's own files and three.js go in it
+        from ruth_engine.export.web import PAGE_DIR, three_dir
+
+        for path in (PAGE_DIR, three_dir() / "package.json"):
+            digest.update(f" {path.name} {sha256_of(path)}".encode())
     return digest.hexdigest()
 
 
 def _finished(out: Path, file: str, key: str) -> Rendered | None:
-    """The video's record if it is finished with these inputs and its bytes are intact."""
+    """The stimulus's record if it is finished with these inputs and its bytes are intact."""
     try:
         record = Rendered(**json.loads(state_path(out, file).read_text("utf-8")))
     except (OSError, ValueError, TypeError):
         return None
-    if record.key != key or record.file != file or not (out / file).is_file():
+    if record.key != key or record.file != file or not (out / file).exists():
         return None
     return record if sha256_of(out / file) == record.sha256 else None
 
 
 def write_manifest(out: Path, design: Design, finished: dict[str, Rendered]) -> None:
-    """DIR/manifest.csv: one row per finished video, in design order."""
+    """DIR/manifest.csv: one row per finished stimulus, in design order."""
     text = io.StringIO()
     writer = csv.writer(text, lineterminator="\n")
     writer.writerow([*MANIFEST_COLUMNS, *(f.name for f in design.factors)])
     for item in design.items:
         for condition in design.conditions:
-            record = finished.get(f"{item.name}/{condition.name}.mp4")
+            record = finished.get(condition.file(item.name))
             if record is not None:
                 writer.writerow([record.item, record.condition, record.file,
                                  f"{record.duration_s:.3f}", record.sha256,
@@ -143,7 +155,7 @@ def write_lists(out: Path, design: Design, finished: dict[str, Rendered]) -> int
                          *(f.name for f in design.factors)])
         for position, (i, c) in enumerate(slots, start=1):
             item, condition = design.items[i], conditions[c]
-            file = f"{item.name}/{condition.name}.mp4"
+            file = condition.file(item.name)
             writer.writerow([position, item.name, condition.name, finished[file].file,
                              *(condition.level(f.name) for f in design.factors)])
         atomic_write_text(folder / f"list-{number:0{width}d}.csv", text.getvalue())

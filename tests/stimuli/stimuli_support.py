@@ -6,11 +6,15 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import json
 import shutil
 from collections import Counter
 from pathlib import Path
 
+import subprocess
+
 import av
+import soundfile
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 MARKUP = {
@@ -72,6 +76,9 @@ def check_stimuli(out: Path, items: list[str], conditions: list[str]) -> list[di
         (i, c) for i in items for c in conditions)
     for row in rows:
         path = out / row["file"]
+        if path.is_dir():
+            check_web(path, row)
+            continue
         assert hashlib.sha256(path.read_bytes()).hexdigest() == row["sha256"]
         with av.open(str(path)) as container:
             video, audio = container.streams.video[0], container.streams.audio[0]
@@ -89,7 +96,29 @@ def check_stimuli(out: Path, items: list[str], conditions: list[str]) -> list[di
         assert set(per_condition) == set(conditions)
         assert len(set(per_condition.values())) == 1
         assert [int(e["position"]) for e in entries] == list(range(1, len(items) + 1))
-        assert all((out / e["file"]).is_file() for e in entries)
+        assert all((out / e["file"]).exists() for e in entries)
         seen.update((e["item"], e["condition"]) for e in entries)
     assert set(seen.values()) == {1} and len(seen) == len(items) * len(conditions)
     return rows
+
+
+WEB_FILES = ["index.html", "player.js", "ruth.glb", "speech.wav", "stimulus.json",
+             "three/LICENSE", "three/addons/loaders/GLTFLoader.js",
+             "three/addons/utils/BufferGeometryUtils.js", "three/package.json",
+             "three/three.module.js"]
+
+
+def check_web(folder: Path, row: dict[str, str]) -> None:
+    """A web stimulus: the folder `ruth export web` writes, its checksum as
+    docs/corpus-scale.md defines it (computed here by coreutils), its duration the page's."""
+    names = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
+    assert names == WEB_FILES
+    digest = subprocess.run("find . -type f -printf '%P\\n' | LC_ALL=C sort | xargs sha256sum "
+                            "| sha256sum", shell=True, cwd=folder, capture_output=True,
+                            text=True, check=True).stdout.split()[0]
+    assert digest == row["sha256"]
+    stimulus = json.loads((folder / "stimulus.json").read_text())
+    assert abs(stimulus["duration"] - float(row["duration_s"])) < 0.001
+    info = soundfile.info(str(folder / "speech.wav"))
+    assert abs(info.duration - stimulus["duration"]) < 0.1
+    assert stimulus["parameters"]["condition"] == row["condition"]

@@ -114,9 +114,22 @@ def test_an_item_that_does_not_check_is_refused_with_the_design_line(folder: Pat
     assert problems[1].startswith("4: no such file: ")
 
 
-def test_output_other_than_mp4_is_refused_for_now(folder: Path) -> None:
-    problems = refusal(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "web"]\n')
-    assert problems[0].startswith("3: factor 'output' has no level 'web': ruth stimuli writes mp4")
+def test_output_mp4_and_web_and_the_files_they_go_to(folder: Path) -> None:
+    loaded = load_design(design(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "web"]\n'))
+    assert [c.file("a") for c in loaded.conditions] == ["a/output-mp4.mp4", "a/output-web"]
+    problems = refusal(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "gif"]\n')
+    assert problems[0].startswith("3: factor 'output' has no level 'gif'")
+
+
+def test_web_output_is_refused_with_a_view_other_than_front(folder: Path) -> None:
+    problems = refusal(folder, """items = ["a.ruth"]
+[factors]
+view = ["front", "profile"]
+output = ["web", "mp4"]
+""")
+    assert problems == [problems[0]]
+    assert problems[0].startswith("3: the web page shows RUTH's front view only, so "
+                                  "`output = \"web\"` (line 4)")
 
 
 def test_coded_timing_needs_a_coding_and_voice_a_synthesised_item(folder: Path) -> None:

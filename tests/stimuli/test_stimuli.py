@@ -11,7 +11,9 @@ import av
 import numpy as np
 import pytest
 
-from stimuli_support import check_stimuli
+from stimuli_support import check_stimuli, make_design
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "export"))
 
 pytestmark = pytest.mark.festival
 
@@ -113,3 +115,82 @@ fps = 10
     sounds = [_sound(out / r["file"]) for r in rows.values()]
     assert all(np.array_equal(s, sounds[0]) for s in sounds)  # one speech
     assert not (out / "lists").exists()  # the design asks for none
+
+
+WEB_DESIGN = """items = ["bobby.ruth",
+         { audio = "bobby.wav", coding = "bobby.TextGrid", name = "rec" }]
+[factors]
+output = ["mp4", "web"]
+[lists]
+seed = 3
+[render]
+size = "96x72"
+fps = 10
+"""
+
+
+def test_web_pages_beside_videos_reproducible_resumable_and_played(
+        tmp_path: Path) -> None:
+    design_file = make_design(tmp_path / "design", WEB_DESIGN)
+    out = tmp_path / "out"
+    first = ruth("stimuli", str(design_file), "-o", str(out), "--jobs", "2")
+    assert first.returncode == 0, first.stderr
+    assert "2 items x 2 conditions = 4 videos: 4 rendered, 0 kept" in first.stdout
+    rows = check_stimuli(out, ["bobby", "rec"], ["output-mp4", "output-web"])
+    assert {r["file"] for r in rows} == {"bobby/output-mp4.mp4", "bobby/output-web",
+                                         "rec/output-mp4.mp4", "rec/output-web"}
+    by_file = {r["file"]: r for r in rows}
+    for item in ("bobby", "rec"):  # the page plays what the video shows, as long
+        assert abs(float(by_file[f"{item}/output-web"]["duration_s"])
+                   - float(by_file[f"{item}/output-mp4.mp4"]["duration_s"])) <= 0.1 + 1e-9
+
+    page = out / "bobby" / "output-web"
+    (page / "stimulus.json").write_text("{}")  # a damaged page is made again, the same
+    leftover = out / "rec" / ".output-web.x1y2"  # a killed worker's half-built folder
+    (leftover / "three").mkdir(parents=True)
+    (out / "rec" / "output-mp4.mp4").unlink()
+    again = ruth("stimuli", str(design_file), "-o", str(out))
+    assert "2 rendered, 2 kept" in again.stdout, again.stderr
+    assert check_stimuli(out, ["bobby", "rec"], ["output-mp4", "output-web"]) == rows
+    assert not leftover.exists()
+    _plays_in_chromium(page, float(by_file["bobby/output-web"]["duration_s"]), tmp_path)
+
+
+def _plays_in_chromium(folder: Path, duration: float, tmp: Path) -> None:
+    """Headless Chromium (tests/export/chromium_cdp.py) loads the stimulus's page from a
+    local server and plays it with its sound to its end."""
+    import functools
+    import shutil
+    import threading
+    from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+
+    from chromium_cdp import Page
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        pytest.skip("Chromium is not installed (make setup installs Debian's chromium)")
+
+    class Quiet(SimpleHTTPRequestHandler):
+        def log_message(self, format: str, *args: object) -> None:
+            pass
+
+    httpd = ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(folder)))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    try:
+        page = Page(exe, f"http://127.0.0.1:{httpd.server_address[1]}/index.html?controls=0",
+                    tmp / "profile", (320, 240))
+        try:
+            page.wait_for("document.body && document.body.dataset.drawn !== undefined "
+                          "&& !!window.ruth")
+            end = round(duration * 10) / 10 - 0.1
+            reached = page.evaluate(f"window.ruth.playTo({end})")
+            assert reached["played"] >= end and reached["drawn"] == pytest.approx(end, abs=1e-6)
+            picture = page.screenshot(tmp / "web-stimulus.png")
+        finally:
+            page.close()
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    with av.open(str(picture)) as container:
+        image = next(container.decode(video=0)).to_ndarray(format="rgb24")
+    assert image.std() > 20, "the page drew nothing"
