@@ -42,12 +42,16 @@ WORKERS_TIMEOUT_S = 60.0
 # GIL from the task's thread, and on a busy machine each hand-over waits for the OS to
 # schedule a thread again. With Dask's defaults (a 20 ms tick, a profiler sampling every
 # 10 ms, monitors every 0.1-0.5 s) a LocalCluster ran items at half the pool's speed on
-# 2 loaded cores; with these it matches the pool (docs/corpus-scale.md).
-WORKER_CONFIG = {
+# 2 loaded cores. And a nanny starts its worker with MALLOC_TRIM_THRESHOLD_=65536, which
+# turns off glibc's adaptive mmap threshold: every frame-sized numpy array is then mapped
+# and unmapped afresh, and an item took 3.8 times the pool's page faults and about 25 %
+# more time; unset (None), the worker's malloc is the pool's (docs/corpus-scale.md).
+WORKER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "2s",
     "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
 }
 
 
@@ -130,16 +134,7 @@ def _run_dask(fn: Callable[[T], R], tasks: Sequence[T], jobs: int, cluster: str,
 
 def _client(distributed: Any, cluster: str, jobs: int) -> Any:
     if cluster == LOCAL:
-        import dask
-
-        n = jobs or os.cpu_count() or 1
-        # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
-        # off the user's terminal; the tasks' failures come back as results.
-        with dask.config.set(WORKER_CONFIG):
-            local = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
-                                             processes=True, host="127.0.0.1",
-                                             dashboard_address=None,
-                                             silence_logs=logging.CRITICAL)
+        local = local_cluster(jobs or os.cpu_count() or 1)
         return _OwnedClient(distributed.Client(local), local)
     if "://" not in cluster:
         raise ClusterError(f"--cluster {cluster!r}: expected 'local' or a Dask scheduler's "
@@ -158,6 +153,20 @@ def _client(distributed: Any, cluster: str, jobs: int) -> Any:
                            f"{WORKERS_TIMEOUT_S:.0f} s); start some with `dask worker "
                            f"{cluster}`") from exc
     return _OwnedClient(client, None)
+
+
+def local_cluster(n_workers: int) -> Any:
+    """``--cluster local``: a LocalCluster of ``n_workers`` processes, one thread each, on
+    127.0.0.1, with WORKER_CONFIG's settings."""
+    import dask
+    import distributed
+
+    # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
+    # off the user's terminal; the tasks' failures come back as results.
+    with dask.config.set(WORKER_CONFIG):
+        return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1,
+                                        processes=True, host="127.0.0.1",
+                                        dashboard_address=None, silence_logs=logging.CRITICAL)
 
 
 class _OwnedClient:
@@ -208,10 +217,11 @@ def worker_can_run(voices: Sequence[str], paths: Sequence[Any]) -> str:
     """The check a RUTH run makes on each worker: it sees ``paths`` (the inputs and the
     output folder, which must be on a file system every worker shares) and Festival
     says a word there in each of ``voices`` (the default voice where none is named: the
-    aligner needs Festival's lexicon). "" where all is well, else what is wrong."""
+    aligner needs Festival's lexicon). "" where all is well, else what is wrong. The
+    check speaks through the process's shared Festival, which the worker's tasks then
+    find started, with the voices loaded."""
     from ruth_engine.markup.model import Attribute, Markup, Word
-    from ruth_engine.speech.festival import FestivalProcess
-    from ruth_engine.speech.synthesize import synthesize
+    from ruth_engine.speech.synthesize import shared_festival, synthesize
     from ruth_engine.speech.voices import DEFAULT_VOICE
 
     unseen = [str(p) for p in paths if not os.path.exists(p)]
@@ -220,10 +230,10 @@ def worker_can_run(voices: Sequence[str], paths: Sequence[Any]) -> str:
                 "system every worker shares, at the same path)")
     probe = Markup((Word("hello", (Attribute("accent", "H*"), Attribute("tone", "L-L%"))),),
                    source="<worker check>")
-    with FestivalProcess() as festival:
-        for voice in voices or (DEFAULT_VOICE,):
-            try:
-                synthesize(probe, voice, festival)
-            except RuthError as exc:
-                return f"Festival cannot speak with voice {voice} here: {exc}"
+    festival = shared_festival()
+    for voice in voices or (DEFAULT_VOICE,):
+        try:
+            synthesize(probe, voice, festival)
+        except RuthError as exc:
+            return f"Festival cannot speak with voice {voice} here: {exc}"
     return ""
