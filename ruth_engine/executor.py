@@ -159,8 +159,9 @@ def local_cluster(n_workers: int) -> Any:
     """``--cluster local``: a LocalCluster of ``n_workers`` processes, one thread each, on
     127.0.0.1, with WORKER_CONFIG's settings."""
     import dask
-    import distributed
+    import distributed as dask_distributed
 
+    distributed: Any = dask_distributed  # partly typed, as in _run_dask
     # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
     # off the user's terminal; the tasks' failures come back as results.
     with dask.config.set(WORKER_CONFIG):
