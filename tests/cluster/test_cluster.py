@@ -53,21 +53,29 @@ def check_batch(out: Path) -> None:
 
 
 def test_a_local_cluster_of_two_workers(corpus: Path, tmp_path: Path) -> None:
-    out = tmp_path / "batch"
-    batch = ruth("batch", str(corpus), "-o", str(out), "--cluster", "local", "--jobs", "2")
+    design = make_design(tmp_path / "design", SMALL_DESIGN)
+    # The same design through the local pool, for its bytes, alongside the cluster runs
+    # (it works while their LocalClusters start).
+    pool = subprocess.Popen([sys.executable, "-m", "ruth_engine", "stimuli", str(design),
+                             "-o", str(tmp_path / "pool"), "--jobs", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        out = tmp_path / "batch"
+        batch = ruth("batch", str(corpus), "-o", str(out), "--cluster", "local", "--jobs", "2")
+        stimuli = ruth("stimuli", str(design), "-o", str(tmp_path / "stimuli"), "--cluster",
+                       "local", "--jobs", "2")
+    finally:
+        _, pool_stderr = pool.communicate(timeout=600)
     assert batch.returncode == 1, batch.stderr  # "wrong" fails, the rest are done
     assert "2 done, 0 skipped (finished before), 1 failed" in batch.stdout
     assert "does not fit the recording" in batch.stderr
     check_batch(out)
 
-    design = make_design(tmp_path / "design", SMALL_DESIGN)
-    stimuli = ruth("stimuli", str(design), "-o", str(tmp_path / "stimuli"), "--cluster",
-                   "local", "--jobs", "2")
     assert stimuli.returncode == 0, stimuli.stderr
     check_stimuli(tmp_path / "stimuli", ITEMS, CONDITIONS)
-    local = ruth("stimuli", str(design), "-o", str(tmp_path / "pool"), "--jobs", "2")
+    assert pool.returncode == 0, pool_stderr
     assert (tmp_path / "pool" / "manifest.csv").read_bytes() == \
-        (tmp_path / "stimuli" / "manifest.csv").read_bytes(), local.stderr  # the same bytes
+        (tmp_path / "stimuli" / "manifest.csv").read_bytes()  # the same bytes
 
 
 # -- a scheduler and workers started by hand -----------------------------------------------
@@ -94,6 +102,7 @@ class Cluster:
     def start_worker(self, name: str, env: dict[str, str] | None = None) -> Path:
         """A worker of its own process (no nanny), with a temporary folder of its own."""
         tmpdir = self.tmp / f"tmp-{name}"
+        shutil.rmtree(tmpdir, ignore_errors=True)  # a killed worker's leftovers
         tmpdir.mkdir()
         environment = dict(env or os.environ, TMPDIR=str(tmpdir))
         self.workers[name] = self._spawn(name, [
@@ -106,6 +115,35 @@ class Cluster:
 
         with Client(self.address, timeout=60) as client:
             client.wait_for_workers(n, timeout=120)
+
+    def kill_worker(self, name: str) -> None:
+        """SIGKILL, as a node dies: the worker and its children (Festival) at once."""
+        os.killpg(self.workers[name].pid, signal.SIGKILL)
+
+    def stop_worker(self, name: str) -> None:
+        process = self.workers.pop(name)
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGTERM)
+        process.wait(timeout=30)
+
+    def ensure(self, names: set[str]) -> None:
+        """The scheduler's workers are exactly those named: a worker a test killed or
+        added is stopped (and the scheduler has seen it go), a missing one started."""
+        for name in [n for n, p in self.workers.items() if n not in names or p.poll() is not None]:
+            self.stop_worker(name)
+        self.wait_for_exactly(set(self.workers))
+        for name in names - set(self.workers):
+            self.start_worker(name)
+        self.wait_for_exactly(names)
+
+    def wait_for_exactly(self, names: set[str]) -> None:
+        from distributed import Client
+
+        with Client(self.address, timeout=60) as client:
+            deadline = time.monotonic() + 120
+            while {w["name"] for w in client.scheduler_info()["workers"].values()} != names:
+                assert time.monotonic() < deadline, self.log("scheduler")
+                time.sleep(0.1)
 
     def _spawn(self, name: str, command: list[str], env: dict[str, str]) -> subprocess.Popen[bytes]:
         log = (self.tmp / f"{name}.log").open("wb")
@@ -136,9 +174,11 @@ def _free_port() -> int:
         return port
 
 
-@pytest.fixture()
-def cluster(tmp_path: Path) -> Iterator[Cluster]:
-    started = Cluster(tmp_path)
+@pytest.fixture(scope="module")
+def started_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]:
+    """One scheduler for the module's tests: starting it and the workers was most of
+    such a test's time."""
+    started = Cluster(tmp_path_factory.mktemp("cluster"))
     try:
         started.start_scheduler()
         yield started
@@ -146,11 +186,16 @@ def cluster(tmp_path: Path) -> Iterator[Cluster]:
         started.stop()
 
 
+@pytest.fixture()
+def cluster(started_cluster: Cluster) -> Cluster:
+    """The scheduler with exactly two live workers, w1 and w2, each test's start: the
+    workers a test before it left, or fresh ones where it killed or added one."""
+    started_cluster.ensure({"w1", "w2"})
+    return started_cluster
+
+
 def test_a_scheduler_and_workers_started_by_hand(cluster: Cluster, corpus: Path,
                                                  tmp_path: Path) -> None:
-    cluster.start_worker("w1")
-    cluster.start_worker("w2")
-    cluster.wait_for_workers(2)
     out = tmp_path / "batch"
     batch = ruth("batch", str(corpus), "-o", str(out), "--cluster", cluster.address)
     assert batch.returncode == 1, batch.stderr + cluster.log("w1")
@@ -169,10 +214,21 @@ def test_a_scheduler_and_workers_started_by_hand(cluster: Cluster, corpus: Path,
     assert check_stimuli(tmp_path / "stimuli", ITEMS, CONDITIONS) == rows
 
 
+def test_a_worker_without_festival_is_refused(cluster: Cluster, corpus: Path,
+                                              tmp_path: Path) -> None:
+    cluster.start_worker("no-festival", env=dict(os.environ, PATH=str(tmp_path / "empty")))
+    cluster.wait_for_exactly({"w1", "w2", "no-festival"})
+    out = tmp_path / "batch"
+    result = ruth("batch", str(corpus), "-o", str(out), "--cluster", cluster.address)
+    assert result.returncode == 1
+    assert "1 of 3 Dask workers cannot run this" in result.stderr
+    assert "Festival is not installed" in result.stderr
+    assert not any(p.is_dir() for p in out.iterdir())  # refused before any item ran
+
+
 def test_a_worker_killed_mid_run(cluster: Cluster, tmp_path: Path) -> None:
-    victim_tmp = cluster.start_worker("victim")
-    cluster.start_worker("survivor")
-    cluster.wait_for_workers(2)
+    victim_tmp = cluster.tmp / "tmp-w2"
+    assert not any(victim_tmp.glob("ruth-stimuli-*"))
     design = make_design(tmp_path / "design", SMALL_DESIGN)
     out = tmp_path / "stimuli"
     run = subprocess.Popen([sys.executable, "-m", "ruth_engine", "stimuli", str(design), "-o",
@@ -182,27 +238,14 @@ def test_a_worker_killed_mid_run(cluster: Cluster, tmp_path: Path) -> None:
     # The victim is in the middle of an item while its temporary folder holds one.
     while not any(victim_tmp.glob("ruth-stimuli-*")):
         assert run.poll() is None, run.communicate()
-        assert time.monotonic() < deadline, cluster.log("victim")
+        assert time.monotonic() < deadline, cluster.log("w2")
         time.sleep(0.05)
-    cluster.workers["victim"].kill()
+    cluster.kill_worker("w2")
     stdout, stderr = run.communicate(timeout=300)
     assert run.returncode == 0, stderr  # its items were retried on the survivor
     assert "4 rendered" in stdout
     check_stimuli(out, ITEMS, CONDITIONS)
     assert not list(out.rglob("*.part")), "a half-written file was left behind"
-
-
-def test_a_worker_without_festival_is_refused(cluster: Cluster, corpus: Path,
-                                              tmp_path: Path) -> None:
-    cluster.start_worker("good")
-    cluster.start_worker("no-festival", env=dict(os.environ, PATH=str(tmp_path / "empty")))
-    cluster.wait_for_workers(2)
-    out = tmp_path / "batch"
-    result = ruth("batch", str(corpus), "-o", str(out), "--cluster", cluster.address)
-    assert result.returncode == 1
-    assert "1 of 2 Dask workers cannot run this" in result.stderr
-    assert "Festival is not installed" in result.stderr
-    assert not any(p.is_dir() for p in out.iterdir())  # refused before any item ran
 
 
 def test_no_scheduler_there(tmp_path: Path, corpus: Path,
