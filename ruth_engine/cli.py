@@ -604,6 +604,9 @@ def _stimuli(args: argparse.Namespace) -> int:
         return _report(exc)
     for item, message in outcome.failures:
         print(f"failed:  {item}: {message}", file=sys.stderr)
+    for item, conditions in outcome.same:
+        print(f"note:    {item}: {', '.join(conditions)} are the same video (the item has "
+              "no actions that these conditions tell apart)", file=sys.stderr)
     design = outcome.design
     total = len(design.items) * len(design.conditions)
     print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} videos: "

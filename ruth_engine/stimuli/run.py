@@ -14,7 +14,7 @@ import csv
 import hashlib
 import io
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -44,6 +44,7 @@ class StimuliOutcome:
     skipped: int  # finished before, inputs unchanged
     failures: tuple[tuple[str, str], ...]  # (item, what went wrong)
     lists: int  # list files written (0 when videos are missing)
+    same: tuple[tuple[str, tuple[str, ...]], ...] = ()  # (item, conditions alike in bytes)
 
 
 def run_stimuli(design_path: Path, out: Path, jobs: int = 0, cluster: str | None = None,
@@ -88,11 +89,26 @@ def run_stimuli(design_path: Path, out: Path, jobs: int = 0, cluster: str | None
     complete = len(finished) == len(design.items) * len(conditions)
     n_lists = write_lists(out, design, finished) if complete and design.lists else 0
     failures.sort()
+    same = same_stimuli(finished[c.file(i.name)] for i in design.items for c in conditions
+                        if c.file(i.name) in finished)
     atomic_write_text(out / REPORT, json.dumps({
         "design": str(design.path), "videos": len(design.items) * len(conditions),
         "finished": len(finished), "rendered": len(finished) - skipped, "skipped": skipped,
-        "failures": [{"item": i, "message": m} for i, m in failures]}, indent=1) + "\n")
-    return StimuliOutcome(design, len(finished) - skipped, skipped, tuple(failures), n_lists)
+        "failures": [{"item": i, "message": m} for i, m in failures],
+        "same": [{"item": i, "conditions": list(c)} for i, c in same]}, indent=1) + "\n")
+    return StimuliOutcome(design, len(finished) - skipped, skipped, tuple(failures), n_lists,
+                          same)
+
+
+def same_stimuli(records: Iterable[Rendered]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """Each item's conditions whose stimuli are the same bytes: a factor that changes
+    nothing for that item (``brow = ["on", "off"]`` on an item with no brow actions, say),
+    which a perception study should know before it shows them as different."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    for record in records:
+        groups.setdefault((record.item, record.sha256), []).append(record.condition)
+    return tuple((item, tuple(names)) for (item, _), names in groups.items()
+                 if len(names) > 1)
 
 
 def fingerprint(design: Design, item: Item, condition: Condition) -> str:

@@ -188,3 +188,17 @@ factors = { timing = ["rule", "coded"] }
     assert problems == ["1: item 'mary': its coding holds no facial actions (brow, smile, jog, "
                         "blinks tiers), so `timing = coded` would show none (factor timing, "
                         "line 2)"]
+
+
+def test_conditions_alike_in_bytes_are_found_per_item() -> None:
+    from ruth_engine.stimuli.render import Rendered
+    from ruth_engine.stimuli.run import same_stimuli
+
+    def record(item: str, condition: str, sha256: str) -> Rendered:
+        return Rendered(item, condition, f"{item}/{condition}.mp4", 1.0, sha256, "key")
+
+    records = [record("a", "brow-on", "1"), record("a", "brow-off", "2"),
+               record("b", "brow-on", "3"), record("b", "brow-off", "3"),
+               record("c", "brow-on", "2")]  # another item's bytes: not the same stimulus
+    assert same_stimuli(records) == (("b", ("brow-on", "brow-off")),)
+    assert same_stimuli([]) == ()
