@@ -17,6 +17,8 @@ extra); docs/corpus-scale.md describes setting up workers.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import logging
 import multiprocessing
 import os
@@ -186,25 +188,53 @@ class _OwnedClient:
 
 
 def check_workers(client: Any, check: WorkerCheck | None) -> None:
-    """Refuse the run where a worker cannot run it: another version of RUTH, or ``check``
-    (Festival, the shared folders) failing there. Names each unfit worker."""
-    replies: dict[str, str] = client.run(_worker_check, __version__, check)
+    """Refuse the run where a worker cannot run it: another version of RUTH or other
+    RUTH code, or ``check`` (Festival, the shared folders) failing there. Names each unfit
+    worker."""
+    replies: dict[str, Any] = client.run(_worker_check, __version__, check, code_digest(),
+                                         on_error="return")
     if not replies:
         raise ClusterError("the Dask cluster has no workers")
-    unfit = {address: message for address, message in sorted(replies.items()) if message}
+    # An exception in place of a message: the worker could not even run the check (its
+    # RUTH lacks a function the check names, or takes other arguments): other code.
+    unfit = {address: message if isinstance(message, str) else
+             f"cannot run this RUTH's check ({type(message).__name__}: {message}): it runs "
+             "other RUTH code" for address, message in sorted(replies.items()) if message}
     if unfit:
         lines = "\n".join(f"  {address}: {message}" for address, message in unfit.items())
         raise ClusterError(f"{len(unfit)} of {len(replies)} Dask workers cannot run this "
                            f"(set each one up as docs/corpus-scale.md says):\n{lines}")
 
 
-def _worker_check(version: str, check: WorkerCheck | None) -> str:
+def _worker_check(version: str, check: WorkerCheck | None, code: str = "") -> str:
     if version != __version__:
         return f"runs ruth {__version__}, this command ruth {version}"
+    if code and code != code_digest():
+        import ruth_engine
+
+        return (f"runs other ruth {version} code (from {os.path.dirname(ruth_engine.__file__)}): "
+                "start it from the clone that submits, or install one release everywhere")
     try:
         return check() if check is not None else ""
     except Exception as exc:  # anything that stops the check is what is wrong there
         return f"{type(exc).__name__}: {exc}"
+
+
+@functools.cache
+def code_digest() -> str:
+    """SHA-256 over ruth_engine's Python files (names and bytes): the same on installs of
+    one release, from a wheel or a clone, and different on another checkout of the same
+    version, whose functions a task pickled by name would not find, or find changed."""
+    root = os.path.dirname(os.path.abspath(__file__))
+    digest = hashlib.sha256()
+    for folder, subfolders, files in os.walk(root):  # top-down: sorting subfolders orders it
+        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
+        for name in sorted(f for f in files if f.endswith(".py")):
+            path = os.path.join(folder, name)
+            digest.update(os.path.relpath(path, root).encode("utf-8") + b"\0")
+            with open(path, "rb") as handle:
+                digest.update(handle.read())
+    return digest.hexdigest()
 
 
 def _describe(exc: BaseException | None) -> str:

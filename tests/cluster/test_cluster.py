@@ -226,6 +226,26 @@ def test_a_worker_without_festival_is_refused(cluster: Cluster, corpus: Path,
     assert not any(p.is_dir() for p in out.iterdir())  # refused before any item ran
 
 
+def test_a_worker_running_other_code_of_the_same_version_is_refused(
+        cluster: Cluster, corpus: Path, tmp_path: Path) -> None:
+    import ruth_engine
+
+    other = tmp_path / "other-clone"
+    shutil.copytree(Path(ruth_engine.__file__).parent, other / "ruth_engine", symlinks=True,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    with (other / "ruth_engine" / "executor.py").open("a") as source:
+        source.write("\n# another checkout, the same version\n")
+    cluster.start_worker("other", env=dict(os.environ, PYTHONPATH=str(other)))
+    cluster.wait_for_exactly({"w1", "w2", "other"})
+    out = tmp_path / "batch"
+    result = ruth("batch", str(corpus), "-o", str(out), "--cluster", cluster.address)
+    assert result.returncode == 1, result.stderr
+    assert "1 of 3 Dask workers cannot run this" in result.stderr
+    assert f"runs other ruth {ruth_engine.__version__} code (from {other / 'ruth_engine'})" \
+        in result.stderr, cluster.log("other")
+    assert not any(p.is_dir() for p in out.iterdir())  # refused before any item ran
+
+
 def test_a_worker_killed_mid_run(cluster: Cluster, tmp_path: Path) -> None:
     victim_tmp = cluster.tmp / "tmp-w2"
     assert not any(victim_tmp.glob("ruth-stimuli-*"))
