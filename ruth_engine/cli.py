@@ -609,7 +609,8 @@ def _stimuli(args: argparse.Namespace) -> int:
               "no actions that these conditions tell apart)", file=sys.stderr)
     design = outcome.design
     total = len(design.items) * len(design.conditions)
-    print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} videos: "
+    kind = "videos" if all(c.level("output") == "mp4" for c in design.conditions) else "stimuli"
+    print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} {kind}: "
           f"{outcome.rendered} rendered, {outcome.skipped} kept (finished before), "
           f"{total - outcome.rendered - outcome.skipped} missing")
     print(f"manifest: {out / MANIFEST}")

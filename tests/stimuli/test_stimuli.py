@@ -135,7 +135,7 @@ def test_web_pages_beside_videos_reproducible_resumable_and_played(
     out = tmp_path / "out"
     first = ruth("stimuli", str(design_file), "-o", str(out), "--jobs", "2")
     assert first.returncode == 0, first.stderr
-    assert "2 items x 2 conditions = 4 videos: 4 rendered, 0 kept" in first.stdout
+    assert "2 items x 2 conditions = 4 stimuli: 4 rendered, 0 kept" in first.stdout
     rows = check_stimuli(out, ["bobby", "rec"], ["output-mp4", "output-web"])
     assert {r["file"] for r in rows} == {"bobby/output-mp4.mp4", "bobby/output-web",
                                          "rec/output-mp4.mp4", "rec/output-web"}
