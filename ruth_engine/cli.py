@@ -623,9 +623,13 @@ def _stimuli(args: argparse.Namespace) -> int:
         return _report(exc)
     for item, message in outcome.failures:
         print(f"failed:  {item}: {message}", file=sys.stderr)
+    for item, conditions in outcome.same:
+        print(f"note:    {item}: {', '.join(conditions)} are the same video (the item has "
+              "no actions that these conditions tell apart)", file=sys.stderr)
     design = outcome.design
     total = len(design.items) * len(design.conditions)
-    print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} videos: "
+    kind = "videos" if all(c.level("output") == "mp4" for c in design.conditions) else "stimuli"
+    print(f"{len(design.items)} items x {len(design.conditions)} conditions = {total} {kind}: "
           f"{outcome.rendered} rendered, {outcome.skipped} kept (finished before), "
           f"{total - outcome.rendered - outcome.skipped} missing")
     print(f"manifest: {out / MANIFEST}")

@@ -17,6 +17,8 @@ extra); docs/corpus-scale.md describes setting up workers.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import logging
 import multiprocessing
 import os
@@ -42,12 +44,16 @@ WORKERS_TIMEOUT_S = 60.0
 # GIL from the task's thread, and on a busy machine each hand-over waits for the OS to
 # schedule a thread again. With Dask's defaults (a 20 ms tick, a profiler sampling every
 # 10 ms, monitors every 0.1-0.5 s) a LocalCluster ran items at half the pool's speed on
-# 2 loaded cores; with these it matches the pool (docs/corpus-scale.md).
-WORKER_CONFIG = {
+# 2 loaded cores. And a nanny starts its worker with MALLOC_TRIM_THRESHOLD_=65536, which
+# turns off glibc's adaptive mmap threshold: every frame-sized numpy array is then mapped
+# and unmapped afresh, and an item took 3.8 times the pool's page faults and about 25 %
+# more time; unset (None), the worker's malloc is the pool's (docs/corpus-scale.md).
+WORKER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "2s",
     "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
 }
 
 
@@ -130,16 +136,7 @@ def _run_dask(fn: Callable[[T], R], tasks: Sequence[T], jobs: int, cluster: str,
 
 def _client(distributed: Any, cluster: str, jobs: int) -> Any:
     if cluster == LOCAL:
-        import dask
-
-        n = jobs or os.cpu_count() or 1
-        # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
-        # off the user's terminal; the tasks' failures come back as results.
-        with dask.config.set(WORKER_CONFIG):
-            local = distributed.LocalCluster(n_workers=n, threads_per_worker=1,
-                                             processes=True, host="127.0.0.1",
-                                             dashboard_address=None,
-                                             silence_logs=logging.CRITICAL)
+        local = local_cluster(jobs or os.cpu_count() or 1)
         return _OwnedClient(distributed.Client(local), local)
     if "://" not in cluster:
         raise ClusterError(f"--cluster {cluster!r}: expected 'local' or a Dask scheduler's "
@@ -160,6 +157,21 @@ def _client(distributed: Any, cluster: str, jobs: int) -> Any:
     return _OwnedClient(client, None)
 
 
+def local_cluster(n_workers: int) -> Any:
+    """``--cluster local``: a LocalCluster of ``n_workers`` processes, one thread each, on
+    127.0.0.1, with WORKER_CONFIG's settings."""
+    import dask
+    import distributed as dask_distributed
+
+    distributed: Any = dask_distributed  # partly typed, as in _run_dask
+    # silence_logs: Dask's own log lines (a heartbeat racing the shutdown, say) stay
+    # off the user's terminal; the tasks' failures come back as results.
+    with dask.config.set(WORKER_CONFIG):
+        return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1,
+                                        processes=True, host="127.0.0.1",
+                                        dashboard_address=None, silence_logs=logging.CRITICAL)
+
+
 class _OwnedClient:
     """A client (and the LocalCluster it made) closed together."""
 
@@ -176,25 +188,53 @@ class _OwnedClient:
 
 
 def check_workers(client: Any, check: WorkerCheck | None) -> None:
-    """Refuse the run where a worker cannot run it: another version of RUTH, or ``check``
-    (Festival, the shared folders) failing there. Names each unfit worker."""
-    replies: dict[str, str] = client.run(_worker_check, __version__, check)
+    """Refuse the run where a worker cannot run it: another version of RUTH or other
+    RUTH code, or ``check`` (Festival, the shared folders) failing there. Names each unfit
+    worker."""
+    replies: dict[str, Any] = client.run(_worker_check, __version__, check, code_digest(),
+                                         on_error="return")
     if not replies:
         raise ClusterError("the Dask cluster has no workers")
-    unfit = {address: message for address, message in sorted(replies.items()) if message}
+    # An exception in place of a message: the worker could not even run the check (its
+    # RUTH lacks a function the check names, or takes other arguments): other code.
+    unfit = {address: message if isinstance(message, str) else
+             f"cannot run this RUTH's check ({type(message).__name__}: {message}): it runs "
+             "other RUTH code" for address, message in sorted(replies.items()) if message}
     if unfit:
         lines = "\n".join(f"  {address}: {message}" for address, message in unfit.items())
         raise ClusterError(f"{len(unfit)} of {len(replies)} Dask workers cannot run this "
                            f"(set each one up as docs/corpus-scale.md says):\n{lines}")
 
 
-def _worker_check(version: str, check: WorkerCheck | None) -> str:
+def _worker_check(version: str, check: WorkerCheck | None, code: str = "") -> str:
     if version != __version__:
         return f"runs ruth {__version__}, this command ruth {version}"
+    if code and code != code_digest():
+        import ruth_engine
+
+        return (f"runs other ruth {version} code (from {os.path.dirname(ruth_engine.__file__)}): "
+                "start it from the clone that submits, or install one release everywhere")
     try:
         return check() if check is not None else ""
     except Exception as exc:  # anything that stops the check is what is wrong there
         return f"{type(exc).__name__}: {exc}"
+
+
+@functools.cache
+def code_digest() -> str:
+    """SHA-256 over ruth_engine's Python files (names and bytes): the same on installs of
+    one release, from a wheel or a clone, and different on another checkout of the same
+    version, whose functions a task pickled by name would not find, or find changed."""
+    root = os.path.dirname(os.path.abspath(__file__))
+    digest = hashlib.sha256()
+    for folder, subfolders, files in os.walk(root):  # top-down: sorting subfolders orders it
+        subfolders[:] = sorted(d for d in subfolders if d != "__pycache__")
+        for name in sorted(f for f in files if f.endswith(".py")):
+            path = os.path.join(folder, name)
+            digest.update(os.path.relpath(path, root).encode("utf-8") + b"\0")
+            with open(path, "rb") as handle:
+                digest.update(handle.read())
+    return digest.hexdigest()
 
 
 def _describe(exc: BaseException | None) -> str:
@@ -208,10 +248,11 @@ def worker_can_run(voices: Sequence[str], paths: Sequence[Any]) -> str:
     """The check a RUTH run makes on each worker: it sees ``paths`` (the inputs and the
     output folder, which must be on a file system every worker shares) and Festival
     says a word there in each of ``voices`` (the default voice where none is named: the
-    aligner needs Festival's lexicon). "" where all is well, else what is wrong."""
+    aligner needs Festival's lexicon). "" where all is well, else what is wrong. The
+    check speaks through the process's shared Festival, which the worker's tasks then
+    find started, with the voices loaded."""
     from ruth_engine.markup.model import Attribute, Markup, Word
-    from ruth_engine.speech.festival import FestivalProcess
-    from ruth_engine.speech.synthesize import synthesize
+    from ruth_engine.speech.synthesize import shared_festival, synthesize
     from ruth_engine.speech.voices import DEFAULT_VOICE
 
     unseen = [str(p) for p in paths if not os.path.exists(p)]
@@ -220,10 +261,10 @@ def worker_can_run(voices: Sequence[str], paths: Sequence[Any]) -> str:
                 "system every worker shares, at the same path)")
     probe = Markup((Word("hello", (Attribute("accent", "H*"), Attribute("tone", "L-L%"))),),
                    source="<worker check>")
-    with FestivalProcess() as festival:
-        for voice in voices or (DEFAULT_VOICE,):
-            try:
-                synthesize(probe, voice, festival)
-            except RuthError as exc:
-                return f"Festival cannot speak with voice {voice} here: {exc}"
+    festival = shared_festival()
+    for voice in voices or (DEFAULT_VOICE,):
+        try:
+            synthesize(probe, voice, festival)
+        except RuthError as exc:
+            return f"Festival cannot speak with voice {voice} here: {exc}"
     return ""

@@ -114,9 +114,22 @@ def test_an_item_that_does_not_check_is_refused_with_the_design_line(folder: Pat
     assert problems[1].startswith("4: no such file: ")
 
 
-def test_output_other_than_mp4_is_refused_for_now(folder: Path) -> None:
-    problems = refusal(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "web"]\n')
-    assert problems[0].startswith("3: factor 'output' has no level 'web': ruth stimuli writes mp4")
+def test_output_mp4_and_web_and_the_files_they_go_to(folder: Path) -> None:
+    loaded = load_design(design(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "web"]\n'))
+    assert [c.file("a") for c in loaded.conditions] == ["a/output-mp4.mp4", "a/output-web"]
+    problems = refusal(folder, 'items = ["a.ruth"]\n[factors]\noutput = ["mp4", "gif"]\n')
+    assert problems[0].startswith("3: factor 'output' has no level 'gif'")
+
+
+def test_web_output_is_refused_with_a_view_other_than_front(folder: Path) -> None:
+    problems = refusal(folder, """items = ["a.ruth"]
+[factors]
+view = ["front", "profile"]
+output = ["web", "mp4"]
+""")
+    assert problems == [problems[0]]
+    assert problems[0].startswith("3: the web page shows RUTH's front view only, so "
+                                  "`output = \"web\"` (line 4)")
 
 
 def test_coded_timing_needs_a_coding_and_voice_a_synthesised_item(folder: Path) -> None:
@@ -175,3 +188,17 @@ factors = { timing = ["rule", "coded"] }
     assert problems == ["1: item 'mary': its coding holds no facial actions (brow, smile, jog, "
                         "blinks tiers), so `timing = coded` would show none (factor timing, "
                         "line 2)"]
+
+
+def test_conditions_alike_in_bytes_are_found_per_item() -> None:
+    from ruth_engine.stimuli.render import Rendered
+    from ruth_engine.stimuli.run import same_stimuli
+
+    def record(item: str, condition: str, sha256: str) -> Rendered:
+        return Rendered(item, condition, f"{item}/{condition}.mp4", 1.0, sha256, "key")
+
+    records = [record("a", "brow-on", "1"), record("a", "brow-off", "2"),
+               record("b", "brow-on", "3"), record("b", "brow-off", "3"),
+               record("c", "brow-on", "2")]  # another item's bytes: not the same stimulus
+    assert same_stimuli(records) == (("b", ("brow-on", "brow-off")),)
+    assert same_stimuli([]) == ()
