@@ -11,8 +11,10 @@ animation clock, Qt-free.
   face at 60 frames/s on schedule (with no window too: frames are published for whoever
   draws them), answers ``started`` and ``finished``; runs ``save``, ``wait`` and ``quit``
   when it reaches them.
-- **sound**: a :class:`~ruth_engine.live.output.SoundThread` when there is a device; its
-  time heard is the clock's source. Without one (``--headless``) the clock is the system's.
+- **sound**: the :class:`~ruth_engine.live.transport.Transport` (a
+  :class:`~ruth_engine.live.output.SoundThread` when there is a device, its time heard the
+  clock's source; without one, ``--headless``, the system clock). The workbench's editing
+  window plays through the same transport class.
 
 Interrupt: the clock stops where it is, the sound fades out over 30 ms, the face is blended
 back to rest over ``REST_SECONDS`` (80 ms) and every queued request is dropped, each with
@@ -42,6 +44,7 @@ from ruth_engine.live.loader import Loader, Outcome, Request
 from ruth_engine.live.output import SoundThread
 from ruth_engine.live.prepare import Prepared, prepare, save_prepared
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
+from ruth_engine.live.transport import Transport
 
 FPS = 60.0  # the display thread evaluates the face this often while an animation plays
 MAX_QUEUE = 64  # requests waiting (utterances, save, wait, quit); more are refused
@@ -75,12 +78,15 @@ class Frame:
 class LiveRuth:
     def __init__(self, synthesiser: Synthesiser | None = None, voice: str = "kal",
                  sound: SoundThread | None = None, max_queue: int = MAX_QUEUE,
-                 fps: float = FPS, log: Callable[[str], None] | None = None) -> None:
+                 fps: float = FPS, log: Callable[[str], None] | None = None,
+                 transport: Transport | None = None) -> None:
         self._t0 = time.monotonic()
         self.voice = voice
         self._synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
-        self.sound = sound
-        self.clock = AnimationClock(sound.played) if sound is not None else AnimationClock()
+        if transport is not None and sound is not None:
+            raise ValueError("give LiveRuth a sound thread or a transport, not both")
+        self.transport = transport if transport is not None else Transport(sound)
+        self.sound = self.transport.sound
         self.max_queue, self.fps = max_queue, fps
         self._log = log or (lambda message: None)
         self._lock = threading.Condition()
@@ -105,6 +111,11 @@ class LiveRuth:
         self._display = threading.Thread(target=self._display_loop, name="ruth-display",
                                          daemon=True)
         self._display.start()
+
+    @property
+    def clock(self) -> AnimationClock:
+        """The animation clock (the sound's, or the system's when there is none)."""
+        return self.transport.clock
 
     # -- the command thread's side -------------------------------------------------------
 
@@ -172,7 +183,7 @@ class LiveRuth:
                 "playing": playing, "queued": queued, "frames": self._frame.index,
                 "voice": self.voice, "fps": self.fps,
                 "sound": self.sound.backend if self.sound is not None else "none",
-                "clock": "sound" if self.sound is not None else "system"}
+                "clock": "sound" if self.transport.on_sound else "system"}
 
     def interrupt(self, entry: Entry | None = None) -> None:
         """Stop what plays (the display thread answers ``interrupted``), drop the queue."""
@@ -209,8 +220,7 @@ class LiveRuth:
         closer = getattr(self._synth, "close", None)
         if callable(closer):
             closer()
-        if self.sound is not None:
-            self.sound.close()
+        self.transport.close()
 
     # -- the loader's side ---------------------------------------------------------------
 
@@ -302,9 +312,8 @@ class LiveRuth:
                 return
             self._playing = entry
             self._wanted.discard(entry.request_id)
-        if self.sound is not None:
-            self.sound.play(prepared.samples, prepared.sample_rate_hz, 0.0, prepared.duration)
-        self.clock.play(0.0, max(prepared.duration, 1e-3))
+        self.transport.play(prepared.samples, prepared.sample_rate_hz, 0.0,
+                            max(prepared.duration, 1e-3))
         self._last = (entry, prepared)
         self._show(entry.request_id, prepared, 0.0)  # the first frame: evaluated by the loader
         entry.reply(self._event(entry, "started", ("duration", round(prepared.duration, 4)),
@@ -317,38 +326,35 @@ class LiveRuth:
         frames, slot = 1, 1
         period = 1.0 / self.fps
         began = moved_at = time.monotonic()
-        sound_clock, last_t, stalled = self.clock, 0.0, False
-        try:
-            while True:  # frame k due at began + k / fps; late ones are skipped, not made up
-                delay = began + slot * period - time.monotonic()
-                if delay < -period:
-                    slot += int(-delay / period)
-                    delay = 0.0
-                slot += 1
-                self._wake.wait(max(0.0, delay))
-                self._wake.clear()
-                if self._generation != generation:
-                    self._stop(entry, prepared)
-                    return
-                t = self.clock.now()
-                if t > last_t:
-                    last_t, moved_at = t, time.monotonic()
-                elif (self.sound is not None and not stalled
-                      and time.monotonic() - moved_at > STALL_SECONDS):
-                    stalled = True  # the device takes no sound: never hang, go on by the system clock
-                    self._log(f"ruth live: the sound device ({self.sound.backend}) played nothing "
-                              f"for {STALL_SECONDS} s; request {entry.request_id} goes on by the "
-                              "system clock")
-                    self.clock = AnimationClock()
-                    self.clock.play(t, max(prepared.duration, t + 1e-3))
-                self._show(entry.request_id, prepared, t)
-                frames += 1
-                if not self.clock.playing:
-                    break
-            entry.reply(self._event(entry, "finished", ("frames", frames),
-                                    *((("clock", "system: the sound stalled"),) if stalled else ())))
-        finally:
-            self.clock = sound_clock
+        last_t, stalled = 0.0, False
+        while True:  # frame k due at began + k / fps; late ones are skipped, not made up
+            delay = began + slot * period - time.monotonic()
+            if delay < -period:
+                slot += int(-delay / period)
+                delay = 0.0
+            slot += 1
+            self._wake.wait(max(0.0, delay))
+            self._wake.clear()
+            if self._generation != generation:
+                self._stop(entry, prepared)
+                return
+            t = self.clock.now()
+            if t > last_t:
+                last_t, moved_at = t, time.monotonic()
+            elif (self.sound is not None and not stalled
+                  and time.monotonic() - moved_at > STALL_SECONDS):
+                stalled = True  # the device takes no sound: never hang, go on by the system clock
+                self._log(f"ruth live: the sound device ({self.sound.backend}) played nothing "
+                          f"for {STALL_SECONDS} s; request {entry.request_id} goes on by the "
+                          "system clock")
+                self.transport.use_system_clock()
+            self._show(entry.request_id, prepared, t)
+            frames += 1
+            if not self.clock.playing:
+                break
+        entry.reply(self._event(entry, "finished", ("frames", frames),
+                                *((("clock", "system: the sound stalled"),) if stalled else ())))
+        self.transport.use_sound_clock()  # the next utterance tries the sound again
 
     def _show(self, request_id: int, prepared: Prepared, t: float) -> None:
         params = prepared.first_frame if t <= 0.0 else params_at(prepared.schedule,
@@ -357,10 +363,7 @@ class LiveRuth:
 
     def _stop(self, entry: Entry, prepared: Prepared) -> None:
         """Interrupted: clock and sound stop now, the face goes back to rest smoothly."""
-        self.clock.stop()
-        if self.sound is not None:
-            self.sound.stop()
-        t = self.clock.now()
+        t = self.transport.interrupt()
         by = self._interrupted_by
         latency = self.wall() - self._interrupt_at
         entry.reply(self._event(entry, "interrupted", ("played", round(t, 4)),

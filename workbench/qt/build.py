@@ -7,10 +7,10 @@ from dataclasses import dataclass
 from PySide6.QtWidgets import QLabel
 
 from ruth_engine.speech.voices import DEFAULT_VOICE
-from workbench.clock import AnimationClock, TimeSource
+from workbench.clock import TimeSource
 from workbench.document import Document
 from workbench.loader import Loader, SyncLoader
-from workbench.qt.audio import SoundOutput, make_sound_output
+from workbench.qt.audio import Transport, make_transport
 from workbench.qt.model import QtDocument, ReplyBridge
 from workbench.qt.playback import Playback
 from workbench.qt.window import MainWindow
@@ -51,17 +51,15 @@ def build_workbench(voice: str = DEFAULT_VOICE, synthesiser: Synthesiser | None 
     loader: Loader | SyncLoader = (SyncLoader if sync else Loader)(bridge.deliver)
     synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
     session = Session(document, loader.submit, synth)
-    sound = make_sound_output(qdoc) if time_source is None else None
-    source = time_source if time_source is not None else (sound.played if sound else None)
-    clock = AnimationClock(source) if source is not None else AnimationClock()
-    playback = Playback(qdoc, clock, qdoc, sound)
+    playback = Playback(qdoc, make_transport(time_source), qdoc)
     window = MainWindow(qdoc, session, playback)
-    window.statusBar().addPermanentWidget(QLabel(sound_label(sound, time_source is not None)))
+    window.statusBar().addPermanentWidget(QLabel(
+        sound_label(playback.transport, time_source is not None)))
     return Workbench(document, qdoc, session, loader, synth, playback, window)
 
 
-def sound_label(sound: SoundOutput | None, injected_clock: bool = False) -> str:
+def sound_label(transport: Transport, injected_clock: bool = False) -> str:
     """What the status bar says about the sound: the backend chosen, or why there is none."""
-    if sound is not None:
-        return f"sound: {sound.backend} ({sound.detail})"
+    if transport.sound is not None:
+        return f"sound: {transport.backend} ({transport.detail})"
     return "sound: none (test clock)" if injected_clock else "sound: none (system clock)"

@@ -1,5 +1,8 @@
-"""Playback: the sound goes to the sound thread (``workbench.qt.audio``), and a QTimer reads
-the animation clock and moves the cursor, so the viewport (and the footage) redraw from it.
+"""Playback: sound and clock are the real-time pipeline's transport
+(``ruth_engine.live.transport``, the one ``ruth live`` plays through): play asks it for a
+span of the loaded sound, stop interrupts it (the sound fades out over 30 ms). A QTimer
+reads the transport's animation clock and moves the cursor, so the viewport (and the
+footage) redraw from it.
 
 With a sound output the clock's source is the time the sound has actually played; with
 none (no sound device) it is the system clock.
@@ -9,8 +12,9 @@ from __future__ import annotations
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
+from ruth_engine.live.output import SoundThread
+from ruth_engine.live.transport import Transport
 from workbench.clock import AnimationClock
-from workbench.qt.audio import SoundOutput
 from workbench.qt.model import QtDocument
 
 FRAME_INTERVAL_MS = 16  # about 60 redraws a second
@@ -19,12 +23,11 @@ FRAME_INTERVAL_MS = 16  # about 60 redraws a second
 class Playback(QObject):
     state = Signal(bool)  # playing
 
-    def __init__(self, qdoc: QtDocument, clock: AnimationClock,
-                 parent: QObject | None = None, sound: SoundOutput | None = None) -> None:
+    def __init__(self, qdoc: QtDocument, transport: Transport,
+                 parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.qdoc = qdoc
-        self.clock = clock
-        self.sound = sound
+        self.transport = transport
         self.loop = False
         self._ticking = False
         self.timer = QTimer(self)
@@ -33,6 +36,14 @@ class Playback(QObject):
         self.timer.timeout.connect(self.tick)
         qdoc.cursor.connect(self._cursor_moved)
         qdoc.loaded.connect(lambda _: self.stop())
+
+    @property
+    def clock(self) -> AnimationClock:
+        return self.transport.clock
+
+    @property
+    def sound(self) -> SoundThread | None:
+        return self.transport.sound
 
     @property
     def playing(self) -> bool:
@@ -69,24 +80,19 @@ class Playback(QObject):
 
     def close(self) -> None:
         self.stop()
-        if self.sound is not None:
-            self.sound.close()
+        self.transport.close()
 
     def _start(self, start: float, end: float) -> None:
         loaded = self.qdoc.document.loaded
         if loaded is None or not end > start:
             return
-        if self.sound is not None:  # first, so that the clock starts from the sound's time
-            self.sound.play(loaded.samples, loaded.sample_rate_hz, start, end, self.loop)
-        self.clock.play(start, end, self.loop)
+        self.transport.play(loaded.samples, loaded.sample_rate_hz, start, end, self.loop)
         self.timer.start()
         self.state.emit(True)
         self.tick()
 
     def _halt(self) -> None:
-        self.clock.stop()
-        if self.sound is not None:
-            self.sound.stop()
+        self.transport.interrupt()
         self.timer.stop()
         self.state.emit(False)
 
