@@ -1,13 +1,20 @@
-"""Noun/verb homographs ("object", "record", "present", ...): which reading the words around
-one call for, where Festival's own tagger gets it wrong.
+"""Noun/verb homographs ("object", "record", "present", ...): Festival's part-of-speech
+decision, except where Festival cannot make the right one.
 
-Festival tags every word of an utterance (its POS n-gram), but on short texts it often
-reads the noun as a verb: in the paper's Figure 6, typed as printed, "any similar object"
-comes out as the verb ob-JECT (tag ``vbp``), which moves the stressed vowel and with it the
-brow's peak. So a homograph in a noun phrase (after a determiner or possessive, perhaps
-with adjectives between) is a noun (``nn``); after "to", a modal, an auxiliary or a
-subject pronoun it is a verb (``vb``); anywhere else Festival decides. A ``(pos ...)`` in
-the markup always wins: this is only asked where none is given.
+Festival tags every word of an utterance with its POS module (the ``pos`` feature of each
+Word, from ``english_poslex``, the WSJ lexicon ``wsj.wp39.poslexR``, and the trigram model
+``english_pos_ngram``) and its lexicon then picks the pronunciation of that part of speech.
+For most homographs the tagger gets it right from the words around ("the similar record"
+``nn``, "will record" ``vb``), and then nothing is sent: Festival decides. But its POS
+lexicon knows some homographs in one reading only, and the tagger can never choose the
+other: "object" is listed only as ``vb``/``vbp``, so even "the object" is tagged ``vbp`` and
+said ob-JECT (the paper's Figure 6, typed as printed, moves the brow's peak with it). For
+those words alone the context decides the reading Festival lacks: the noun in a noun phrase
+(after a determiner or possessive, perhaps with adjectives between) for the words with no
+noun reading, the verb after "to", a modal, an auxiliary or a subject pronoun for the words
+with no verb reading. ``tests/markup/test_homographs.py`` asks the running Festival which
+words those are. A ``(pos ...)`` in the markup always wins: this is only asked where none
+is given.
 """
 
 from __future__ import annotations
@@ -21,6 +28,14 @@ decrease defect desert digest discount escort export extract import incline incr
 insult object perfect permit present produce progress project protest rebel recall record
 refund reject relay subject survey suspect torment transfer transport upset
 """.split())
+
+# Homographs that Festival's POS lexicon lists with no noun tag (nn, nns): its tagger calls
+# them verbs (or an adjective, a proper noun) even after "the".
+NO_NOUN_IN_FESTIVAL: frozenset[str] = frozenset(
+    "console convert convict digest escort object perfect reject suspect".split())
+# ... and with no verb tag (vb, vbp, vbz, vbd, vbn, vbg): always nouns (or adjectives) there.
+NO_VERB_IN_FESTIVAL: frozenset[str] = frozenset(
+    "conflict defect desert escort perfect rebel refund".split())
 
 DETERMINERS: frozenset[str] = frozenset("""
 a an the this that these those any every each some no another either neither my your his
@@ -37,8 +52,23 @@ _MAX_ADJECTIVES = 3  # "any similar old object": look this far back for the dete
 
 
 def homograph_pos(words: Sequence[str], index: int) -> str | None:
-    """``nn``, ``vb``, or None (Festival decides) for ``words[index]``."""
-    if words[index].lower() not in HOMOGRAPHS or index == 0:
+    """``nn`` or ``vb`` where the context calls for a reading Festival's tagger cannot give
+    ``words[index]``; None where Festival decides (every other word and context)."""
+    word = words[index].lower()
+    if index == 0 or (word not in NO_NOUN_IN_FESTIVAL and word not in NO_VERB_IN_FESTIVAL):
+        return None
+    reading = context_reading(words, index)
+    if reading == "nn" and word in NO_NOUN_IN_FESTIVAL:
+        return "nn"
+    if reading == "vb" and word in NO_VERB_IN_FESTIVAL:
+        return "vb"
+    return None
+
+
+def context_reading(words: Sequence[str], index: int) -> str | None:
+    """The reading the words before ``words[index]`` call for: ``nn`` in a noun phrase,
+    ``vb`` after a verb's context, else None."""
+    if index == 0:
         return None
     before = [w.lower() for w in words[max(0, index - _MAX_ADJECTIVES - 1):index]]
     if before[-1] in VERB_CONTEXT:

@@ -27,8 +27,8 @@ from ruth_engine.live.cli import (add_live_arguments, add_window_arguments, chec
                                   log, start_serving)
 from ruth_engine.live.engine import LiveRuth
 from ruth_engine.live.events import LiveEvent
-from ruth_engine.live.output import SoundThread, open_sink
 from ruth_engine.live.server import ListenError
+from ruth_engine.live.transport import Transport
 from ruth_engine.render.renderer import HeadRenderer
 
 REFRESH_MS = 16  # the window redraws from the display thread's latest frame this often
@@ -76,9 +76,10 @@ class LiveWindow(QMainWindow):
         layout.addWidget(self.viewport, 1)
         layout.addWidget(self.command_line)
         self.setCentralWidget(body)
-        sound = live.sound
+        sound = live.transport
         self.statusBar().addPermanentWidget(QLabel(
-            f"sound: {sound.backend} ({sound.detail})" if sound else "sound: none (system clock)"))
+            f"sound: {sound.backend} ({sound.detail})" if sound.sound is not None
+            else "sound: none (system clock)"))
         self.last_event = QLabel("ready")
         self.state = QLabel("at rest")
         self.statusBar().addWidget(self.state)
@@ -156,8 +157,7 @@ def main(argv: Sequence[str]) -> int:
         return 2
     request_gl_format()
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    opened = None if args.no_sound else open_sink()
-    live = LiveRuth(voice=args.voice, sound=SoundThread(opened) if opened else None,
+    live = LiveRuth(voice=args.voice, transport=Transport.open(sound=not args.no_sound),
                     max_queue=args.max_queue, log=log)
     served = start_serving(live, args)
     if served is None:
