@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import tomllib
 from dataclasses import dataclass, fields
 from importlib import resources
@@ -52,7 +54,10 @@ class Rules:
 DEFAULT_RULES_TEXT = (resources.files("ruth_engine") / "data" / "rules.toml").read_text("utf-8")
 
 
+@functools.cache
 def default_rules() -> Rules:
+    """The shipped rules, parsed once per process (about 6 ms of TOML each time otherwise,
+    on every utterance ``ruth live`` derives); shared, so never to be changed in place."""
     return rules_from_table(_parse(DEFAULT_RULES_TEXT, "<default rules>"))
 
 

@@ -21,7 +21,7 @@ from ruth_engine.markup.validate import validate
 from ruth_engine.speech.festival import FestivalProcess
 from ruth_engine.speech.readback import RawReply, parse_reply, timed_utterance
 from ruth_engine.speech.scheme import FestivalWord, scheme_string, scheme_word_list
-from ruth_engine.speech.scratch import scratch_dir
+from ruth_engine.speech.scratch import scratch_file
 from ruth_engine.speech.spoken import SpokenWord, spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, Voice, get_voice
 from ruth_engine.errors import FestivalError, MarkupError, Problem
@@ -57,8 +57,7 @@ def synthesize(markup: Markup, voice: str = DEFAULT_VOICE,
     spoken = spoken_words(markup)
     words, owner = festival_words(markup, spoken)
     process = festival or shared_festival()
-    with scratch_dir() as tmp:  # never below a TMPDIR Festival cannot be sent (ü, newline)
-        wav = Path(tmp) / "speech.wav"
+    with scratch_file("speech.wav") as wav:  # never below a TMPDIR Festival cannot be sent
         reply = process.request(_synth_call(chosen, wav, words), timeout_s=15 + 0.5 * len(words))
         raw = _parse(reply, process)
         samples, rate = _read_wave(wav)
