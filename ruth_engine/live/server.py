@@ -56,7 +56,8 @@ class LineWriter:
                 self.closed = True
 
 
-def read_lines(stream: BinaryIO, limit: int = MAX_LINE_BYTES) -> Iterator[str | TooLong]:
+def read_lines(stream: BinaryIO | FdLines,
+               limit: int = MAX_LINE_BYTES) -> Iterator[str | TooLong]:
     """Lines without their newline (UTF-8, bad bytes replaced); a line over ``limit`` bytes
     is one :class:`TooLong`, and the rest of it is skipped."""
     while True:
@@ -167,11 +168,39 @@ class Listener:
         return hmac.compare_digest(first[6:].strip().encode(), self._token.encode())
 
 
-def serve_stdin(live: LiveRuth, stdin: BinaryIO | None = None,
+class FdLines:
+    """``readline`` straight on a file descriptor, with a buffer of its own.
+
+    Standard input is read by a daemon thread that is still blocked in a read when
+    ``quit`` ends the program with the writer's end still open; were it ``sys.stdin.buffer``
+    (a BufferedReader), that thread would hold the reader's lock at interpreter shutdown
+    and Python would abort ("could not acquire lock for <stdin> at interpreter shutdown",
+    exit -6) instead of exiting 0. ``os.read`` holds no Python lock.
+    """
+
+    def __init__(self, fd: int, chunk: int = 65536) -> None:
+        self._fd, self._chunk = fd, chunk
+        self._buffer = b""
+        self._eof = False
+
+    def readline(self, limit: int = -1) -> bytes:
+        while b"\n" not in self._buffer and not self._eof and (
+                limit < 0 or len(self._buffer) < limit):
+            data = os.read(self._fd, self._chunk)
+            self._buffer += data
+            self._eof = not data
+        end = self._buffer.find(b"\n") + 1 or len(self._buffer)
+        if limit >= 0:
+            end = min(end, limit)
+        line, self._buffer = self._buffer[:end], self._buffer[end:]
+        return line
+
+
+def serve_stdin(live: LiveRuth, stdin: BinaryIO | FdLines | None = None,
                 stdout: BinaryIO | None = None) -> tuple[LineWriter, threading.Event]:
     """Read stdin on a thread: the writer of its replies, and an event set at its end."""
     writer = LineWriter(stdout or sys.stdout.buffer)
-    source = stdin or sys.stdin.buffer
+    source = stdin or FdLines(sys.stdin.fileno())
     ended = threading.Event()
 
     def run() -> None:

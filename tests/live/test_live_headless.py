@@ -85,3 +85,24 @@ def test_end_of_input_finishes_the_queue_and_exits_0(tmp_path: Path) -> None:
     gaps = [starts[i + 1] - ends[i] for i in (1, 2)]
     print(f"gaps between consecutive utterances: {[round(g * 1000) for g in gaps]} ms")
     assert max(gaps) < 0.1  # the next one was prepared while the previous played
+
+
+def test_quit_with_the_input_still_open_exits_0() -> None:
+    """A script that sends ``quit`` and waits, its end of the pipe still open: the stdin
+    thread is blocked in a read as the program ends (a BufferedReader there made Python
+    abort at shutdown, exit -6)."""
+    ruth = subprocess.Popen([sys.executable, "-m", "ruth_engine", "live", "--headless"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    assert ruth.stdin is not None and ruth.stdout is not None
+    try:
+        ruth.stdin.write(b"status\nquit\n")
+        ruth.stdin.flush()
+        code = ruth.wait(60)
+        events = [json.loads(line) for line in ruth.stdout.read().decode().splitlines()]
+        assert code == 0, ruth.stderr.read().decode() if ruth.stderr else ""
+        assert [e["event"] for e in events if e["command"] == "quit"] == ["queued", "finished"]
+    finally:
+        ruth.kill()
+        ruth.stdin.close()
+        ruth.wait()
