@@ -2,9 +2,11 @@
 animation clock, Qt-free.
 
 - **command**: :meth:`LiveRuth.submit` (called by whatever reads the lines: stdin, a
-  socket, the workbench's window) parses a line, answers ``queued`` or ``error`` at once,
-  and posts the request. ``interrupt`` and ``status`` act at once; everything else keeps
-  its place in the queue.
+  socket, the live window's command line) parses a line, answers ``queued`` or ``error``
+  at once, and posts the request. ``interrupt`` and ``status`` act at once; everything else
+  keeps its place in the queue. :meth:`LiveRuth.play_span` is the same queue's entrance for
+  a client that holds its animation already (the workbench's editing window: a span of its
+  document, looping or not), with the same ids and events.
 - **loader**: prepares each utterance request in order (Festival, or saved files), as soon
   as it is queued, so the next utterance is ready while the current one plays.
 - **display**: takes the queue in order; plays an utterance on the clock, evaluating the
@@ -14,11 +16,13 @@ animation clock, Qt-free.
 - **sound**: the :class:`~ruth_engine.live.transport.Transport` (a
   :class:`~ruth_engine.live.output.SoundThread` when there is a device, its time heard the
   clock's source; without one, ``--headless``, the system clock). The workbench's editing
-  window plays through the same transport class.
+  window plays through a LiveRuth of its own too (``play_span``), so it has the same clock,
+  sound thread, interrupt and stall handling.
 
-Interrupt: the clock stops where it is, the sound fades out over 30 ms, the face is blended
-back to rest over ``REST_SECONDS`` (80 ms) and every queued request is dropped, each with
-an ``interrupted`` event.
+Interrupt: the clock stops where it is (on the interrupting thread, at once), the sound
+fades out over 30 ms, the face is blended back to rest over ``REST_SECONDS`` (80 ms; not
+for a span whose client draws its own face, ``own_face``) and every queued
+request is dropped, each with an ``interrupted`` event.
 """
 
 from __future__ import annotations
@@ -55,12 +59,27 @@ REST = np.zeros(len(PARAMETER_NAMES))  # (n_params,) FaceParams() as a row
 
 
 @dataclass(frozen=True)
+class PlaySpan:
+    """An animation its client holds already (the workbench's document): ``start``..``end``
+    seconds of it, looping with ``loop``. ``own_face``: the client draws the face at the
+    clock itself (the editing window, from its cursor), so the display thread only keeps
+    the clock (finished, interrupted, a stalled sound) and evaluates no frames, nor blends
+    to rest on an interrupt."""
+
+    prepared: Prepared
+    start: float
+    end: float
+    loop: bool = False
+    own_face: bool = False
+
+
+@dataclass(frozen=True)
 class Entry:
     """One accepted request, as the display thread sees it."""
 
     request_id: int
     name: str
-    command: Command
+    command: Command | PlaySpan
     reply: Reply
     received: float  # wall seconds
 
@@ -79,7 +98,7 @@ class LiveRuth:
     def __init__(self, synthesiser: Synthesiser | None = None, voice: str = "kal",
                  sound: SoundThread | None = None, max_queue: int = MAX_QUEUE,
                  fps: float = FPS, log: Callable[[str], None] | None = None,
-                 transport: Transport | None = None) -> None:
+                 transport: Transport | None = None, warm_up: bool = True) -> None:
         self._t0 = time.monotonic()
         self.voice = voice
         self._synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
@@ -107,7 +126,8 @@ class LiveRuth:
         self._frame = Frame(0, 0.0, FaceParams(), 0)
         self._loader: Loader[Prepared] = Loader(self._prepared, supersede=False,
                                                 name="ruth-live-loader")
-        self._loader.submit(Request(0, self._warm_up))
+        if warm_up:  # Festival started now, so the first utterance does not wait for it
+            self._loader.submit(Request(0, self._warm_up))
         self._display = threading.Thread(target=self._display_loop, name="ruth-display",
                                          daemon=True)
         self._display.start()
@@ -160,6 +180,34 @@ class LiveRuth:
             self._loader.submit(Request(request_id, self._job(request_id, command)))
         return request_id
 
+    def play_span(self, span: PlaySpan, reply: Reply | None = None,
+                  wait_s: float = 2.0) -> int:
+        """Play an animation the client holds, now: what plays and what is queued is
+        interrupted first, then the span takes the queue's next place, prepared already (no
+        loader). Answers ``queued``, ``started``, then ``finished`` or ``interrupted``, as
+        ``submit``'s requests do; returns once it has started (at most ``wait_s``), so the
+        clock runs when this returns. Its request id."""
+        started = threading.Event()
+
+        def answer(event: LiveEvent) -> None:
+            if event.event in ("started", "interrupted", "error"):
+                started.set()
+            if reply is not None:
+                reply(event)
+
+        self.interrupt()
+        with self._lock:
+            self._next_id += 1
+            entry = Entry(self._next_id, "play", span, answer, self.wall())
+            self._queue.append(entry)
+            self._wanted.add(entry.request_id)
+            self._ready[entry.request_id] = Outcome(entry.request_id, span.prepared)
+            self.idle.clear()
+            self._lock.notify_all()
+        answer(self._event(entry, "queued"))
+        started.wait(wait_s)
+        return entry.request_id
+
     def refuse(self, reply: Reply, command: str, message: str, seq: int | None = None) -> int:
         """A line refused before it could be read (e.g. too long): an error with an id."""
         with self._lock:
@@ -195,6 +243,7 @@ class LiveRuth:
             self._interrupted_by = entry
             self._interrupt_at = self.wall()
             self._lock.notify_all()
+        self.transport.interrupt()  # the clock stops here, not at the display's next frame
         self._wake.set()
         for queued in dropped:
             queued.reply(self._event(queued, "interrupted", ("dropped", True)))
@@ -276,7 +325,7 @@ class LiveRuth:
 
     def _run(self, entry: Entry) -> None:
         command = entry.command
-        if isinstance(command, (Synthesize, Canned, Play)):
+        if isinstance(command, (Synthesize, Canned, Play, PlaySpan)):
             generation = self._generation
             outcome = self._await(entry.request_id, generation)
             if outcome is None:  # interrupted while it was being prepared
@@ -312,21 +361,26 @@ class LiveRuth:
                 return
             self._playing = entry
             self._wanted.discard(entry.request_id)
-        self.transport.play(prepared.samples, prepared.sample_rate_hz, 0.0,
-                            max(prepared.duration, 1e-3))
+        span = entry.command if isinstance(entry.command, PlaySpan) else None
+        start, end, loop = ((span.start, span.end, span.loop) if span is not None
+                            else (0.0, max(prepared.duration, 1e-3), False))
+        self.transport.play(prepared.samples, prepared.sample_rate_hz, start, end, loop)
         self._last = (entry, prepared)
-        self._show(entry.request_id, prepared, 0.0)  # the first frame: evaluated by the loader
-        entry.reply(self._event(entry, "started", ("duration", round(prepared.duration, 4)),
+        own_face = span is not None and span.own_face
+        if not own_face:
+            self._show(entry.request_id, prepared, start)  # at 0 s: evaluated by the loader
+        entry.reply(self._event(entry, "started", ("duration", round(end - start, 4)),
                                 ("latency", round(self.wall() - entry.received, 4)),
                                 *((("warnings", list(prepared.warnings)),)
                                   if prepared.warnings else ())))
-        self._run_frames(entry, prepared, generation)
+        self._run_frames(entry, prepared, generation, own_face)
 
-    def _run_frames(self, entry: Entry, prepared: Prepared, generation: int) -> None:
-        frames, slot = 1, 1
+    def _run_frames(self, entry: Entry, prepared: Prepared, generation: int,
+                    own_face: bool = False) -> None:
+        frames, slot = (0 if own_face else 1), 1
         period = 1.0 / self.fps
         began = moved_at = time.monotonic()
-        last_t, stalled = 0.0, False
+        last_t, stalled = self.clock.now(), False
         while True:  # frame k due at began + k / fps; late ones are skipped, not made up
             delay = began + slot * period - time.monotonic()
             if delay < -period:
@@ -339,7 +393,7 @@ class LiveRuth:
                 self._stop(entry, prepared)
                 return
             t = self.clock.now()
-            if t > last_t:
+            if t != last_t:  # moving (a loop wraps back: still moving)
                 last_t, moved_at = t, time.monotonic()
             elif (self.sound is not None and not stalled
                   and time.monotonic() - moved_at > STALL_SECONDS):
@@ -348,8 +402,9 @@ class LiveRuth:
                           f"for {STALL_SECONDS} s; request {entry.request_id} goes on by the "
                           "system clock")
                 self.transport.use_system_clock()
-            self._show(entry.request_id, prepared, t)
-            frames += 1
+            if not own_face:
+                self._show(entry.request_id, prepared, t)
+                frames += 1
             if not self.clock.playing:
                 break
         entry.reply(self._event(entry, "finished", ("frames", frames),
@@ -363,13 +418,18 @@ class LiveRuth:
 
     def _stop(self, entry: Entry, prepared: Prepared) -> None:
         """Interrupted: clock and sound stop now, the face goes back to rest smoothly."""
-        t = self.transport.interrupt()
+        # interrupt() stopped the clock already; close() did not
+        t = self.transport.interrupt() if self.clock.playing else self.clock.now()
         by = self._interrupted_by
         latency = self.wall() - self._interrupt_at
+        rest = not (isinstance(entry.command, PlaySpan) and entry.command.own_face)
         entry.reply(self._event(entry, "interrupted", ("played", round(t, 4)),
                                 ("latency", round(latency, 4)),
-                                ("rest_in", REST_SECONDS),
+                                ("rest_in", REST_SECONDS if rest else 0.0),
                                 ("by", by.request_id if by is not None else None)))
+        if not rest:
+            self._set_frame(0, t, REST)
+            return
         start = np.array([getattr(self._frame.params, n) for n in PARAMETER_NAMES])
         began = time.monotonic()
         while (w := (time.monotonic() - began) / REST_SECONDS) < 1.0:

@@ -48,19 +48,20 @@ def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
         speech = synthesiser(utterance.markup)
         schedule = derive_schedule(utterance.markup, speech.utterance, AUDIO_NAME,
                                    voice=speech.voice)
-        return _prepared(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
+        return prepared_of(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
                          speech.warnings)
     if isinstance(utterance, Canned):
         schedule = load_schedule(utterance.folder / SCHEDULE_NAME)
         samples, rate = read_audio(utterance.folder / schedule.audio)
-        return _prepared(schedule, samples, rate)
+        return prepared_of(schedule, samples, rate)
     schedule = load_schedule(utterance.schedule)
     samples, rate = read_audio(utterance.audio)
-    return _prepared(schedule, samples, rate)
+    return prepared_of(schedule, samples, rate)
 
 
-def _prepared(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
-              markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
+def prepared_of(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
+                markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
+    """An animation ready to play from its schedule and sound (the face at 0 s evaluated)."""
     return Prepared(schedule, samples, rate, params_at(schedule, 0.0), markup, warnings)
 
 

@@ -9,8 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from ruth_engine.live.engine import REST_SECONDS, LiveRuth
+from ruth_engine.live.commands import Play, parse_command
+from ruth_engine.live.engine import REST_SECONDS, LiveRuth, PlaySpan
 from ruth_engine.live.events import LiveEvent, event_from_json
+from ruth_engine.live.prepare import prepare
+from ruth_engine.live.transport import Transport
 from live_fixtures import play_line
 
 
@@ -121,3 +124,45 @@ def _first(replies: Replies, request_id: int) -> LiveEvent:
             if event.request_id == request_id:
                 return event
         replies.kept.append(replies.events.get(timeout=5))
+
+
+class FakeTime:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def test_a_span_the_client_holds_plays_through_the_same_queue(tmp_path: Path) -> None:
+    """``play_span``, the editing window's entrance: a span of an animation it holds, on the
+    same queue, clock and events; a new span replaces what plays; with ``own_face`` the
+    display thread keeps the clock only (no frames, no blend to rest)."""
+    fake = FakeTime()
+    live = LiveRuth(synthesiser=no_festival, transport=Transport(source=fake),  # type: ignore[arg-type]
+                    warm_up=False)
+    try:
+        replies = Replies()
+        command = parse_command(play_line(tmp_path, "uh-huh"))
+        assert isinstance(command, Play)
+        prepared = prepare(command, no_festival)  # type: ignore[arg-type]
+        frames = live.latest_frame().index
+        looping = live.play_span(PlaySpan(prepared, 0.2, 0.6, loop=True, own_face=True), replies)
+        assert live.clock.playing and live.clock.now() == pytest.approx(0.2)  # started
+        assert replies.next(looping, "queued").command == "play"
+        assert replies.next(looping, "started").get("duration") == pytest.approx(0.4)
+        fake.t += 0.5
+        assert live.clock.now() == pytest.approx(0.3)  # wrapped back: 0.2 + (0.5 mod 0.4)
+        assert live.status()["playing"] == looping
+        assert live.latest_frame().index == frames  # its client draws the face
+
+        once = live.play_span(PlaySpan(prepared, 0.0, 0.25), replies)
+        stopped = replies.next(looping, "interrupted")
+        assert stopped.get("played") == pytest.approx(0.3) and stopped.get("rest_in") == 0.0
+        assert replies.next(once, "started") and live.clock.now() == pytest.approx(0.0)
+        fake.t += 1.0
+        done = replies.next(once, "finished")
+        assert done.t == pytest.approx(0.25) and done.get("frames") >= 1
+        assert live.latest_frame().request_id == once
+    finally:
+        live.close()

@@ -155,11 +155,17 @@ def test_play_selection_loops_and_a_click_stops_it(qtbot, fake_synth) -> None:  
         doc.set_selection((1.0, 2.0))
         wb.window.actions_by_name["loop"].setChecked(True)
         wb.window.actions_by_name["play_selection"].trigger()
+        # the editing window is a client of the pipeline ruth live runs: its span is the
+        # request playing there, on that pipeline's clock
+        status = pb.live.status()
+        assert status["state"] == "playing" and status["clock"] == "system"
         fake.t += 2.5
         pb.tick()
         assert doc.cursor == pytest.approx(1.5) and pb.playing
         wb.window.timeline.wave.vb.clicked.emit(3.0)
         assert not pb.playing and doc.cursor == 3.0
+        qtbot.waitUntil(lambda: pb.live.status()["state"] == "idle", timeout=5000)
+        assert doc.cursor == 3.0
     finally:
         close_workbench(wb)
 

@@ -1,11 +1,13 @@
-"""Sound output for the editing window: the real-time pipeline's own (``ruth_engine.live``).
+"""The editing window's real-time pipeline: the one ``ruth live`` runs (``ruth_engine.live``).
 
-There is one sound path in RUTH Workbench: the engine's :class:`~ruth_engine.live.output.
-SoundThread` (PulseAudio, else PortAudio, fed in 20 ms units) under a
-:class:`~ruth_engine.live.transport.Transport`, whose animation clock follows the sound
-actually heard. The editing window and ``ruth live`` (headless or windowed) both play
-through it; nothing here runs on a Qt thread or needs Qt. With no sound device the
-transport's clock is the system's.
+There is one real-time pipeline in RUTH Workbench: a :class:`~ruth_engine.live.engine.
+LiveRuth` (command queue, display thread) playing through a :class:`~ruth_engine.live.
+transport.Transport` (the engine's :class:`~ruth_engine.live.output.SoundThread`:
+PulseAudio, else PortAudio, fed in 20 ms units; the animation clock follows the sound
+actually heard). ``ruth live`` (headless or windowed) and the editing window are clients of
+it alike: the editing window plays a span of its document with ``LiveRuth.play_span`` and
+stops it with ``interrupt``. Nothing here runs on a Qt thread or needs Qt. With no sound
+device the transport's clock is the system's.
 
 Why PulseAudio's own API and not QAudioSink: see ``ruth_engine/live/pulse.py``
 (QAudioSink's count ran 0.25 s ahead of the sound heard).
@@ -14,6 +16,7 @@ Why PulseAudio's own API and not QAudioSink: see ``ruth_engine/live/pulse.py``
 from __future__ import annotations
 
 from ruth_engine.live.clock import TimeSource
+from ruth_engine.live.engine import LiveRuth
 from ruth_engine.live.output import SoundThread, open_sink, sound_server_present
 from ruth_engine.live.transport import Transport
 
@@ -32,4 +35,12 @@ def make_transport(time_source: TimeSource | None = None) -> Transport:
     return Transport(make_sound_output())
 
 
-__all__ = ["Transport", "make_sound_output", "make_transport", "sound_server_present"]
+def make_pipeline(time_source: TimeSource | None = None) -> LiveRuth:
+    """The editing window's LiveRuth, on :func:`make_transport`'s transport. It starts no
+    Festival (the window's documents are synthesised by the workbench's loader; a
+    ``synthesize`` sent to it would start one of its own)."""
+    return LiveRuth(transport=make_transport(time_source), warm_up=False)
+
+
+__all__ = ["LiveRuth", "Transport", "make_pipeline", "make_sound_output", "make_transport",
+           "sound_server_present"]

@@ -10,7 +10,7 @@ from ruth_engine.speech.voices import DEFAULT_VOICE
 from workbench.clock import TimeSource
 from workbench.document import Document
 from workbench.loader import Loader, SyncLoader
-from workbench.qt.audio import Transport, make_transport
+from workbench.qt.audio import Transport, make_pipeline
 from workbench.qt.model import QtDocument, ReplyBridge
 from workbench.qt.playback import Playback
 from workbench.qt.window import MainWindow
@@ -51,7 +51,7 @@ def build_workbench(voice: str = DEFAULT_VOICE, synthesiser: Synthesiser | None 
     loader: Loader | SyncLoader = (SyncLoader if sync else Loader)(bridge.deliver)
     synth = synthesiser if synthesiser is not None else FestivalSynthesiser(voice)
     session = Session(document, loader.submit, synth)
-    playback = Playback(qdoc, make_transport(time_source), qdoc)
+    playback = Playback(qdoc, make_pipeline(time_source), qdoc)
     window = MainWindow(qdoc, session, playback)
     window.statusBar().addPermanentWidget(QLabel(
         sound_label(playback.transport, time_source is not None)))

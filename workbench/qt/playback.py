@@ -1,8 +1,9 @@
-"""Playback: sound and clock are the real-time pipeline's transport
-(``ruth_engine.live.transport``, the one ``ruth live`` plays through): play asks it for a
-span of the loaded sound, stop interrupts it (the sound fades out over 30 ms). A QTimer
-reads the transport's animation clock and moves the cursor, so the viewport (and the
-footage) redraw from it.
+"""Playback: the editing window is one more client of the real-time pipeline that ``ruth
+live`` runs (``ruth_engine.live.engine.LiveRuth``: its queue, display thread, sound thread
+and animation clock). Play hands it a span of the document (its sound and its current
+schedule) with ``play_span``; stop is its ``interrupt`` (the sound fades out over 30 ms).
+A QTimer reads the pipeline's animation clock and moves the cursor, so the viewport (and
+the footage) redraw from it.
 
 With a sound output the clock's source is the time the sound has actually played; with
 none (no sound device) it is the system clock.
@@ -12,7 +13,9 @@ from __future__ import annotations
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
+from ruth_engine.live.engine import LiveRuth, PlaySpan
 from ruth_engine.live.output import SoundThread
+from ruth_engine.live.prepare import prepared_of
 from ruth_engine.live.transport import Transport
 from workbench.clock import AnimationClock
 from workbench.qt.model import QtDocument
@@ -23,11 +26,11 @@ FRAME_INTERVAL_MS = 16  # about 60 redraws a second
 class Playback(QObject):
     state = Signal(bool)  # playing
 
-    def __init__(self, qdoc: QtDocument, transport: Transport,
+    def __init__(self, qdoc: QtDocument, live: LiveRuth,
                  parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.qdoc = qdoc
-        self.transport = transport
+        self.live = live
         self.loop = False
         self._ticking = False
         self.timer = QTimer(self)
@@ -36,6 +39,10 @@ class Playback(QObject):
         self.timer.timeout.connect(self.tick)
         qdoc.cursor.connect(self._cursor_moved)
         qdoc.loaded.connect(lambda _: self.stop())
+
+    @property
+    def transport(self) -> Transport:
+        return self.live.transport
 
     @property
     def clock(self) -> AnimationClock:
@@ -80,19 +87,23 @@ class Playback(QObject):
 
     def close(self) -> None:
         self.stop()
-        self.transport.close()
+        self.live.close()
 
     def _start(self, start: float, end: float) -> None:
-        loaded = self.qdoc.document.loaded
+        doc = self.qdoc.document
+        loaded = doc.loaded
         if loaded is None or not end > start:
             return
-        self.transport.play(loaded.samples, loaded.sample_rate_hz, start, end, self.loop)
+        schedule = doc.driven_schedule() or loaded.schedule  # as edited, or as coded
+        prepared = prepared_of(schedule, loaded.samples, loaded.sample_rate_hz, loaded.markup)
+        # the window draws the face at its own cursor: the pipeline keeps the clock only
+        self.live.play_span(PlaySpan(prepared, start, end, self.loop, own_face=True))
         self.timer.start()
         self.state.emit(True)
         self.tick()
 
     def _halt(self) -> None:
-        self.transport.interrupt()
+        self.live.interrupt()  # the clock stops at once; the sound fades out
         self.timer.stop()
         self.state.emit(False)
 
