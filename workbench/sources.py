@@ -1,41 +1,41 @@
 """Where speech comes from: Festival from markup, or a saved schedule with its audio.
 
 Each function returns a job for the loader: a function of no arguments that builds a
-:class:`~workbench.document.Loaded` and runs on the loader thread.
+:class:`~workbench.document.Loaded` and runs on the loader thread. The strategies are the
+real-time pipeline's (``ruth_engine.live.prepare``, what ``ruth live``'s loader runs); only
+the pitch track is the workbench's own.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ruth_engine.audio import read_audio
-from ruth_engine.markup.model import Markup
-from ruth_engine.schedule.derive import derive_schedule
-from ruth_engine.schedule.io import load_schedule
+from ruth_engine.live.commands import Synthesize
+from ruth_engine.live.prepare import AUDIO_NAME, Prepared, load_saved, prepare
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
+from ruth_engine.markup.model import Markup
 from workbench.document import Loaded
 from workbench.loader import Job
 from workbench.sampled import pitch_track
-
-AUDIO_NAME = "speech.wav"  # what a synthesised document's schedule names as its audio
 
 __all__ = ["AUDIO_NAME", "FestivalSynthesiser", "Synthesiser", "schedule_file_job",
            "synthesis_job"]
 
 
+def _loaded(prepared: Prepared) -> Loaded:
+    """The pipeline's prepared animation as the workbench's document shows it (with its
+    pitch track)."""
+    return Loaded(prepared.schedule, prepared.samples, prepared.sample_rate_hz,
+                  pitch_track(prepared.samples, prepared.sample_rate_hz), prepared.markup,
+                  prepared.warnings)
+
+
 def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:
-    def job() -> Loaded:
-        speech = synthesiser(markup)
-        schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, voice=speech.voice)
-        return Loaded(schedule, speech.samples, speech.sample_rate_hz,
-                      pitch_track(speech.samples, speech.sample_rate_hz), markup, speech.warnings)
-    return job
+    """Festival from markup: the loader strategy ``ruth live``'s ``synthesize`` uses."""
+    return lambda: _loaded(prepare(Synthesize(markup), synthesiser))
 
 
 def schedule_file_job(path: Path) -> Job:
-    """A schedule.json and the audio it names (relative to the schedule's folder)."""
-    def job() -> Loaded:
-        schedule = load_schedule(path)
-        mono, rate = read_audio(path.parent / schedule.audio)
-        return Loaded(schedule, mono, rate, pitch_track(mono, rate))
-    return job
+    """A schedule.json and the audio it names (relative to the schedule's folder): the
+    loader strategy of ``ruth live``'s ``canned``."""
+    return lambda: _loaded(load_saved(path))

@@ -51,11 +51,16 @@ def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
         return prepared_of(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
                          speech.warnings)
     if isinstance(utterance, Canned):
-        schedule = load_schedule(utterance.folder / SCHEDULE_NAME)
-        samples, rate = read_audio(utterance.folder / schedule.audio)
-        return prepared_of(schedule, samples, rate)
-    schedule = load_schedule(utterance.schedule)
-    samples, rate = read_audio(utterance.audio)
+        return load_saved(utterance.folder / SCHEDULE_NAME)
+    return load_saved(utterance.schedule, utterance.audio)
+
+
+def load_saved(schedule_path: Path, audio: Path | None = None) -> Prepared:
+    """A saved animation: a schedule file and ``audio`` (default: the audio it names,
+    relative to the schedule's folder). The workbench opens a schedule file with it too."""
+    schedule = load_schedule(schedule_path)
+    samples, rate = read_audio(audio if audio is not None
+                               else schedule_path.parent / schedule.audio)
     return prepared_of(schedule, samples, rate)
 
 

@@ -12,7 +12,7 @@ import time
 import numpy as np
 from PySide6.QtCore import QCoreApplication, QTimer
 
-from workbench.clock import AnimationClock
+from ruth_engine.live.clock import AnimationClock
 from workbench.qt.audio import make_sound_output
 
 RATE = 16000

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from workbench.clock import AnimationClock
-from workbench.sound import TAIL_SECONDS, PlayedTime, SoundFeed, SoundPlayer, pcm16
+from ruth_engine.live.clock import AnimationClock
+from ruth_engine.live.sound import TAIL_SECONDS, PlayedTime, SoundFeed, SoundPlayer, pcm16
 
 RATE = 16000
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from workbench.clock import AnimationClock
+from ruth_engine.live.clock import AnimationClock
 
 
 class FakeTime:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from PySide6.QtWidgets import QLabel
 
 from ruth_engine.speech.voices import DEFAULT_VOICE
-from workbench.clock import TimeSource
+from ruth_engine.live.clock import TimeSource
 from workbench.document import Document
 from workbench.loader import Loader, SyncLoader
 from workbench.qt.audio import Transport, make_pipeline

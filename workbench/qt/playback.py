@@ -17,7 +17,7 @@ from ruth_engine.live.engine import LiveRuth, PlaySpan
 from ruth_engine.live.output import SoundThread
 from ruth_engine.live.prepare import prepared_of
 from ruth_engine.live.transport import Transport
-from workbench.clock import AnimationClock
+from ruth_engine.live.clock import AnimationClock
 from workbench.qt.model import QtDocument
 
 FRAME_INTERVAL_MS = 16  # about 60 redraws a second
