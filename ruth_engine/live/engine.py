@@ -406,6 +406,9 @@ class LiveRuth:
                 self._show(entry.request_id, prepared, t)
                 frames += 1
             if not self.clock.playing:
+                if self._generation != generation:  # stopped by an interrupt just now
+                    self._stop(entry, prepared)
+                    return
                 break
         entry.reply(self._event(entry, "finished", ("frames", frames),
                                 *((("clock", "system: the sound stalled"),) if stalled else ())))
