@@ -32,7 +32,7 @@ def make_transport(time_source: TimeSource | None = None) -> Transport:
     the system clock; ``time_source`` replaces both (tests), and then no sound is played."""
     if time_source is not None:
         return Transport(source=time_source)
-    return Transport(make_sound_output())
+    return Transport.open()  # as ruth live's window opens its sound
 
 
 def make_pipeline(time_source: TimeSource | None = None) -> LiveRuth:
