@@ -240,6 +240,8 @@ class LiveRuth:
             dropped = list(self._queue)
             self._queue.clear()
             self._wanted.clear()
+            for queued in dropped:  # prepared already and never to play: let its sound go
+                self._ready.pop(queued.request_id, None)
             self._interrupted_by = entry
             self._interrupt_at = self.wall()
             self._lock.notify_all()
