@@ -1,7 +1,9 @@
 """Where speech comes from: Festival from markup, or a saved schedule with its audio.
 
 Each function returns a job for the loader: a function of no arguments that builds a
-:class:`~workbench.document.Loaded` and runs on the loader thread.
+:class:`~workbench.document.Loaded` and runs on the loader thread. The strategies are the
+real-time pipeline's (``ruth_engine.live.prepare``, what ``ruth live``'s loader runs); only
+the pitch track is the workbench's own.
 """
 
 from __future__ import annotations
@@ -10,16 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ruth_engine.audio import read_audio
-from ruth_engine.markup.model import Markup
-from ruth_engine.schedule.derive import derive_schedule
-from ruth_engine.schedule.io import load_schedule
+from ruth_engine.live.commands import Synthesize
+from ruth_engine.live.prepare import AUDIO_NAME, Prepared, load_saved, prepare
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
+from ruth_engine.markup.model import Markup
 from workbench.document import Loaded
 from workbench.loader import Job
 from workbench.sampled import PITCH_STEP_S, Sampled, pitch_track
 
-AUDIO_NAME = "speech.wav"  # what a synthesised document's schedule names as its audio
 # Synthesised speech's pitch is tracked by the view (it costs more than Festival's answer).
 NO_PITCH = Sampled(0.0, PITCH_STEP_S, np.zeros(0))
 
@@ -27,19 +27,26 @@ __all__ = ["AUDIO_NAME", "FestivalSynthesiser", "Synthesiser", "schedule_file_jo
            "synthesis_job"]
 
 
+def _loaded(prepared: Prepared) -> Loaded:
+    """The pipeline's prepared animation as the workbench's document shows it (with its
+    pitch track)."""
+    return Loaded(prepared.schedule, prepared.samples, prepared.sample_rate_hz,
+                  pitch_track(prepared.samples, prepared.sample_rate_hz), prepared.markup,
+                  prepared.warnings)
+
+
 def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:
+    """Festival from markup: the loader strategy ``ruth live``'s ``synthesize`` uses
+    (the pitch track left to the view, after the face: it costs more than Festival's
+    answer)."""
     def job() -> Loaded:
-        speech = synthesiser(markup)
-        schedule = derive_schedule(markup, speech.utterance, AUDIO_NAME, voice=speech.voice)
-        return Loaded(schedule, speech.samples, speech.sample_rate_hz, NO_PITCH, markup,
-                      speech.warnings, pitch_deferred=True)
+        prepared = prepare(Synthesize(markup), synthesiser)
+        return Loaded(prepared.schedule, prepared.samples, prepared.sample_rate_hz, NO_PITCH,
+                      prepared.markup, prepared.warnings, pitch_deferred=True)
     return job
 
 
 def schedule_file_job(path: Path) -> Job:
-    """A schedule.json and the audio it names (relative to the schedule's folder)."""
-    def job() -> Loaded:
-        schedule = load_schedule(path)
-        mono, rate = read_audio(path.parent / schedule.audio)
-        return Loaded(schedule, mono, rate, pitch_track(mono, rate))
-    return job
+    """A schedule.json and the audio it names (relative to the schedule's folder): the
+    loader strategy of ``ruth live``'s ``canned``."""
+    return lambda: _loaded(load_saved(path))

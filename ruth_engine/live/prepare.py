@@ -48,19 +48,25 @@ def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
         speech = synthesiser(utterance.markup)
         schedule = derive_schedule(utterance.markup, speech.utterance, AUDIO_NAME,
                                    voice=speech.voice)
-        return _prepared(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
+        return prepared_of(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
                          speech.warnings)
     if isinstance(utterance, Canned):
-        schedule = load_schedule(utterance.folder / SCHEDULE_NAME)
-        samples, rate = read_audio(utterance.folder / schedule.audio)
-        return _prepared(schedule, samples, rate)
-    schedule = load_schedule(utterance.schedule)
-    samples, rate = read_audio(utterance.audio)
-    return _prepared(schedule, samples, rate)
+        return load_saved(utterance.folder / SCHEDULE_NAME)
+    return load_saved(utterance.schedule, utterance.audio)
 
 
-def _prepared(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
-              markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
+def load_saved(schedule_path: Path, audio: Path | None = None) -> Prepared:
+    """A saved animation: a schedule file and ``audio`` (default: the audio it names,
+    relative to the schedule's folder). The workbench opens a schedule file with it too."""
+    schedule = load_schedule(schedule_path)
+    samples, rate = read_audio(audio if audio is not None
+                               else schedule_path.parent / schedule.audio)
+    return prepared_of(schedule, samples, rate)
+
+
+def prepared_of(schedule: Schedule, samples: npt.NDArray[np.float32], rate: int,
+                markup: Markup | None = None, warnings: tuple[str, ...] = ()) -> Prepared:
+    """An animation ready to play from its schedule and sound (the face at 0 s evaluated)."""
     return Prepared(schedule, samples, rate, params_at(schedule, 0.0), markup, warnings)
 
 
