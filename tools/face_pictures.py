@@ -1,44 +1,70 @@
-"""Regenerate the pictures in docs/face.md: the neutral face and every deformation at 1.0.
+"""Regenerate the pictures in docs/face.md: the neutral face, every deformation at 1.0, and
+each action at its peak from the front, three-quarter and profile.
 
     .venv/bin/python tools/face_pictures.py
+    .venv/bin/python tools/face_pictures.py --actions-only --engine DIR --out DIR
+
+``--engine DIR`` renders with the engine (head, shaders) of another checkout, for "before"
+pictures: ``git archive REV | tar -x -C /tmp/before`` and pass ``--engine /tmp/before``.
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from ruth_engine.face.params import DEFORMATIONS, FaceParams  # noqa: E402
-from ruth_engine.render.offscreen import Offscreen  # noqa: E402
-from ruth_engine.render.png import write_png  # noqa: E402
-
 OUT = ROOT / "docs" / "images" / "face"
+VIEWS = ("front", "three-quarter", "profile")
+# Each action at its peak (docs/face.md, "Actions from every side"): name -> FaceParams keywords.
+ACTIONS: dict[str, dict[str, float]] = {
+    "neutral": {},
+    "brow_raise": {"brow_inner": 1.0, "brow_outer": 1.0},  # AU 1+2
+    "frown": {"frown": 1.0},  # AU 4
+    "smile": {"smile": 1.0},
+    "blink": {"blink": 1.0},
+    "nod": {"head_pitch": 12.0},  # the peak of a downward jog
+    "tongue_up": {"jaw": 0.5, "tongue_up": 1.0},  # t d l n with the jaw open
+}
 EXTRA = {  # poses worth a picture beside the deformations
-    "pose_nod_turn": FaceParams(head_pitch=12, head_yaw=-15, head_roll=6),
-    "pose_gaze": FaceParams(eye_yaw=20, eye_pitch=10),
-    "combo_speech_th": FaceParams(jaw=0.3, tongue_out=1.0),
-    "combo_speech_f": FaceParams(tuck_lower=1.0, raise_upper=0.4, jaw=0.1),
+    "pose_nod_turn": {"head_pitch": 12, "head_yaw": -15, "head_roll": 6},
+    "pose_gaze": {"eye_yaw": 20, "eye_pitch": 10},
+    "combo_speech_th": {"jaw": 0.3, "tongue_out": 1.0},
+    "combo_speech_f": {"tuck_lower": 1.0, "raise_upper": 0.4, "jaw": 0.1},
 }
 
 
 def main() -> int:
-    OUT.mkdir(parents=True, exist_ok=True)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=OUT, help="folder for the pictures")
+    ap.add_argument("--engine", type=Path, default=ROOT, help="checkout whose engine renders")
+    ap.add_argument("--actions-only", action="store_true", help="only the actions from every side")
+    args = ap.parse_args()
+    sys.path.insert(0, str(args.engine.resolve()))
+    from ruth_engine.face.params import DEFORMATIONS, FaceParams
+    from ruth_engine.render.offscreen import Offscreen
+    from ruth_engine.render.png import write_png
+
+    out: Path = args.out
+    (out / "actions").mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     big = Offscreen((480, 480), supersample=2)
     small = Offscreen((320, 320), supersample=2)
-    for view in ("front", "three-quarter", "profile"):
-        write_png(big.image(FaceParams(), view), OUT / f"neutral_{view}.png")
-    for name in DEFORMATIONS:
-        params = FaceParams(**{name: 1.0})
-        write_png(small.image(params, "front"), OUT / f"{name}.png")
-        write_png(small.image(params, "three-quarter"), OUT / f"{name}_tq.png")
-    for name, params in EXTRA.items():
-        write_png(small.image(params, "front"), OUT / f"{name}.png")
-    print(f"wrote pictures to {OUT} in {time.perf_counter() - t0:.1f} s")
+    for name, kw in ACTIONS.items():
+        for view in VIEWS:
+            write_png(small.image(FaceParams(**kw), view), out / "actions" / f"{name}_{view}.png")
+    if not args.actions_only:
+        for view in VIEWS:
+            write_png(big.image(FaceParams(), view), out / f"neutral_{view}.png")
+        for name in DEFORMATIONS:
+            params = FaceParams(**{name: 1.0})
+            write_png(small.image(params, "front"), out / f"{name}.png")
+            write_png(small.image(params, "three-quarter"), out / f"{name}_tq.png")
+        for name, kw in EXTRA.items():
+            write_png(small.image(FaceParams(**kw), "front"), out / f"{name}.png")
+    print(f"wrote pictures to {out} in {time.perf_counter() - t0:.1f} s")
     return 0
 
 

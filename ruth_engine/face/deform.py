@@ -46,12 +46,15 @@ def key_weights(model: HeadModel, values: F64) -> F64:
 _JAW = DEFORMATIONS.index("jaw")
 _TONGUE_UP = DEFORMATIONS.index("tongue_up")
 _TONGUE_OUT = DEFORMATIONS.index("tongue_out")
+_TUCK_LOWER = DEFORMATIONS.index("tuck_lower")
 
 
 def effective_values(params: FaceParams) -> F64:
     """The deformation values the keys are driven by (len(DEFORMATIONS),): the parameters,
     except that the tongue cannot both curl up to the palate and come out between the teeth,
     so ``tongue_out`` takes over from ``tongue_up`` (tongue_up * max(0, 1 - 2 tongue_out));
+    the lower lip cannot tuck under the upper incisors while the tongue lies out between
+    them, so ``tongue_out`` takes over from ``tuck_lower`` too (tuck_lower * (1 - tongue_out));
     and the jaw opens no further than its own full opening, however much of it tongue_out
     (which parts the jaw a little to let the tongue through) has already used. Every other
     deformation acts alone; with these rules any combination of extremes keeps the tongue,
@@ -65,6 +68,7 @@ def effective_deformations(raw: F64) -> F64:
     values: F64 = np.array(raw, dtype=np.float64)
     out = values[_TONGUE_OUT]
     values[_TONGUE_UP] *= max(0.0, 1.0 - 2.0 * out)
+    values[_TUCK_LOWER] *= max(0.0, 1.0 - out)
     used = TONGUE_OUT_JAW_DEG / JAW_OPEN_DEG * min(1.0, 4.0 * out)
     values[_JAW] = min(values[_JAW], 1.0 - used)
     return values

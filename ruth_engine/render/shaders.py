@@ -58,8 +58,8 @@ float edge(float f) {
     return smoothstep(-w, w, f);
 }
 
-void material(out vec3 albedo, out float spec, out float shine) {
-    spec = 0.08; shine = 12.0;
+void material(out vec3 albedo, out float spec, out float shine, out float warm) {
+    spec = 0.06; shine = 9.0; warm = 0.0;
     if (v_part == 0) {
         albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
         float lip = edge(v_f0.x);
@@ -72,7 +72,9 @@ void material(out vec3 albedo, out float spec, out float shine) {
         float hair = edge(v_f0.z);
         albedo = mix(albedo, HAIR, hair);
         spec = mix(spec, 0.18, hair); shine = mix(shine, 18.0, hair);
-        albedo = mix(albedo, CLOTH, edge(v_f0.w));
+        float cloth = edge(v_f0.w);
+        albedo = mix(albedo, CLOTH, cloth);
+        warm = (1.0 - inner) * (1.0 - hair) * (1.0 - cloth);
     } else if (v_part == 1) {
         float iris = edge(v_f1.y);
         float pupil = edge(v_f1.y - 22.0);
@@ -83,7 +85,9 @@ void material(out vec3 albedo, out float spec, out float shine) {
         albedo = mix(mix(SCLERA, ic, iris), PUPIL, pupil);
         spec = 1.0; shine = 45.0;  // a catchlight on the cornea
     } else if (v_part == 2) {
-        albedo = mix(SKIN, LASH, edge(v_f1.z));
+        float lash = edge(v_f1.z);
+        albedo = mix(SKIN, LASH, lash);
+        warm = 1.0 - lash;
     } else if (v_part == 3) {
         albedo = TEETH; spec = 0.3; shine = 40.0;
     } else if (v_part == 4) {
@@ -101,18 +105,28 @@ void main() {
     vec3 n = normalize(v_normal);
     vec3 v = normalize(-v_pos);
     vec3 albedo; float spec; float shine;
-    material(albedo, spec, shine);
+    float warm;
+    material(albedo, spec, shine, warm);
     // unit light directions (key above left, fill right, rim behind), folded at compile time
     const vec3 KEY = vec3(-0.49693, 0.54210, 0.67763);
     const vec3 FILL = vec3(0.79603, -0.09950, 0.59702);
     const vec3 RIM = vec3(0.30305, 0.50508, -0.80812);
     float nk = dot(n, KEY);
-    vec3 light = vec3(0.85, 0.816, 0.765) * max((nk + 0.5) * (1.0 / 1.5), 0.0)
+    float kw = max((nk + 0.5) * (1.0 / 1.5), 0.0);
+    vec3 light = vec3(0.85, 0.816, 0.765) * kw
                + vec3(0.2625, 0.287, 0.35) * max((dot(n, FILL) + 0.6) * (1.0 / 1.6), 0.0)
                + vec3(0.30, 0.30, 0.32);
+    // subsurface-like warmth: where the wrapped key reaches past the plain terminator, skin
+    // glows a little red instead of greying (light scattered under the skin)
+    light += warm * vec3(0.30, 0.07, 0.03) * (kw - max(nk, 0.0));
     vec3 c = albedo * light;
     float nh = max(dot(n, normalize(KEY + v)), 0.0);
     c += spec * pow(nh, shine) * vec3(1.0, 0.97, 0.92);
+    // a soft second lobe: skin's sheen, narrower and faint (soft specular, not vinyl)
+    c += warm * 0.045 * pow(nh, 40.0) * vec3(1.0, 0.97, 0.92);
+    if (v_part == 1) {  // a crisp catchlight on the cornea, and a faint one from the fill
+        c += 1.1 * pow(nh, 500.0) + 0.35 * pow(max(dot(n, normalize(FILL + v)), 0.0), 300.0);
+    }
     float f = 1.0 - max(dot(n, v), 0.0);
     c += (0.35 * f * f * f * max((dot(n, RIM) + 0.3) * (1.0 / 1.3), 0.0)) * vec3(0.9, 0.95, 1.0);
     // c^(1/1.1), the display curve, as a fit in sqrt(c), c, c^2 (within 1/255 on 0..1.3)

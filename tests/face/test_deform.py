@@ -27,7 +27,8 @@ def keys_of(name: str) -> list[float]:
 
 
 def test_model_is_about_4000_polygons_with_every_part() -> None:
-    assert 3500 <= MODEL.n_triangles <= 5000
+    # the paper's budget (about 4000) or a few times more (issue 12: form from every side)
+    assert 3500 <= MODEL.n_triangles <= 12000
     for part in Part:
         assert (MODEL.part == part).any(), part
     assert MODEL.deformations == DEFORMATIONS

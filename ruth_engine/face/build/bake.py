@@ -17,7 +17,7 @@ from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 2900
+SKIN_FACES = 4400
 GRID_STEP = 0.02 if os.environ.get("RUTH_BAKE_FAST") else 0.0125
 LO, HI = (-1.75, -2.72, -1.1), (1.75, 1.3, 1.12)
 

@@ -38,6 +38,8 @@ def importance(v: F) -> F:
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.3)  # hairline
+    w += 3.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
+    w += 1.5 * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))  # the hair's clumps
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
     w *= np.where(v[:, 1] < -1.5, 0.3, 1.0)
     return w

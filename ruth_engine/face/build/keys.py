@@ -153,10 +153,20 @@ def tuck_lower(m: Masks) -> Keys:
     return [(1.0, _vec(0.0, -0.004 * w - 0.008 * roll, -0.095 * w - 0.025 * roll, n))]
 
 
+# Per key: how far the tip rises, how far it comes forward (to just behind the upper incisors)
+# and how much narrower it gets. Seen from the front with the jaw open, the tongue's front
+# then stands as a pink wall from the lower teeth up to the upper ones, dark at its sides.
+TONGUE_UP_LIFT = {0.5: 0.115, 1.0: 0.17}
+TONGUE_UP_FORWARD = {0.5: 0.015, 1.0: 0.03}
+TONGUE_UP_NARROW = {0.5: 0.2, 1.0: 0.35}
+
+
 def tongue_up(m: Masks) -> Keys:
+    """The tip curls up to the ridge behind the upper teeth (t, d, l, n; two keys)."""
     e = m.a.extra * m.part(Part.TONGUE)
     n = len(m.x)
-    return [(0.5, _vec(0.0, 0.07 * e ** 1.5, -0.015 * e, n)), (1.0, _vec(0.0, 0.12 * e ** 1.5, -0.04 * e, n))]
+    return [(k, _vec(-TONGUE_UP_NARROW[k] * m.x * e, TONGUE_UP_LIFT[k] * e ** 1.5, TONGUE_UP_FORWARD[k] * e, n))
+            for k in TONGUE_UP_LIFT]
 
 
 TONGUE_OUT_JAW_DEG = L.TONGUE_OUT_JAW_DEG  # the jaw drops a little so the tongue passes between the teeth

@@ -20,7 +20,9 @@ def _mirror(p: F) -> F:
 
 
 def cranium(p: F) -> F:
-    return ellipsoid(p, (0.0, 0.22, -0.05), (0.76, 0.88, 0.86))
+    # a little shorter behind than in front of the ears, so the back of the head does not
+    # outweigh the face in profile
+    return ellipsoid(p, (0.0, 0.22, -0.01), (0.76, 0.88, 0.82))
 
 
 def face_mass(p: F) -> F:
@@ -28,31 +30,46 @@ def face_mass(p: F) -> F:
     d = cranium(p)
     d = smin(d, ellipsoid(p, (0.0, -0.14, 0.16), (0.66, 0.56, 0.6)), 0.2)
     # A short, round lower face: the jaw stays inside the cheeks' line and ends in a soft chin.
-    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.3), (0.46, 0.3, 0.44)), 0.2)  # jaw
+    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.3), (0.49, 0.3, 0.44)), 0.2)  # jaw
     d = smin(d, ellipsoid(m, (0.33, -0.24, 0.5), (0.29, 0.25, 0.27)), 0.16)  # full cheeks
-    d = smin(d, ellipsoid(p, (0.0, -0.67, 0.67), (0.2, 0.125, 0.17)), 0.14)  # chin
+    # cheekbones: a soft shelf below and outside the eyes, so the face turns a corner in
+    # three-quarter view instead of rounding off like a ball
+    d = smin(d, ellipsoid(m, (0.47, -0.15, 0.43), (0.2, 0.1, 0.19)), 0.12)
+    # the jaw line, from below the ear to the chin: an edge in profile and three-quarter view
+    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.21, -0.65, 0.46), 0.062), 0.22)
+    d = smin(d, ellipsoid(p, (0.0, -0.69, 0.71), (0.18, 0.12, 0.16)), 0.13)  # chin
     d = smin(d, ellipsoid(p, (0.0, -0.44, 0.565), (0.27, 0.18, 0.24)), 0.12)  # muzzle
-    d = smin(d, capsule(m, (0.1, 0.22, 0.69), (0.45, 0.24, 0.57), 0.09), 0.14)  # brow ridge
+    d = smin(d, capsule(m, (0.1, 0.22, 0.7), (0.45, 0.24, 0.57), 0.1), 0.14)  # brow ridge
+    # the brow ridge's middle (glabella), from which the nose's bridge springs in profile
+    d = smin(d, ellipsoid(p, (0.0, 0.16, 0.74), (0.16, 0.09, 0.07)), 0.1)
     return d
 
 
 def nose(p: F) -> F:
     m = _mirror(p)
-    d = capsule(p, (0.0, 0.03, 0.77), (0.0, -0.18, 0.88), 0.045)
+    d = capsule(p, (0.0, 0.1, 0.765), (0.0, -0.18, 0.885), 0.042)  # bridge, from the brow
     d = smin(d, ellipsoid(p, (0.0, -0.21, 0.895), (0.066, 0.058, 0.06)), 0.05)  # a small button tip
     d = smin(d, ellipsoid(m, (0.065, -0.245, 0.835), (0.05, 0.04, 0.05)), 0.045)
     return d
 
 
 def ears(p: F) -> F:
+    """Ears with form: a rim (helix) round a bowl, a ridge inside it (antihelix), a lobe
+    and a small flap (tragus) in front of the opening."""
     m = _mirror(p)
     q = m - np.array([0.75, -0.06, -0.06])
     # tilt the ear back a little and flare it from the head, so it shows from the front
     c, s = np.cos(0.42), np.sin(0.42)
     q = np.stack([q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c], axis=1)
-    outer = ellipsoid(q, (0.0, 0.0, 0.0), (0.07, 0.22, 0.14))
-    bowl = ellipsoid(q, (0.05, 0.0, 0.01), (0.05, 0.15, 0.09))
-    return smax(outer, -bowl, 0.03)
+    outer = ellipsoid(q, (0.0, 0.02, 0.0), (0.07, 0.2, 0.135))
+    outer = smin(outer, ellipsoid(q, (-0.005, -0.17, 0.02), (0.05, 0.07, 0.065)), 0.05)  # lobe
+    bowl = ellipsoid(q, (0.055, 0.03, 0.005), (0.05, 0.15, 0.095))
+    d = smax(outer, -bowl, 0.025)
+    d = smin(d, capsule(q, (0.02, 0.1, -0.03), (0.02, -0.06, 0.03), 0.025), 0.03)  # antihelix
+    concha = ellipsoid(q, (0.045, -0.04, 0.035), (0.04, 0.05, 0.04))
+    d = smax(d, -concha, 0.02)
+    d = smin(d, ellipsoid(q, (0.01, -0.06, 0.11), (0.03, 0.035, 0.025)), 0.02)  # tragus
+    return d
 
 
 def lips(p: F) -> F:
@@ -74,10 +91,16 @@ def _curved(p: F) -> F:
 
 def neck_and_shoulders(p: F) -> F:
     m = _mirror(p)
-    # A short, sturdy neck on high shoulders (a young person's, not a giraffe's).
-    d = capsule(p, (0.0, -0.45, -0.16), (0.0, -1.7, -0.2), 0.44)
-    d = smin(d, ellipsoid(m, (0.0, -0.92, -0.02), (0.36, 0.3, 0.36)), 0.16)  # throat
-    d = smin(d, capsule(m, (0.25, -1.72, -0.22), (1.3, -1.95, -0.28), 0.4), 0.45)  # shoulders
+    # A neck that leans forward a little from the shoulders and sits under the back of the
+    # skull, with the nape set in below it; the throat meets the jaw's underside in a fold.
+    d = capsule(p, (0.0, -0.5, -0.2), (0.0, -1.65, -0.12), 0.34)
+    d = smin(d, ellipsoid(p, (0.0, -1.0, 0.02), (0.28, 0.36, 0.3)), 0.14)  # throat
+    # the trapezius: a slope from the nape out to the shoulders, seen from the front
+    d = smin(d, capsule(m, (0.12, -1.05, -0.34), (0.85, -1.62, -0.3), 0.16), 0.3)
+    # the neck's long muscles, from behind the ears to the top of the breastbone: a V
+    # seen from the front that joins the neck to the head
+    d = smin(d, capsule(m, (0.5, -0.42, -0.16), (0.07, -1.38, 0.22), 0.085), 0.16)
+    d = smin(d, capsule(m, (0.25, -1.76, -0.22), (1.3, -1.97, -0.28), 0.38), 0.4)  # shoulders
     d = smin(d, ellipsoid(p, (0.0, -2.05, -0.12), (0.98, 0.5, 0.57)), 0.3)  # chest
     return d
 
@@ -102,7 +125,10 @@ def hair_height(p: F) -> F:
     # a fringe swept from a parting on the model's left: low over the right brow, with soft
     # broad scallops (low frequency, so the colour edge survives decimation)
     sweep = -0.15 + 0.2 * smoothstep(-0.5, 0.4, x) - 0.05 * np.exp(-(((x + 0.12) / 0.2) ** 2))
-    out: F = h + sweep * front
+    # the locks' tips: the hairline dips where a clump's crest meets it (low frequency, the
+    # same clumps the hair is cut into), so the fringe ends in locks, not a helmet's rim
+    tips = 0.07 * (clump_ridge(p) - 0.6) * smoothstep(0.2, 0.9, front)
+    out: F = h + sweep * front - tips
     return out
 
 
@@ -115,25 +141,33 @@ def cone(p: F, a: tuple[float, float, float], b: tuple[float, float, float], ra:
     return out
 
 
-# Locks of the fringe, root to tip, swept from a parting on the model's right.
-LOCKS = (
-    ((-0.25, 0.98, 0.35), (0.02, 0.5, 0.8)),
-    ((-0.1, 1.0, 0.3), (0.22, 0.48, 0.77)),
-    ((0.05, 1.0, 0.25), (0.42, 0.46, 0.67)),
-    ((0.2, 0.95, 0.2), (0.6, 0.36, 0.5)),
-    ((-0.3, 0.95, 0.35), (-0.2, 0.55, 0.77)),
-    ((-0.45, 0.85, 0.3), (-0.58, 0.42, 0.47)),
-)
 TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and the nape
-    ((0.0, 0.78, -0.3), (0.62, 0.3, 0.55)),
-    ((0.0, 0.32, -0.66), (0.52, 0.42, 0.25)),
+    ((0.0, 0.8, -0.24), (0.62, 0.3, 0.55)),
+    ((0.0, 0.32, -0.58), (0.52, 0.42, 0.25)),
     ((-0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
     ((0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
 )
 
 
+CROWN = (0.08, 0.86, -0.32)  # the whorl the hair's clumps radiate from
+CLUMPS = 15  # clumps round the head
+CLUMP_DEPTH = 0.038  # how deep the grooves between clumps are cut
+
+
+def clump_ridge(p: F) -> F:
+    """0 in the grooves between clumps of hair, 1 on their crests; the clumps radiate from
+    the crown with a slight twist, so the hair reads as combed locks rather than a cap."""
+    dx, dz = p[:, 0] - CROWN[0], p[:, 2] - CROWN[2]
+    rho = np.hypot(dx, dz)
+    phi = np.arctan2(dx, dz)
+    wave = 0.5 + 0.5 * np.cos(CLUMPS * phi + 1.5 * rho)
+    out: F = np.sqrt(wave) * smoothstep(0.08, 0.4, rho) + (1.0 - smoothstep(0.08, 0.4, rho))
+    return out
+
+
 def hair(p: F) -> F:
-    """Hair volume: a cap thickening towards the crown, and a side-swept fringe of locks."""
+    """Hair volume: a cap thickening towards the crown and a side-swept fringe, cut into
+    clumps radiating from the crown."""
     h = hair_height(p)
     # Thickness grows smoothly from nothing at the hairline, so that the hairline is a
     # clean colour edge rather than a shelf (shelves decimate into a ragged zigzag).
@@ -145,7 +179,8 @@ def hair(p: F) -> F:
     cap = cranium(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
-    return cap
+    out: F = cap + CLUMP_DEPTH * (1.0 - clump_ridge(p)) * grow
+    return out
 
 
 def mouth_opening(p: F) -> F:
