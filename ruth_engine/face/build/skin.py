@@ -36,8 +36,8 @@ def face_mass(p: F) -> F:
     # three-quarter view instead of rounding off like a ball
     d = smin(d, ellipsoid(m, (0.47, -0.15, 0.43), (0.2, 0.1, 0.19)), 0.12)
     # the jaw line, from below the ear to the chin: an edge in profile and three-quarter view
-    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.21, -0.65, 0.46), 0.062), 0.22)
-    d = smin(d, ellipsoid(p, (0.0, -0.69, 0.71), (0.18, 0.12, 0.16)), 0.13)  # chin
+    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.62, 0.4), 0.05), 0.2)
+    d = smin(d, ellipsoid(p, (0.0, -0.68, 0.68), (0.19, 0.125, 0.165)), 0.15)  # chin
     d = smin(d, ellipsoid(p, (0.0, -0.44, 0.565), (0.27, 0.18, 0.24)), 0.12)  # muzzle
     d = smin(d, capsule(m, (0.1, 0.22, 0.7), (0.45, 0.24, 0.57), 0.1), 0.14)  # brow ridge
     # the brow ridge's middle (glabella), from which the nose's bridge springs in profile
@@ -150,8 +150,8 @@ TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and th
 
 
 CROWN = (0.08, 0.86, -0.32)  # the whorl the hair's clumps radiate from
-CLUMPS = 15  # clumps round the head
-CLUMP_DEPTH = 0.038  # how deep the grooves between clumps are cut
+CLUMPS = 11  # clumps round the head
+CLUMP_DEPTH = 0.026  # how deep the grooves between clumps are cut
 
 
 def clump_ridge(p: F) -> F:
