@@ -1,5 +1,6 @@
 """Regenerate the pictures in docs/face.md: the neutral face, every deformation at 1.0, and
-each action at its peak from the front, three-quarter and profile.
+each action at its peak and each of the issue's viseme classes at its middle, from the front,
+three-quarter and profile.
 
     .venv/bin/python tools/face_pictures.py
     .venv/bin/python tools/face_pictures.py --actions-only --engine DIR --out DIR
@@ -28,7 +29,12 @@ ACTIONS: dict[str, dict[str, float]] = {
     "nod": {"head_pitch": 12.0},  # the peak of a downward jog
     "tongue_up": {"jaw": 0.5, "tongue_up": 1.0},  # t d l n with the jaw open
 }
-EXTRA = {  # poses worth a picture beside the deformations
+# The issue's viseme classes at their middle, as the lip model makes them
+# (ruth_engine.animate.poses.viseme_pose), from every side; "PP_smile" is p b m under a
+# smile underliner (smile 0.7): the lips must stay closed.
+VISEMES = ("PP", "FF", "TH", "DD", "ih", "aa", "ou", "CH")
+SMILE_UNDERLINER = 0.7
+EXTRA: dict[str, dict[str, float]] = {  # poses worth a picture beside the deformations
     "pose_nod_turn": {"head_pitch": 12, "head_yaw": -15, "head_roll": 6},
     "pose_gaze": {"eye_yaw": 20, "eye_pitch": 10},
     "combo_speech_th": {"jaw": 0.3, "tongue_out": 1.0},
@@ -43,6 +49,9 @@ def main() -> int:
     ap.add_argument("--actions-only", action="store_true", help="only the actions from every side")
     args = ap.parse_args()
     sys.path.insert(0, str(args.engine.resolve()))
+    from dataclasses import replace
+
+    from ruth_engine.animate.poses import viseme_pose
     from ruth_engine.face.params import DEFORMATIONS, FaceParams
     from ruth_engine.render.offscreen import Offscreen
     from ruth_engine.render.png import write_png
@@ -55,6 +64,11 @@ def main() -> int:
     for name, kw in ACTIONS.items():
         for view in VIEWS:
             write_png(small.image(FaceParams(**kw), view), out / "actions" / f"{name}_{view}.png")
+    poses = {f"viseme_{v}": viseme_pose(v) for v in VISEMES}
+    poses["viseme_PP_smile"] = replace(poses["viseme_PP"], smile=SMILE_UNDERLINER)
+    for name, params in poses.items():
+        for view in VIEWS:
+            write_png(small.image(params, view), out / "actions" / f"{name}_{view}.png")
     if not args.actions_only:
         for view in VIEWS:
             write_png(big.image(FaceParams(), view), out / f"neutral_{view}.png")
