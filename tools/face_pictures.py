@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "images" / "face"
 VIEWS = ("front", "three-quarter", "profile")
-# Each action at its peak (docs/face.md, "Actions from every side"): name -> FaceParams keywords.
+# Each action at its peak (docs/face.md, "Actions and visemes from every side"): keywords.
 ACTIONS: dict[str, dict[str, float]] = {
     "neutral": {},
     "brow_raise": {"brow_inner": 1.0, "brow_outer": 1.0},  # AU 1+2
