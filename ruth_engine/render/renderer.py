@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ruth_engine.face.deform import deform
-from ruth_engine.face.model import HeadModel, load_head
+from ruth_engine.face.model import HeadModel, Part, load_head
 from ruth_engine.face.params import FaceParams
 from ruth_engine.render import shaders
 from ruth_engine.render.camera import projection, view_matrix
@@ -22,25 +22,29 @@ class HeadRenderer:
         self.ctx = ctx
         self.model = model if model is not None else load_head()
         m = self.model
-        self._prog = ctx.program(vertex_shader=shaders.VERTEX, fragment_shader=shaders.FRAGMENT)
+        # One program per part (shaders.fragment), each drawing its own run of the index
+        # buffer: the skin first, the biggest occluder, then what lies on it or under it.
+        self._progs = [ctx.program(vertex_shader=shaders.VERTEX, fragment_shader=shaders.fragment(k))
+                       for k in range(shaders.PARTS)]
         self._pos = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
         self._nrm = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
-        static = np.concatenate([m.part[:, None].astype(np.float32), m.fields], axis=1)
-        self._static = ctx.buffer(np.ascontiguousarray(static, np.float32).tobytes())
-        self._ibo = ctx.buffer(np.ascontiguousarray(_front_to_back(m), np.uint32).tobytes())
-        self._vao = ctx.vertex_array(self._prog, [
+        self._static = ctx.buffer(np.ascontiguousarray(m.fields, np.float32).tobytes())
+        triangles, self._runs = _by_part(m)
+        self._ibo = ctx.buffer(np.ascontiguousarray(triangles, np.uint32).tobytes())
+        self._vaos = [ctx.vertex_array(prog, [
             (self._pos, "3f", "in_pos"),
             (self._nrm, "3f", "in_normal"),
-            (self._static, "1f 4f 4f", "in_part", "in_f0", "in_f1"),
-        ], index_buffer=self._ibo, index_element_size=4)
+            *_fields(self._static, prog),
+        ], index_buffer=self._ibo, index_element_size=4) for prog in self._progs]
         bprog = ctx.program(vertex_shader=shaders.BACKDROP_VERTEX,
                             fragment_shader=shaders.BACKDROP_FRAGMENT)
         self._backdrop = ctx.vertex_array(bprog, [(ctx.buffer(_grid_xy().tobytes()), "2f", "in_xy")],
                                           index_buffer=ctx.buffer(_grid_triangles().tobytes()),
                                           index_element_size=4)
 
-    def _uniform(self, name: str) -> moderngl.Uniform:
-        u = self._prog[name]
+    @staticmethod
+    def _uniform(prog: moderngl.Program, name: str) -> moderngl.Uniform:
+        u = prog[name]
         assert isinstance(u, moderngl.Uniform)
         return u
 
@@ -50,15 +54,19 @@ class HeadRenderer:
         self._pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
         self._nrm.write(np.ascontiguousarray(normals, np.float32).tobytes())
         w, h = fbo.size
-        self._uniform("u_view").write(view_matrix(view).T.tobytes())
-        self._uniform("u_proj").write(projection(w / h, view).T.tobytes())
+        view_bytes = view_matrix(view).T.tobytes()
+        proj_bytes = projection(w / h, view).T.tobytes()
+        for prog in self._progs:
+            self._uniform(prog, "u_view").write(view_bytes)
+            self._uniform(prog, "u_proj").write(proj_bytes)
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         # The head first, back faces culled (every part is wound outward), then the backdrop
         # at the far plane: the depth test drops its hidden pixels before they are shaded.
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        self._vao.render(moderngl.TRIANGLES)
+        for part, first, count in self._runs:
+            self._vaos[part].render(moderngl.TRIANGLES, vertices=count, first=first)
         self.ctx.disable(moderngl.CULL_FACE)
         self._backdrop.render(moderngl.TRIANGLES)
 
@@ -67,6 +75,17 @@ class HeadRenderer:
         """Deform the head by ``params`` (neutral when None) and draw it into ``fbo``."""
         pos, nrm = deform(self.model, params if params is not None else FaceParams())
         self.draw_geometry(fbo, pos, nrm, view)
+
+
+def _fields(static: moderngl.Buffer,
+            prog: moderngl.Program) -> list[tuple[moderngl.Buffer, str, *tuple[str, ...]]]:
+    """The static fields' buffer content for ``prog``: the field attributes it reads, the
+    others skipped (a part's shader compiles out the fields it does not use)."""
+    names = [a for a in ("in_f0", "in_f1") if a in prog]
+    if not names:
+        return []
+    fmt = " ".join("4f" if a in prog else "16x" for a in ("in_f0", "in_f1"))
+    return [(static, fmt, *names)]
 
 
 def _grid_xy() -> NDArray[np.float32]:
@@ -82,6 +101,25 @@ def _grid_triangles() -> NDArray[np.uint32]:
     a = (r * cols + c).ravel()
     quads = np.stack([a, a + 1, a + cols, a + 1, a + cols + 1, a + cols], 1)
     return np.ascontiguousarray(quads.reshape(-1), np.uint32)
+
+
+# The order the parts are drawn in: skin, then what lies on it (brows) or shows through it.
+DRAW_ORDER = (Part.SKIN, Part.BROW, Part.LID, Part.EYE, Part.TEETH, Part.TONGUE)
+
+
+def _by_part(m: HeadModel) -> tuple[NDArray[np.uint32], list[tuple[int, int, int]]]:
+    """The triangles grouped by part in DRAW_ORDER, front to back within each, and each
+    group's (part, first index, index count)."""
+    ordered = _front_to_back(m)
+    part = m.part[ordered[:, 0]]
+    groups, runs, first = [], [], 0
+    for p in DRAW_ORDER:
+        tris = ordered[part == p]
+        if len(tris):
+            groups.append(tris)
+            runs.append((int(p), first, 3 * len(tris)))
+            first += 3 * len(tris)
+    return np.concatenate(groups), runs
 
 
 def _front_to_back(m: HeadModel) -> NDArray[np.uint32]:

@@ -11,30 +11,33 @@ uniform mat4 u_view;
 uniform mat4 u_proj;
 in vec3 in_pos;
 in vec3 in_normal;
-in float in_part;
 in vec4 in_f0;
 in vec4 in_f1;
 out vec3 v_pos;
 out vec3 v_normal;
-flat out int v_part;
 out vec4 v_f0;
 out vec4 v_f1;
 void main() {
     vec4 p = u_view * vec4(in_pos, 1.0);
     v_pos = p.xyz;
     v_normal = mat3(u_view) * in_normal;
-    v_part = int(in_part + 0.5);
     v_f0 = in_f0;
     v_f1 = in_f1;
     gl_Position = u_proj * p;
 }
 """
 
+# One source, compiled once per part (``fragment(part)`` defines PART): llvmpipe runs every
+# branch of an `if` under a lane mask, so one shader for all parts would pay for the iris,
+# the lashes and the catchlights on every skin pixel. The renderer draws each part's
+# triangles with its own program.
 FRAGMENT = """
 #version 330
+#ifndef PART
+#define PART 0
+#endif
 in vec3 v_pos;
 in vec3 v_normal;
-flat in int v_part;
 in vec4 v_f0;  // lip, inner, hair, cloth
 in vec4 v_f1;  // blush, iris, lash, spare
 out vec4 f_color;
@@ -60,45 +63,41 @@ float edge(float f) {
 
 void material(out vec3 albedo, out float spec, out float shine, out float warm) {
     spec = 0.06; shine = 9.0; warm = 0.0;
-    if (v_part == 0) {
-        albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
-        float lip = edge(v_f0.x);
-        albedo = mix(albedo, LIP, lip);
-        spec = mix(spec, 0.25, lip); shine = mix(shine, 30.0, lip);
-        float inner = edge(v_f0.y);
-        float depth = max(v_f0.y, 0.0);
-        albedo = mix(albedo, MOUTH * exp(-depth * 12.0), inner);
-        spec *= 1.0 - inner;
-        float hair = edge(v_f0.z);
-        albedo = mix(albedo, HAIR, hair);
-        spec = mix(spec, 0.18, hair); shine = mix(shine, 18.0, hair);
-        float cloth = edge(v_f0.w);
-        albedo = mix(albedo, CLOTH, cloth);
-        warm = (1.0 - inner) * (1.0 - hair) * (1.0 - cloth);
-    } else if (v_part == 1) {
-        float iris = edge(v_f1.y);
-        float pupil = edge(v_f1.y - 22.0);
-        float t = clamp(v_f1.y / 22.0, 0.0, 1.0);
-        vec3 ic = mix(IRIS_OUT, IRIS_IN, smoothstep(0.1, 0.9, t));
-        // a dark limbal ring at the iris edge and soft bands across the iris: iris detail
-        ic *= mix(0.55, 1.0, smoothstep(0.0, 0.25, t)) * (0.92 + 0.08 * cos(v_f1.y * 0.9));
-        albedo = mix(mix(SCLERA, ic, iris), PUPIL, pupil);
-        spec = 1.0; shine = 45.0;  // a catchlight on the cornea
-    } else if (v_part == 2) {
-        float lash = edge(v_f1.z);
-        albedo = mix(SKIN, LASH, lash);
-        warm = 1.0 - lash;
-    } else if (v_part == 3) {
-        albedo = TEETH; spec = 0.3; shine = 40.0;
-    } else if (v_part == 4) {
-        albedo = TONGUE; spec = 0.2; shine = 25.0;
-    } else {
-        albedo = HAIR * 0.9;
-    }
-}
-
-float wrap(vec3 n, vec3 l, float w) {
-    return max((dot(n, l) + w) / (1.0 + w), 0.0);
+#if PART == 0
+    albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
+    float lip = edge(v_f0.x);
+    albedo = mix(albedo, LIP, lip);
+    spec = mix(spec, 0.25, lip); shine = mix(shine, 30.0, lip);
+    float inner = edge(v_f0.y);
+    float depth = max(v_f0.y, 0.0);
+    albedo = mix(albedo, MOUTH * exp(-depth * 12.0), inner);
+    spec *= 1.0 - inner;
+    float hair = edge(v_f0.z);
+    albedo = mix(albedo, HAIR, hair);
+    spec = mix(spec, 0.18, hair); shine = mix(shine, 18.0, hair);
+    float cloth = edge(v_f0.w);
+    albedo = mix(albedo, CLOTH, cloth);
+    warm = (1.0 - inner) * (1.0 - hair) * (1.0 - cloth);
+#elif PART == 1
+    float iris = edge(v_f1.y);
+    float pupil = edge(v_f1.y - 22.0);
+    float t = clamp(v_f1.y / 22.0, 0.0, 1.0);
+    vec3 ic = mix(IRIS_OUT, IRIS_IN, smoothstep(0.1, 0.9, t));
+    // a dark limbal ring at the iris edge and soft bands across the iris: iris detail
+    ic *= mix(0.55, 1.0, smoothstep(0.0, 0.25, t)) * (0.92 + 0.08 * cos(v_f1.y * 0.9));
+    albedo = mix(mix(SCLERA, ic, iris), PUPIL, pupil);
+    spec = 1.0; shine = 45.0;  // a catchlight on the cornea
+#elif PART == 2
+    float lash = edge(v_f1.z);
+    albedo = mix(SKIN, LASH, lash);
+    warm = 1.0 - lash;
+#elif PART == 3
+    albedo = TEETH; spec = 0.3; shine = 40.0;
+#elif PART == 4
+    albedo = TONGUE; spec = 0.2; shine = 25.0;
+#else
+    albedo = HAIR * 0.9;
+#endif
 }
 
 void main() {
@@ -112,28 +111,43 @@ void main() {
     const vec3 FILL = vec3(0.79603, -0.09950, 0.59702);
     const vec3 RIM = vec3(0.30305, 0.50508, -0.80812);
     float nk = dot(n, KEY);
-    float kw = max((nk + 0.5) * (1.0 / 1.5), 0.0);
+    float kw = max(nk * (1.0 / 1.5) + (0.5 / 1.5), 0.0);
     vec3 light = vec3(0.85, 0.816, 0.765) * kw
-               + vec3(0.2625, 0.287, 0.35) * max((dot(n, FILL) + 0.6) * (1.0 / 1.6), 0.0)
+               + vec3(0.2625, 0.287, 0.35) * max(dot(n, FILL) * (1.0 / 1.6) + (0.6 / 1.6), 0.0)
                + vec3(0.30, 0.30, 0.32);
+#if PART == 0 || PART == 2
     // subsurface-like warmth: where the wrapped key reaches past the plain terminator, skin
     // glows a little red instead of greying (light scattered under the skin)
-    light += warm * vec3(0.30, 0.07, 0.03) * (kw - max(nk, 0.0));
+    light += (warm * (kw - max(nk, 0.0))) * vec3(0.30, 0.07, 0.03);
+#endif
     vec3 c = albedo * light;
-    float nh = max(dot(n, normalize(KEY + v)), 0.0);
-    c += spec * pow(nh, shine) * vec3(1.0, 0.97, 0.92);
+    // the specular lobes as powers of one log2(n.h), shared
+    float lh = log2(max(dot(n, normalize(KEY + v)), 1e-6));
+#if PART == 0 || PART == 2
     // a soft second lobe: skin's sheen, narrower and faint (soft specular, not vinyl)
-    c += warm * 0.045 * pow(nh, 40.0) * vec3(1.0, 0.97, 0.92);
-    if (v_part == 1) {  // a crisp catchlight on the cornea, and a faint one from the fill
-        c += 1.1 * pow(nh, 500.0) + 0.35 * pow(max(dot(n, normalize(FILL + v)), 0.0), 300.0);
-    }
+    c += (spec * exp2(shine * lh) + warm * 0.045 * exp2(40.0 * lh)) * vec3(1.0, 0.97, 0.92);
+#else
+    c += (spec * exp2(shine * lh)) * vec3(1.0, 0.97, 0.92);
+#endif
+#if PART == 1
+    // a crisp catchlight on the cornea, and a faint one from the fill
+    c += 1.1 * exp2(500.0 * lh) + 0.35 * pow(max(dot(n, normalize(FILL + v)), 0.0), 300.0);
+#endif
     float f = 1.0 - max(dot(n, v), 0.0);
-    c += (0.35 * f * f * f * max((dot(n, RIM) + 0.3) * (1.0 / 1.3), 0.0)) * vec3(0.9, 0.95, 1.0);
+    c += (0.35 * f * f * f * max(dot(n, RIM) * (1.0 / 1.3) + (0.3 / 1.3), 0.0)) * vec3(0.9, 0.95, 1.0);
     // c^(1/1.1), the display curve, as a fit in sqrt(c), c, c^2 (within 1/255 on 0..1.3)
     c = max(c, 0.0);
     f_color = vec4(0.094047 * sqrt(c) + c * (0.954343 - 0.047569 * c), 1.0);
 }
 """
+
+PARTS = 6  # Part.SKIN .. Part.BROW
+
+
+def fragment(part: int) -> str:
+    """FRAGMENT for the triangles of one part (ruth_engine.face.model.Part)."""
+    return FRAGMENT.replace("#version 330\n", f"#version 330\n#define PART {int(part)}\n", 1)
+
 
 # The backdrop: a vertical gradient with a soft vignette, evaluated per vertex on a coarse
 # grid (BACKDROP_GRID) and interpolated, so each pixel costs one varying and no arithmetic;
