@@ -24,19 +24,27 @@ F32 = NDArray[np.float32]
 F64 = NDArray[np.float64]
 
 
+@lru_cache(maxsize=4)
+def _key_table(model: HeadModel) -> tuple[NDArray[np.int64], F64, F64, F64, NDArray[np.bool_]]:
+    """What key_weights needs of the model, made once: each key's deformation index, its
+    value t, the previous and next key values of its deformation, whether a next one exists."""
+    index = np.array([DEFORMATIONS.index(model.deformations[i]) for i in model.key_deformation], np.int64)
+    t = model.key_value.astype(np.float64)
+    same_prev = np.r_[False, model.key_deformation[1:] == model.key_deformation[:-1]]
+    same_next = np.r_[model.key_deformation[:-1] == model.key_deformation[1:], False]
+    t_prev = np.where(same_prev, np.r_[0.0, t[:-1]], 0.0)
+    t_next = np.where(same_next, np.r_[t[1:], 2.0], 2.0)
+    return index, t, t_prev, t_next, same_next
+
+
 def key_weights(model: HeadModel, values: F64) -> F64:
     """Weight of each key for deformation values (len(DEFORMATIONS),): shape (n_keys,).
 
     For deformation d with keys at t_1 < ... < t_K = 1 (and an implicit zero key at 0),
     key k's weight is the hat function rising on [t_{k-1}, t_k] and falling on [t_k, t_{k+1}].
     """
-    index = np.array([DEFORMATIONS.index(model.deformations[i]) for i in model.key_deformation], np.int64)
+    index, t, t_prev, t_next, same_next = _key_table(model)
     p = np.clip(values[index], 0.0, 1.0)
-    t = model.key_value.astype(np.float64)
-    same_prev = np.r_[False, model.key_deformation[1:] == model.key_deformation[:-1]]
-    same_next = np.r_[model.key_deformation[:-1] == model.key_deformation[1:], False]
-    t_prev = np.where(same_prev, np.r_[0.0, t[:-1]], 0.0)
-    t_next = np.where(same_next, np.r_[t[1:], 2.0], 2.0)
     rise = (p - t_prev) / (t - t_prev)
     fall = np.where(same_next, (t_next - p) / (t_next - t), 1.0)
     w: F64 = np.clip(np.minimum(rise, fall), 0.0, 1.0)
@@ -74,16 +82,26 @@ def effective_deformations(raw: F64) -> F64:
     return values
 
 
+@lru_cache(maxsize=4)
+def _flat_keys(model: HeadModel) -> tuple[F32, F32]:
+    """The key offsets and normal offsets as (n_keys, n_vertices * 3) matrices."""
+    k = len(model.key_value)
+    return (np.ascontiguousarray(model.key_offsets.reshape(k, -1), np.float32),
+            np.ascontiguousarray(model.key_normal_offsets.reshape(k, -1), np.float32))
+
+
 def blend(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
     """Positions and (unnormalised) normals after the keyed deformations only."""
     w = key_weights(model, effective_values(params))
     active = np.nonzero(w > 0.0)[0]
-    pos = model.positions.copy()
-    nrm = model.normals.copy()
-    if len(active):
-        wa = w[active].astype(np.float32)
-        pos += np.tensordot(wa, model.key_offsets[active], axes=1)
-        nrm += np.tensordot(wa, model.key_normal_offsets[active], axes=1)
+    if not len(active):
+        return model.positions.copy(), model.normals.copy()
+    wa = w[active].astype(np.float32)
+    offsets, normal_offsets = _flat_keys(model)
+    pos = (wa @ offsets[active]).reshape(-1, 3)
+    pos += model.positions
+    nrm = (wa @ normal_offsets[active]).reshape(-1, 3)
+    nrm += model.normals
     return pos, nrm
 
 
@@ -123,24 +141,34 @@ def lid_groups(model: HeadModel) -> tuple[tuple[int, NDArray[np.int64], bool], .
     return tuple(groups)
 
 
+@lru_cache(maxsize=4)
+def _eye_vertices(model: HeadModel) -> tuple[NDArray[np.int64] | slice, ...]:
+    """Each eye's vertices: a slice where they are contiguous (as baked), else indices."""
+    out: list[NDArray[np.int64] | slice] = []
+    for e in range(2):
+        idx = np.nonzero(model.eye_index == e)[0]
+        contiguous = len(idx) and idx[-1] - idx[0] + 1 == len(idx)
+        out.append(slice(int(idx[0]), int(idx[-1]) + 1) if contiguous else idx)
+    return tuple(out)
+
+
 def turn_eyes(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> None:
     if params.eye_yaw == 0.0 and params.eye_pitch == 0.0:
         return
-    rot = euler(-params.eye_pitch, params.eye_yaw, 0.0).astype(np.float32)
-    for e in range(2):
-        sel = model.eye_index == e
+    rot = euler(-params.eye_pitch, params.eye_yaw, 0.0).astype(np.float32).T
+    for e, sel in enumerate(_eye_vertices(model)):
         c = model.eye_centres[e]
-        pos[sel] = (pos[sel] - c) @ rot.T + c
-        nrm[sel] = nrm[sel] @ rot.T
+        pos[sel] = (pos[sel] - c) @ rot + c
+        nrm[sel] = nrm[sel] @ rot
     if params.eye_pitch == 0.0:
         return
-    rots = {upper: euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32)
+    rots = {upper: euler(-params.eye_pitch * follow, 0.0, 0.0).astype(np.float32).T
             for upper, follow in ((True, LID_FOLLOW_UPPER), (False, LID_FOLLOW_LOWER))}
     for e, idx, upper in lid_groups(model):
         lid_rot = rots[upper]
         c = model.eye_centres[e]
-        pos[idx] = (pos[idx] - c) @ lid_rot.T + c
-        nrm[idx] = nrm[idx] @ lid_rot.T
+        pos[idx] = (pos[idx] - c) @ lid_rot + c
+        nrm[idx] = nrm[idx] @ lid_rot
 
 
 def move_head(model: HeadModel, pos: F32, nrm: F32, params: FaceParams) -> tuple[F32, F32]:
@@ -161,5 +189,6 @@ def deform(model: HeadModel, params: FaceParams) -> tuple[F32, F32]:
     pos, nrm = blend(model, params)
     turn_eyes(model, pos, nrm, params)
     pos, nrm = move_head(model, pos, nrm, params)
-    nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-12)
+    length = np.sqrt(np.einsum("ij,ij->i", nrm, nrm))
+    nrm /= np.maximum(length, 1e-12)[:, None]
     return pos, nrm
