@@ -26,6 +26,7 @@ class HeadRenderer:
         # buffer: the skin first, the biggest occluder, then what lies on it or under it.
         self._progs = [ctx.program(vertex_shader=shaders.VERTEX, fragment_shader=shaders.fragment(k))
                        for k in range(shaders.PARTS)]
+        self._camera: tuple[str, int, int] | None = None  # the view and size last drawn
         self._pos = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
         self._nrm = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
         self._static = ctx.buffer(np.ascontiguousarray(m.fields, np.float32).tobytes())
@@ -51,14 +52,17 @@ class HeadRenderer:
     def draw_geometry(self, fbo: moderngl.Framebuffer, positions: NDArray[np.float32],
                       normals: NDArray[np.float32], view: str = "front") -> None:
         """Draw given vertex positions and normals, each (n_vertices, 3)."""
-        self._pos.write(np.ascontiguousarray(positions, np.float32).tobytes())
-        self._nrm.write(np.ascontiguousarray(normals, np.float32).tobytes())
+        self._pos.write(np.ascontiguousarray(positions, np.float32))
+        self._nrm.write(np.ascontiguousarray(normals, np.float32))
         w, h = fbo.size
-        view_bytes = view_matrix(view).T.tobytes()
-        proj_bytes = projection(w / h, view).T.tobytes()
-        for prog in self._progs:
-            self._uniform(prog, "u_view").write(view_bytes)
-            self._uniform(prog, "u_proj").write(proj_bytes)
+        camera = (view, w, h)
+        if camera != self._camera:  # the programs keep their uniforms from frame to frame
+            view_bytes = view_matrix(view).T.tobytes()
+            proj_bytes = projection(w / h, view).T.tobytes()
+            for prog in self._progs:
+                self._uniform(prog, "u_view").write(view_bytes)
+                self._uniform(prog, "u_proj").write(proj_bytes)
+            self._camera = camera
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
