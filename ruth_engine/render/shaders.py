@@ -121,11 +121,18 @@ void main() {
     light += (warm * (kw - max(nk, 0.0))) * vec3(0.30, 0.07, 0.03);
 #endif
     vec3 c = albedo * light;
-    // the specular lobes as powers of one log2(n.h), shared
-    float lh = log2(max(dot(n, normalize(KEY + v)), 1e-6));
+    // the specular lobe (and the cornea's catchlight) as powers of one log2(n.h)
+    float nh = max(dot(n, normalize(KEY + v)), 1e-6);
+    float lh = log2(nh);
 #if PART == 0 || PART == 2
-    // a soft second lobe: skin's sheen, narrower and faint (soft specular, not vinyl)
-    c += (spec * exp2(shine * lh) + warm * 0.045 * exp2(40.0 * lh)) * vec3(1.0, 0.97, 0.92);
+    // a soft second lobe: skin's sheen, narrower and faint (soft specular, not vinyl);
+    // n.h^40 by squaring, one exp2 fewer
+    float p40 = nh * nh;
+    p40 *= p40 * nh;  // ^5
+    p40 *= p40;
+    p40 *= p40;
+    p40 *= p40;
+    c += (spec * exp2(shine * lh) + warm * 0.045 * p40) * vec3(1.0, 0.97, 0.92);
 #else
     c += (spec * exp2(shine * lh)) * vec3(1.0, 0.97, 0.92);
 #endif
