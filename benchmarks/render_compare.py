@@ -101,6 +101,8 @@ def main() -> int:
               f"{medians[label] / audio:.3f} x audio; "
               f"CPU median {statistics.median(cpus[label]):.2f} s; "
               f"bare renderer {bare[label]:.0f} frames/s")
+        print(f"       runs, wall / CPU s: "
+              + ", ".join(f"{t:.2f} / {c:.2f}" for t, c in zip(ts, cpus[label])))
     print(f"after / before: wall {medians['after'] / medians['before']:.3f}, CPU "
           f"{statistics.median(cpus['after']) / statistics.median(cpus['before']):.3f}")
     return 0
