@@ -405,26 +405,42 @@ class Document:
     def _edited(self, tiers: TierSet) -> None:
         self.cancel_requests()  # whatever is in flight says what the tiers no longer hold
         self.speech_problems = ()  # said of an earlier version; asked again below
-        checked = self._set_tiers(tiers)
+        checked, markup_changed = self._take_tiers(tiers)
+        # The speech is asked for before the views hear of the edit: Festival works while
+        # the rows are drawn again (the request does not wait for the drawing).
+        if checked.valid and checked.markup is not None and \
+                (checked.markup != self._spoken or self.coded):
+            # (coded times moved with the markup the same: the prediction is timed anew)
+            self.markup_edited.emit(checked.markup)
+        self._announce_tiers(markup_changed)
         if not checked.valid:
             count = sum(not p.is_note for p in checked.problems)
             self.status_changed.emit(f"{count} problem(s) in the annotation: "
                                      "the last good speech stays")
-        elif checked.markup is not None and (checked.markup != self._spoken or self.coded):
-            # (coded times moved with the markup the same: the prediction is timed anew)
-            self.markup_edited.emit(checked.markup)
 
     def _set_tiers(self, tiers: TierSet | None, adopt: bool = True) -> Checked:
+        checked, markup_changed = self._take_tiers(tiers, adopt)
+        self._announce_tiers(markup_changed)
+        return checked
+
+    def _take_tiers(self, tiers: TierSet | None, adopt: bool = True) -> tuple[Checked, bool]:
+        """The document's state from ``tiers`` (checked), no view told yet; and whether the
+        markup changed."""
         checked = Checked(None, ()) if tiers is None else \
             check_tiers(tiers, self.template, self._base)
         self.tiers, self._checked_problems = tiers, checked.problems
         self.problems = self._checked_problems + self.speech_problems  # before the views hear
-        if adopt and checked.markup is not None and checked.markup != self.markup:
+        markup_changed = adopt and checked.markup is not None and checked.markup != self.markup
+        if markup_changed:
             self.markup = checked.markup
+        return checked, markup_changed
+
+    def _announce_tiers(self, markup_changed: bool) -> None:
+        """Tell the views of the tiers (and the markup) as they are now."""
+        if markup_changed:
             self.markup_changed.emit(self.markup)
-        self.tiers_changed.emit(tiers)
+        self.tiers_changed.emit(self.tiers)
         self._publish_problems()
-        return checked
 
     def cancel_requests(self) -> None:
         """Make the request in flight stale (its reply will be dropped)."""
