@@ -58,12 +58,16 @@ class TierRows:
         self.plot = plot
         self.names: tuple[str, ...] = ()
         self._lines: list[Any] = []  # the lines between rows (redrawn when the names change)
-        self._rows: dict[int, list[Any]] = {}  # row -> its boundaries, points and envelopes
+        # row -> its curves (boundaries, points, envelopes), kept and reused: an item added
+        # to or taken from the plot repaints the whole view (pyqtgraph's new item is
+        # unbounded at first), new data in a kept item repaints its row
+        self._rows: dict[int, list[Any]] = {}
         self._drawn: dict[int, Any] = {}  # row -> what it was drawn from (tier, envelopes)
         self._problems: list[Any] = []
         self._chosen: list[Any] = []
         self._texts: dict[int, list[Any]] = {}  # row -> its pg.TextItems, kept and reused
         self._used = 0
+        self._curves_used = 0
         self.problem_boxes: list[tuple[str, QGraphicsRectItem]] = []
 
     def row_of(self, name: str) -> int | None:
@@ -88,9 +92,8 @@ class TierRows:
             drawn = (tier, shapes)
             if self._drawn.get(row) == drawn:
                 continue
-            self._clear_row(row)
             self._drawn[row] = drawn
-            self._used = 0
+            self._used = self._curves_used = 0
             for e in shapes:
                 self._envelope(row, _channel(tier.name), e)
             ink = DERIVED_INK if tier.name in DERIVED else INK
@@ -99,6 +102,8 @@ class TierRows:
             else:
                 self._points(row, tier.items, ink)
             for item in self._texts.get(row, [])[self._used:]:
+                item.setVisible(False)
+            for item in self._rows.get(row, [])[self._curves_used:]:
                 item.setVisible(False)
         self.plot.setYRange(0, max(1, len(self.names)), padding=0)
 
@@ -132,13 +137,26 @@ class TierRows:
         item.setPos(x, y)
         self._used += 1
 
+    def _curve(self, row: int, x: Any, y: Any, **style: Any) -> None:
+        """A curve of the row from its pool (``style``: every option that differs between
+        the row's kinds of curve, so that a kept item takes none of its last use's)."""
+        pool = self._rows.setdefault(row, [])
+        if self._curves_used < len(pool):
+            item = pool[self._curves_used]
+            item.setData(x, y, **style)
+            item.setVisible(True)
+        else:
+            self._add(pool, pg.PlotDataItem(x, y, **style))
+        self._curves_used += 1
+
     def _segments(self, row: int, xs: list[float], y0: float, y1: float, color: QColor,
                   width: float) -> None:
         if not xs:
             return
         x = np.repeat(np.asarray(xs, np.float64), 2)  # (2 n,)
         y = np.tile(np.array([y0, y1], np.float64), len(xs))  # (2 n,)
-        self._add(self._rows[row], pg.PlotDataItem(x, y, connect="pairs", pen=pg.mkPen(color, width=width)))
+        self._curve(row, x, y, connect="pairs", pen=pg.mkPen(color, width=width),
+                    fillLevel=None, brush=None)
 
     def _intervals(self, row: int, items: tuple[Interval, ...], ink: QColor) -> None:
         edges = sorted({e for it in items for e in (it.start, it.end)})
@@ -157,56 +175,74 @@ class TierRows:
         top = base - 0.85 * max(0.15, min(1.0, e.intensity))
         fill = ENVELOPE_FILL.get(channel, ROW_LINE)
         edge = QColor(fill.red(), fill.green(), fill.blue(), 150)
-        self._add(self._rows[row], pg.PlotDataItem(
-            [e.start, e.peak_start, e.peak_end, e.end], [base, top, top, base],
-            pen=pg.mkPen(edge, width=1), fillLevel=base, brush=pg.mkBrush(fill)))
+        self._curve(row, np.array([e.start, e.peak_start, e.peak_end, e.end]),
+                    np.array([base, top, top, base]), connect="all",
+                    pen=pg.mkPen(edge, width=1), fillLevel=base, brush=pg.mkBrush(fill))
 
     # -- problems and the chosen item -------------------------------------------------------
 
     def draw_problems(self, problems: tuple[TierProblem, ...], seconds_per_px: float) -> None:
-        self._clear(self._problems)
         self.problem_boxes = []
+        used = 0
         for problem in problems:
             row = self.row_of(problem.tier)
             if row is None:
                 continue
             note = problem.is_note  # what RUTH does instead of a label: amber, not red
+            box = self._pooled(self._problems, used)
+            used += 1
             if problem.is_fit:  # a word that did not fit the recording: violet, dashed
-                box = self._box(row, problem.start, problem.end, seconds_per_px, FIT, 2.0,
-                                FIT_FILL, z=14)
+                self._box(box, row, problem.start, problem.end, seconds_per_px, FIT, 2.0,
+                          FIT_FILL, z=14)
                 box.setPen(pg.mkPen(FIT, width=2.0, style=Qt.PenStyle.DashLine))
                 box.setToolTip(f"{problem.where()}: the recording does not fit "
                                f"{problem.message} (aligned as you chose: File ▸ Alignment…)")
             else:
-                box = self._box(row, problem.start, problem.end, seconds_per_px,
-                                NOTE if note else PROBLEM, 1.5 if note else 2.0,
-                                NOTE_FILL if note else PROBLEM_FILL, z=14 if note else 15)
+                self._box(box, row, problem.start, problem.end, seconds_per_px,
+                          NOTE if note else PROBLEM, 1.5 if note else 2.0,
+                          NOTE_FILL if note else PROBLEM_FILL, z=14 if note else 15)
                 box.setToolTip(f"{problem.where()}: {'note: ' if note else ''}{problem.message}")
-            self._add(self._problems, box)
             self.problem_boxes.append((problem.tier, box))
+        for box in self._problems[used:]:
+            box.setVisible(False)
 
     def draw_chosen(self, row: int | None, span: tuple[float, float] | None,
                     extent: tuple[float, float], seconds_per_px: float) -> None:
-        self._clear(self._chosen)
+        band, box = self._pooled(self._chosen, 0), self._pooled(self._chosen, 1)
         if row is None:
+            band.setVisible(False)
+            box.setVisible(False)
             return
-        band = QGraphicsRectItem(QRectF(extent[0], row, extent[1] - extent[0], 1.0))
+        band.setRect(QRectF(extent[0], row, extent[1] - extent[0], 1.0))
         band.setPen(QPen(QColor(0, 0, 0, 0)))
         band.setBrush(QBrush(CURRENT_ROW))
         band.setZValue(-20)
-        self._add(self._chosen, band)
+        band.setVisible(True)
         if span is not None:
-            self._add(self._chosen, self._box(row, span[0], span[1], seconds_per_px,
-                                              QColor(40, 100, 230), 1.5, CHOSEN, z=-5))
+            self._box(box, row, span[0], span[1], seconds_per_px, QColor(40, 100, 230), 1.5,
+                      CHOSEN, z=-5)
+        else:
+            box.setVisible(False)
 
-    def _box(self, row: int, start: float, end: float, seconds_per_px: float, color: QColor,
-             width: float, fill: QColor, z: float) -> QGraphicsRectItem:
+    def _pooled(self, pool: list[Any], k: int) -> QGraphicsRectItem:
+        """Box ``k`` of ``pool``, made and added to the plot when there is none yet (kept
+        afterwards, hidden when unused: see ``_rows``)."""
+        while len(pool) <= k:
+            item = QGraphicsRectItem()
+            item.setVisible(False)
+            self._add(pool, item)
+        box: QGraphicsRectItem = pool[k]
+        return box
+
+    def _box(self, box: QGraphicsRectItem, row: int, start: float, end: float,
+             seconds_per_px: float, color: QColor, width: float, fill: QColor, z: float) -> None:
         if end - start < 2 * POINT_HALF_WIDTH_PX * seconds_per_px:
             half = POINT_HALF_WIDTH_PX * seconds_per_px
             mid = (start + end) / 2
             start, end = mid - half, mid + half
-        box = QGraphicsRectItem(QRectF(start, row + 0.06, end - start, 0.88))
+        box.setRect(QRectF(start, row + 0.06, end - start, 0.88))
         box.setPen(pg.mkPen(color, width=width))
         box.setBrush(QBrush(fill))
         box.setZValue(z)
-        return box
+        box.setToolTip("")
+        box.setVisible(True)
