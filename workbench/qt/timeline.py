@@ -4,6 +4,7 @@ tiers are edited in place (``workbench.qt.tieredit``)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pyqtgraph as pg
@@ -32,6 +33,13 @@ PITCH = QColor(30, 90, 220)
 SCROLL_STEPS_PER_S = 1000  # the scrollbar moves in milliseconds
 
 pg.setConfigOptions(foreground="k", antialias=True)
+
+# (key, work, wait): do ``work`` now, or after the new face is painted (workbench.qt.facefirst)
+Later = Callable[[str, Callable[[], None], bool], None]
+
+
+def _at_once(_key: str, work: Callable[[], None], _wait: bool) -> None:
+    work()
 
 
 def tier_font() -> QFont:
@@ -95,8 +103,11 @@ class TimelineView(QWidget):
         self.wave.setYRange(-1, 1, padding=0.05)
         self.pitch.setYRange(50, 300, padding=0)
         self.wave.vb.sigXRangeChanged.connect(self._range_changed)
-        qdoc.loaded.connect(self._show)
-        qdoc.tiers.connect(self._show_tiers)
+        # the re-layout of a new result: at once, or after the face on its way is painted
+        # (the window sets this: workbench.qt.facefirst)
+        self.later: Later = _at_once
+        qdoc.loaded.connect(self._loaded)
+        qdoc.tiers.connect(self._tiers_changed)
         qdoc.cursor.connect(self._move_cursor)
         qdoc.selection.connect(self._show_selection)
 
@@ -192,6 +203,18 @@ class TimelineView(QWidget):
         self._duration = duration
         for plot in [*self.plots, self.measured.plot]:
             plot.vb.setLimits(xMin=0.0, xMax=duration, minXRange=0.01)
+
+    def _loaded(self, loaded: Loaded) -> None:
+        # Another duration moves every time on screen: laid out at once (what is clicked
+        # next is then where it is shown). The same: after the new face.
+        moves = self._shown_sound is None or abs(loaded.duration - self._duration) > 1e-9
+        self.later("loaded", lambda: self._show(loaded), not moves)
+
+    def _tiers_changed(self, tiers: object) -> None:
+        # Rows added, taken away or moved: drawn at once (as above); else after the face.
+        names = tiers.names if isinstance(tiers, TierSet) else None
+        self.later("tiers", lambda: self._show_tiers(self.qdoc.document.tiers),
+                   names is not None and names == self.tier_rows.names)
 
     def _show_tiers(self, tiers: object) -> None:
         doc = self.qdoc.document

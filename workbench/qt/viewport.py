@@ -161,6 +161,8 @@ class DisplayViewport(QWidget):
         self._clock: Clock | None = None
         self._faces = SampledFaces()
         self._failure = ""
+        # the last still asked for: (face, media time, size); None while playing
+        self._still_asked: tuple[FaceParams, float, tuple[int, int]] | None = None
         self._display = FaceDisplay(self._size(), self)
         self._display.frame.connect(self._frame)
         self._display.failed.connect(self._failed)
@@ -178,6 +180,12 @@ class DisplayViewport(QWidget):
             doc = self.qdoc.document
             self._params = doc.face_at(doc.cursor)
         return self._params
+
+    @property
+    def face_on_its_way(self) -> bool:
+        """A still was asked for and is not on screen yet (what may wait for it does:
+        ``workbench.qt.facefirst``)."""
+        return not self.playing and self._arrived < self._wanted and not self._failure
 
     def attach_playback(self, state: SignalInstance, clock: Clock) -> None:
         """Follow a playback: ``state`` says when it plays, ``clock`` is its animation clock."""
@@ -197,6 +205,7 @@ class DisplayViewport(QWidget):
         self.playing = on
         if on:
             self.stats.reset()
+            self._still_asked = None
             self._wanted = self._display.play(self._clock, self._face_at, self._size())
         else:
             self._ask_still()
@@ -213,11 +222,16 @@ class DisplayViewport(QWidget):
 
     def _ask_still(self) -> None:
         doc = self.qdoc.document
-        self._wanted = self._display.show_still(self.params, doc.cursor, self._size())
+        still = (self.params, doc.cursor, self._size())
+        if still == self._still_asked and not self._failure:
+            return  # that face is on screen or on its way (an edit that moves no face)
+        self._still_asked = still
+        self._wanted = self._display.show_still(*still)
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
         if self.playing and self._clock is not None:
+            self._still_asked = None
             self._wanted = self._display.play(self._clock, self._face_at, self._size())
         else:
             self._ask_still()

@@ -17,6 +17,7 @@ from workbench.docfile import RECORDING
 from workbench.qt.coded import Comparison
 from workbench.qt.tiermenu import TierMenu
 from workbench.qt.export import VideoExport, export_document
+from workbench.qt.facefirst import AfterFace
 from workbench.qt.footage import Footage, FootagePanel
 from workbench.qt.keys import EditorKeys
 from workbench import vocabularies
@@ -78,8 +79,12 @@ class MainWindow(QMainWindow):
         self.session = session
         self.playback = playback
         self.closing_for_good = False  # set when the program itself ends (nothing asked)
-        self.timeline = TimelineView(qdoc)
+        # The viewport hears of a new result before the timeline, whose re-layout waits
+        # until the new face is painted (workbench.qt.facefirst).
         self.viewport: Viewport = make_viewport(qdoc)
+        self.timeline = TimelineView(qdoc)
+        self.after_face = AfterFace(self.viewport, self)
+        self.timeline.later = self.after_face.call
         self.viewport.attach_playback(playback.state, playback.clock)
         self.footage = Footage(qdoc, playback, self)
         self.footage_panel = FootagePanel(self.footage)
