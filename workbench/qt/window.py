@@ -83,7 +83,8 @@ class MainWindow(QMainWindow):
         # until the new face is painted (workbench.qt.facefirst).
         self.viewport: Viewport = make_viewport(qdoc)
         self.timeline = TimelineView(qdoc)
-        self.after_face = AfterFace(self.viewport, self)
+        self.after_face = AfterFace(self.viewport, self, busy=lambda: qdoc.document.busy)
+        qdoc.busy.connect(self.after_face.busy_changed)
         self.timeline.later = self.after_face.call
         self.viewport.attach_playback(playback.state, playback.clock)
         self.footage = Footage(qdoc, playback, self)
