@@ -66,8 +66,15 @@ def test_the_cursor_moves_over_the_plots_without_drawing_them_again(playing, qtb
     wb, fake = playing
     tl = wb.window.timeline
     wb.document.set_cursor(1.0)
-    wb.playback.play()
+    # the window settled first: the pitch track (off the GUI thread) and the layout held for
+    # the face are in the plots (each a change of their data, which does take a new picture)
+    qtbot.waitUntil(lambda: not tl.pitch_tracker.pending and not wb.window.after_face.waiting,
+                    timeout=10000)
     QApplication.processEvents()
+    wb.playback.play()
+    # the changes play made (the cursor lines hidden) reach the overlay as one retake, a
+    # zero-time timer later: let it run (on a loaded machine it came during the ticks below)
+    qtbot.wait(100)
     assert tl.overlay.active and tl.overlay.isVisible()
     assert not any(line.isVisible() for line in tl.cursors)
     taken = tl.overlay.snapshots
