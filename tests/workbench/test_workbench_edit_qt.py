@@ -208,8 +208,12 @@ def test_a_relabel_redraws_its_own_row_only(workbench: Workbench, qtbot) -> None
     with qtbot.waitSignal(workbench.qdoc.loaded, timeout=10000):
         assert workbench.document.edit(Relabel("brow", 0, "4"))
     assert rows._rows[words] == words_items  # the same items: the words row was not redrawn
-    shown = [t.textItem.toPlainText() for t in rows._texts[brow] if t.isVisible()]
-    assert shown == ["4"]
+
+    def shown() -> list[str]:
+        return [t.textItem.toPlainText() for t in rows._texts[brow] if t.isVisible()]
+    # the row is laid out just after the new face is painted (workbench.qt.facefirst)
+    qtbot.waitUntil(lambda: shown() == ["4"], timeout=5000)
+    assert rows._rows[words] == words_items
     assert any(a.label == "4" for a in workbench.document.loaded.schedule.actions)  # type: ignore[union-attr]
 
 
