@@ -115,6 +115,7 @@ class LiveRuth:
         self._next_id = 0
         self._generation = 0  # bumped by every interrupt
         self._playing: Entry | None = None
+        self._current: Entry | None = None  # taken from the queue by the display thread
         self._last: tuple[Entry, Prepared] | None = None
         self._interrupted_by: Entry | None = None
         self._interrupt_at = 0.0
@@ -226,9 +227,16 @@ class LiveRuth:
     def status(self) -> dict[str, Any]:
         with self._lock:
             playing = self._playing.request_id if self._playing else None
+            taken = self._current
+            current = taken.request_id if taken is not None and isinstance(
+                taken.command, (Synthesize, Canned, Play, PlaySpan)) else None
             queued = len(self._queue)
-        return {"state": "playing" if playing is not None else ("busy" if queued else "idle"),
-                "playing": playing, "queued": queued, "frames": self._frame.index,
+        # preparing: the next request is out of the queue, waiting for the loader (Festival)
+        state = ("playing" if playing is not None else "preparing" if current is not None
+                 else "busy" if queued else "idle")
+        return {"state": state, "playing": playing,
+                "preparing": current if playing is None else None,
+                "queued": queued, "frames": self._frame.index,
                 "voice": self.voice, "fps": self.fps,
                 "sound": self.sound.backend if self.sound is not None else "none",
                 "clock": "sound" if self.transport.on_sound else "system"}
@@ -309,7 +317,7 @@ class LiveRuth:
             except Exception as exc:  # never let one request stop the display thread
                 entry.reply(self._error(entry.request_id, entry.name, exc))
             with self._lock:
-                self._playing = None
+                self._playing = self._current = None
             self._update_idle()
 
     def _next_entry(self) -> Entry | None:
@@ -318,7 +326,8 @@ class LiveRuth:
                 self._lock.wait()
             if self._closing:
                 return None
-            return self._queue.popleft()
+            self._current = self._queue.popleft()
+            return self._current
 
     def _update_idle(self) -> None:
         with self._lock:
