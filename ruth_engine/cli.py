@@ -407,8 +407,9 @@ def _animation_settings(args: argparse.Namespace) -> tuple[Coarticulation, Jogs]
 class ProgressBar:
     """A one-line progress bar on a terminal; plain lines every 10% elsewhere (logs, CI)."""
 
-    def __init__(self, stream: TextIO) -> None:
+    def __init__(self, stream: TextIO, what: str = "rendering", unit: str = "frames") -> None:
         self.stream = stream
+        self.what, self.unit = what, unit
         self.tty = stream.isatty()
         self.last_tenth = -1
 
@@ -416,10 +417,11 @@ class ProgressBar:
         if self.tty:
             filled = 30 * done // total
             end = "\n" if done == total else ""
-            self._write(f"\rrendering [{'#' * filled}{'.' * (30 - filled)}] {done}/{total}{end}")
+            self._write(f"\r{self.what} [{'#' * filled}{'.' * (30 - filled)}] {done}/{total} "
+                        f"{self.unit}{end}")
         elif (tenth := 10 * done // total) != self.last_tenth:
             self.last_tenth = tenth
-            self._write(f"rendering: {done}/{total} frames\n")
+            self._write(f"{self.what}: {done}/{total} {self.unit}\n")
 
     def _write(self, text: str) -> None:
         self.stream.write(text)
@@ -523,7 +525,8 @@ def _batch(args: argparse.Namespace) -> int:
 
         args.language = resolve(args.language)  # a bad name fails here, not in every item
     outcomes = run_batch(Path(args.corpus), Path(args.out), args.jobs, args.video,
-                         Path(args.rules) if args.rules else None, ProgressBar(sys.stderr),
+                         Path(args.rules) if args.rules else None,
+                         ProgressBar(sys.stderr, "batch", "items"),
                          language=args.language, cluster=args.cluster,
                          channel=args.channel)
     if args.export:
@@ -618,7 +621,7 @@ def _stimuli(args: argparse.Namespace) -> int:
     out = Path(args.out)
     try:
         outcome = run_stimuli(Path(args.design), out, args.jobs, args.cluster,
-                              ProgressBar(sys.stderr))
+                              ProgressBar(sys.stderr, "stimuli", "items"))
     except DesignError as exc:  # every problem on a line of its own, as `ruth check`
         return _report(exc)
     for item, message in outcome.failures:

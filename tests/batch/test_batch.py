@@ -48,6 +48,7 @@ def test_batch_aligns_reports_failures_and_resumes(corpus: Path, tmp_path: Path)
     first = ruth("batch", str(corpus), "-o", str(out), "--jobs", "2")
     assert first.returncode == 1, first.stderr  # two items fail, the rest are done
     assert "3 done, 0 skipped (finished before), 2 failed" in first.stdout
+    assert "batch: 4/4 items" in first.stderr  # items run (one has no annotation), not frames
     report = {o["name"]: o for o in json.loads((out / "batch-report.json").read_text())}
     assert {n: o["status"] for n, o in report.items()} == {
         "bobby": "done", "speaker2/mary": "done", "speaker2/damon": "done",

@@ -31,6 +31,7 @@ def test_a_design_renders_reproducibly_and_resumes(design_file: Path, tmp_path: 
     first = ruth("stimuli", str(design_file), "-o", str(out), "--jobs", "2")
     assert first.returncode == 0, first.stderr
     assert "4 items x 4 conditions = 16 videos: 16 rendered, 0 kept" in first.stdout
+    assert "stimuli: 4/4 items" in first.stderr  # one task per item, all its conditions
     rows = check_stimuli(out, ITEMS, CONDITIONS)
     assert list(rows[0]) == ["item", "condition", "file", "duration_s", "sha256", "brow", "jog"]
     assert {(r["condition"], r["brow"], r["jog"]) for r in rows} == {
