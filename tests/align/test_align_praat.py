@@ -7,7 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import numpy.typing as npt
 import pytest
 
 from ruth_engine.align import AlignmentError
@@ -18,31 +17,10 @@ from ruth_engine.align.text import text_markup
 from ruth_engine.cli import main
 from ruth_engine.schedule.io import load_schedule
 from ruth_engine.schedule.visemes import viseme_table
+from espeak_speech import espeak_speech
 
 GERMAN = "Der Nordwind und die Sonne stritten sich, wer von ihnen der Stärkere wäre."
 SPANISH = "El viento del norte y el sol discutían sobre cuál de ellos era el más fuerte."
-
-
-def _spoken(text: str, language: str, voice: str = "Male1", rate_wpm: int = 175
-            ) -> tuple[npt.NDArray[np.float32], int, list[tuple[float, float, str]]]:
-    """eSpeak's speech of ``text`` through Praat, and its own word intervals."""
-    import parselmouth
-    from parselmouth.praat import call
-
-    synth = call("Create SpeechSynthesizer", language, voice)
-    call(synth, "Speech output settings", 44100, 0.01, 1.2, 1.0, rate_wpm, "IPA")
-    made = call(synth, "To Sound", text, "yes")  # [TextGrid, Sound]
-    grid = next(o for o in made if isinstance(o, parselmouth.TextGrid))
-    sound = next(o for o in made if isinstance(o, parselmouth.Sound))
-    tier = next(t for t in range(1, int(call(grid, "Get number of tiers")) + 1)
-                if str(call(grid, "Get tier name", t)).lower() == "word")
-    words = []
-    for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1):
-        label = str(call(grid, "Get label of interval", tier, i)).strip()
-        if label:
-            words.append((float(call(grid, "Get start time of interval", tier, i)),
-                          float(call(grid, "Get end time of interval", tier, i)), label))
-    return sound.values[0].astype(np.float32), int(sound.sampling_frequency), words
 
 
 def test_every_listed_language_is_one_praat_takes() -> None:
@@ -78,7 +56,7 @@ def test_ipa_maps_to_phones_with_visemes_and_syllables_form_at_vowels() -> None:
 @pytest.mark.parametrize("text, language", [(GERMAN, "German"), (SPANISH, "Spanish (Spain)")])
 def test_words_come_back_in_order_covering_the_speech(text: str, language: str) -> None:
     # Another voice and a slower rate than the aligner's own synthesis.
-    samples, rate, reference = _spoken(text, language, "Female1", 140)
+    samples, rate, reference = espeak_speech(text, language, "Female1", 140)
     aligned = align_checked(samples, rate, text_markup(text), aligner="praat",
                             language=language)
     assert aligned.fit is None
@@ -100,7 +78,7 @@ def test_ruth_align_language_and_languages(tmp_path: Path,
                                            capsys: pytest.CaptureFixture[str]) -> None:
     import soundfile
 
-    samples, rate, _ = _spoken(GERMAN, "German")
+    samples, rate, _ = espeak_speech(GERMAN, "German")
     wav = tmp_path / "nordwind.wav"
     soundfile.write(wav, samples, rate)
     assert main(["align", "--languages"]) == 0
@@ -124,7 +102,7 @@ def test_ruth_batch_language(tmp_path: Path, capsys: pytest.CaptureFixture[str])
 
     corpus = tmp_path / "corpus"
     corpus.mkdir()
-    samples, rate, _ = _spoken(SPANISH, "Spanish (Spain)")
+    samples, rate, _ = espeak_speech(SPANISH, "Spanish (Spain)")
     soundfile.write(corpus / "viento.wav", samples, rate)
     (corpus / "viento.txt").write_text(SPANISH + "\n", "utf-8")
     out = tmp_path / "out"

@@ -9,6 +9,7 @@ from typing import Any
 from ruth_engine.align.aligner import Aligned
 from ruth_engine.align.fit import FitReport, WordFit
 from ruth_engine.markup.model import Markup
+from espeak_speech import espeak_speech
 from recording_fakes import FakeAligner
 
 MISFIT = 2  # Figure 6's third word
@@ -17,25 +18,8 @@ GERMAN = "Der Nordwind und die Sonne stritten sich, wer von ihnen der Stärkere 
 
 def german_speech() -> tuple[Any, int, list[tuple[float, float, str]]]:
     """eSpeak's German speech of :data:`GERMAN` through Praat, and its own word intervals
-    (as tests/align/test_align_praat.py makes its recordings)."""
-    import numpy as np
-    import parselmouth
-    from parselmouth.praat import call
-
-    synth = call("Create SpeechSynthesizer", "German", "Male1")
-    call(synth, "Speech output settings", 44100, 0.01, 1.2, 1.0, 175, "IPA")
-    made = call(synth, "To Sound", GERMAN, "yes")  # [TextGrid, Sound]
-    grid = next(o for o in made if isinstance(o, parselmouth.TextGrid))
-    sound = next(o for o in made if isinstance(o, parselmouth.Sound))
-    tier = next(t for t in range(1, int(call(grid, "Get number of tiers")) + 1)
-                if str(call(grid, "Get tier name", t)).lower() == "word")
-    words = []
-    for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1):
-        label = str(call(grid, "Get label of interval", tier, i)).strip()
-        if label:
-            words.append((float(call(grid, "Get start time of interval", tier, i)),
-                          float(call(grid, "Get end time of interval", tier, i)), label))
-    return sound.values[0].astype(np.float32), int(sound.sampling_frequency), words
+    (tests/espeak_speech.py, as tests/align/test_align_praat.py makes its recordings)."""
+    return espeak_speech(GERMAN, "German")
 
 
 class MisfitAligner(FakeAligner):
