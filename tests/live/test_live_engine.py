@@ -15,6 +15,7 @@ from ruth_engine.live.events import LiveEvent, event_from_json
 from ruth_engine.live.prepare import prepare
 from ruth_engine.live.transport import Transport
 from live_fixtures import play_line
+from fake_time import FakeTime
 
 
 class Replies:
@@ -124,14 +125,6 @@ def _first(replies: Replies, request_id: int) -> LiveEvent:
             if event.request_id == request_id:
                 return event
         replies.kept.append(replies.events.get(timeout=5))
-
-
-class FakeTime:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def __call__(self) -> float:
-        return self.t
 
 
 def test_a_span_the_client_holds_plays_through_the_same_queue(tmp_path: Path) -> None:

@@ -8,16 +8,9 @@ import pytest
 
 from ruth_engine.live.clock import AnimationClock
 from ruth_engine.live.sound import TAIL_SECONDS, PlayedTime, SoundFeed, SoundPlayer, pcm16
+from fake_time import FakeTime
 
 RATE = 16000
-
-
-class FakeTime:
-    def __init__(self) -> None:
-        self.t = 50.0
-
-    def __call__(self) -> float:
-        return self.t
 
 
 class FakeSink:
@@ -81,7 +74,7 @@ def tone(seconds: float, hz: float = 220.0) -> np.ndarray:
 
 @pytest.fixture
 def fake() -> FakeTime:
-    return FakeTime()
+    return FakeTime(50.0)
 
 
 def run(player: SoundPlayer, fake: FakeTime, seconds: float, clock: AnimationClock | None = None,

@@ -5,19 +5,12 @@ from __future__ import annotations
 import pytest
 
 from ruth_engine.live.clock import AnimationClock
-
-
-class FakeTime:
-    def __init__(self) -> None:
-        self.t = 100.0
-
-    def __call__(self) -> float:
-        return self.t
+from fake_time import FakeTime
 
 
 @pytest.fixture
 def fake() -> FakeTime:
-    return FakeTime()
+    return FakeTime(100.0)
 
 
 def test_play_advances_with_the_source(fake: FakeTime) -> None:

@@ -12,16 +12,9 @@ from PySide6.QtWidgets import QApplication
 from workbench.qt.build import Workbench, build_workbench
 from workbench.qt.viewport import DisplayViewport
 from workbench_fakes import EXAMPLE, FakeSynthesiser, close_workbench
+from fake_time import FakeTime
 
 pytestmark = pytest.mark.usefixtures("qapp")
-
-
-class FakeTime:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def __call__(self) -> float:
-        return self.t
 
 
 @pytest.fixture

@@ -10,6 +10,7 @@ from PySide6.QtGui import QImage
 from workbench.qt.build import Workbench, build_workbench
 from workbench.qt.viewport import DisplayViewport
 from workbench_fakes import EXAMPLE, close_workbench, FakeSynthesiser, figure6_markup
+from fake_time import FakeTime
 
 pytestmark = pytest.mark.usefixtures("qapp")
 
@@ -119,14 +120,6 @@ def test_a_stale_worker_result_never_replaces_a_newer_one(
         fake_synth.release()
     assert blocker.args[0].markup is newer and doc.loaded.markup is newer  # type: ignore[union-attr]
     assert not doc.busy
-
-
-class FakeTime:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def __call__(self) -> float:
-        return self.t
 
 
 def test_playback_follows_the_clock_and_stops_at_the_end(qtbot, fake_synth) -> None:  # type: ignore[no-untyped-def]
