@@ -9,7 +9,6 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ruth_engine.errors import RuthError
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 if TYPE_CHECKING:
@@ -166,14 +165,9 @@ def early_festival(args: argparse.Namespace) -> FestivalProcess | None:
         return None
     if args.file is not None and args.file.suffix.lower() not in SPOKEN_SUFFIXES:
         return None
-    from ruth_engine.speech.festival import FestivalProcess
+    from ruth_engine.speech.early import started_festival
 
-    festival = FestivalProcess()
-    try:
-        festival.start(preload=VOICES[args.voice].selection_call())
-    except RuthError:  # not installed: said again, in the window, when it is needed
-        return None
-    return festival
+    return started_festival(args.voice)  # None where it cannot: said in the window later
 
 
 def early_synthesiser(args: argparse.Namespace,

@@ -153,11 +153,11 @@ class RecordingSource:
                 aligned = self._coded(markup, coded, audio)
             else:
                 aligned = self._align(markup, audio)
-            words = tuple(w.text for w in markup.words)
+            words = key[0]
             if self._aligned is not None and self._aligned[0] == words and self._judged:
                 report = self._report  # the words the coder went on with stay marked
             if self._opened is None:
-                self._opened = tuple(w.text for w in markup.words)
+                self._opened = words
             took = time.perf_counter() - started
             if read and alignments == self.alignments and took < QUICK_S:
                 self._quick_for = key  # these words again: nothing read, nothing aligned

@@ -27,13 +27,21 @@ def start_for_command(argv: Sequence[str]) -> None:
     voice = _option(args, "--voice") or DEFAULT_VOICE
     if voice not in VOICES:
         return  # the parser says so
+    festival = started_festival(voice)
+    if festival is not None:
+        _started[voice] = festival
+        atexit.register(festival.close)
+
+
+def started_festival(voice: str) -> FestivalProcess | None:
+    """A Festival child started now with ``voice`` selected, or None where Festival
+    cannot start (not installed: the command says so when it needs Festival)."""
     festival = FestivalProcess()
     try:
         festival.start(preload=VOICES[voice].selection_call())
-    except RuthError:  # not installed: the command says so when it needs Festival
-        return
-    _started[voice] = festival
-    atexit.register(festival.close)
+    except RuthError:
+        return None
+    return festival
 
 
 def take(voice: str) -> FestivalProcess | None:
