@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from ruth_engine.live.clock import TimeSource
 from ruth_engine.live.engine import LiveRuth
-from ruth_engine.live.output import SoundThread, open_sink, sound_server_present
+from ruth_engine.live.output import SoundThread, open_sink
 from ruth_engine.live.transport import Transport
 
 
@@ -42,5 +42,4 @@ def make_pipeline(time_source: TimeSource | None = None) -> LiveRuth:
     return LiveRuth(transport=make_transport(time_source), warm_up=False)
 
 
-__all__ = ["LiveRuth", "Transport", "make_pipeline", "make_sound_output", "make_transport",
-           "sound_server_present"]
+__all__ = ["LiveRuth", "Transport", "make_pipeline", "make_sound_output", "make_transport"]
