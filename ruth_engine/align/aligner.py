@@ -118,7 +118,8 @@ def fit_report(audio: npt.NDArray[np.float32], words: Sequence[str],
     report = assess_fit(alignment, loop, words, limits)
     if limits.edit_penalty is None:
         return report
-    edits = transcript_edits(audio, words, pronounce, limits.edit_penalty)
+    edits = transcript_edits(audio, words, pronounce, limits.edit_penalty, loop,
+                             limits.edit_heard_penalty)
     return with_edits(report, [(e.index, e.message) for e in edits])
 
 

@@ -17,10 +17,11 @@ A transcript is refused when, against the loop,
   state: "the" in 60 ms) and scores worse than ``squeezed_word`` per frame: a transcript
   that says more than was spoken (an inserted or changed function word) squeezes a word
   so; no word of a right transcript was, in the calibration;
-- a grammar that allows one small edit of the transcript anywhere (a word left out, a
-  function word added or replaced by another of its class, each at a probability of
-  ``edit_penalty``) takes an edit (:mod:`.edits`): the check for short function words,
-  which the loop cannot judge;
+- a grammar that allows small edits of the transcript anywhere (a word left out, a
+  function word added or replaced by another of its class) takes an edit (:mod:`.edits`):
+  at a probability of ``edit_heard_penalty`` per edit where the phone loop heard a phone of
+  the word the edit brings in, else at ``edit_penalty``: the check for short function
+  words, which the loop's scores cannot judge;
 
 the limits were calibrated on real and synthetic speech, right and wrong transcripts
 (docs/alignment.md, ``benchmarks/align_fit.py``). Where the loop could not be decoded at
@@ -46,8 +47,10 @@ class FitThresholds:
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
     fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
     fallback_word: float = -60.0
-    # The probability of one edit in the grammar of :mod:`.edits` (None: no such check).
+    # The probability of one edit in the grammar of :mod:`.edits` (None: no such check),
+    # and the milder one at which an edit stands where the phone loop heard it (None: none).
     edit_penalty: float | None = 1e-25
+    edit_heard_penalty: float | None = 1e-12
 
 
 DEFAULT_FIT = FitThresholds()

@@ -169,8 +169,33 @@ def decode_grammar(samples: npt.NDArray[np.float32], final: int,
         except RuntimeError:
             _decoders.pop(True, None)
             return None
+    # "(null)": a null transition of the grammar (a word left out), no word said.
     return [Said(w, _time(a, duration), _time(b + 1, duration)) for w, a, b in segments
-            if not (w.startswith(("<", "+", "[")) or w == "sil")]
+            if not (w.startswith(("<", "+", "[")) or w in ("sil", "(null)"))]
+
+
+def pronunciations(words: Sequence[str],
+                   pronounce: Callable[[list[str]], dict[str, str]]) -> dict[str, set[str]]:
+    """Every phone (CMU, upper case) of any pronunciation of each word, as pocketsphinx's
+    dictionary (with its alternates, "the(2)") has it, or ``pronounce`` for the others."""
+    out: dict[str, set[str]] = {}
+    with _lock:
+        decoder = _decoder(True)
+        missing = []
+        for word in words:
+            phones: set[str] = set()
+            for k in range(1, 10):
+                entry = decoder.lookup_word(word if k == 1 else f"{word}({k})")
+                if entry is None:
+                    break
+                phones |= set(entry.split())
+            if phones:
+                out[word] = phones
+            else:
+                missing.append(word)
+    for word, phones_text in (pronounce(missing).items() if missing else ()):
+        out[word] = set(phones_text.split())
+    return out
 
 
 def pcm_of(samples: npt.NDArray[np.float32]) -> bytes:

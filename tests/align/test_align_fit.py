@@ -120,3 +120,20 @@ def test_force_marks_a_word_the_edit_grammar_named(tmp_path: Path,
     fits = [w.attr("fit") for w in load_schedule(out / "schedule.json").words]
     assert fits[:2] == [None, None] and fits[3] is None
     assert fits[2] is not None and "sounds like 'the'" in fits[2]
+
+
+
+def test_an_edit_the_phone_loop_heard_is_taken_at_the_milder_cost(
+        festival: FestivalProcess) -> None:
+    from ruth_engine.align.fit import FitThresholds
+
+    # "the" -> "a" before a stressed word: the grammar's edit back to "the" gains too little
+    # for the strict cost (1e-25) alone, enough for the milder one (1e-12), and the free
+    # phone loop heard the 'dh' of "the" in its span.
+    wrong = "bobby ripped a ledger".split()
+    assert len(align(DATA / "bobby.wav", wrong, festival,
+                     FitThresholds(edit_heard_penalty=None)).words) == 4
+    with pytest.raises(AlignmentError) as caught:
+        align(DATA / "bobby.wav", wrong, festival)
+    assert re.search(r"word 3 'a' at .* sounds like 'the' .*; the free phone loop heard 'dh' "
+                     r"there", str(caught.value)), str(caught.value)

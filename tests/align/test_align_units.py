@@ -181,3 +181,36 @@ def test_the_edit_grammar_names_each_edit_on_the_word_it_concerns() -> None:
     marked = with_edits(report, [(1, "sounds like 'a'")])
     assert report.fits and not marked.fits and [w.index for w in marked.misfits] == [1]
     assert "word 2 'discovered' at 0.30-0.90 s sounds like 'a'" in marked.problems[0]
+
+
+def test_an_edit_at_the_milder_cost_stands_only_where_the_phone_loop_heard_it() -> None:
+    from ruth_engine.align.edits import _corroborated, _differences
+    from ruth_engine.align.sphinx import Said
+
+    words = ["mary", "rolled", "a", "barrel"]
+    # The loop heard 'ih' at the very start (a breath), then "... dh ah b ... ih" (its
+    # phones are one-phone words; pauses have no word).
+    loop = SphinxAlignment((), _phones([("pau", 0.0, 0.05, None), ("ih", 0.05, 0.1, 0),
+                                        ("dh", 0.93, 0.97, 1), ("ah", 0.97, 1.03, 2),
+                                        ("b", 1.03, 1.1, 3), ("ih", 1.5, 1.6, 4)]),
+                           -10.0, True)
+    spoken = {"the": {"DH", "AH", "IY"}, "is": {"IH", "Z"}, "to": {"T", "AH", "UW"},
+              "at": {"AE", "T"}}
+
+    def edit(*said: Said) -> str | None:
+        heard = _differences(words, [Said("mary", 0.1, 0.4), Said("rolled", 0.4, 0.9),
+                                     *said, Said("barrel", 1.03, 1.5)])
+        assert len(heard) == 1
+        return _corroborated(heard[0], loop, spoken, 1.6)
+
+    assert edit(Said("the", 0.93, 1.03)) == "'dh' 'ah'"  # "a" -> "the": the loop heard both
+    assert edit() == ""  # "a" left out: a word left out needs no corroboration
+    # "to" (its reduced vowel AH): any vowel the loop heard near its span counts.
+    assert edit(Said("to", 1.45, 1.52)) == "'ih'"
+    assert edit(Said("at", 0.93, 1.03)) is None  # neither 'ae' nor 't' was heard
+    # A word added at the very start (it begins in the padding around the recording): not
+    # corroborated, though the loop heard its 'ih' there.
+    start = _differences(words, [Said("is", 0.0, 0.05), Said("mary", 0.1, 0.4),
+                                 Said("rolled", 0.4, 0.9), Said("a", 0.93, 1.03),
+                                 Said("barrel", 1.03, 1.5)])
+    assert [e.index for e in start] == [0] and _corroborated(start[0], loop, spoken, 1.6) is None
