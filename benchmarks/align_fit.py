@@ -15,7 +15,11 @@ is decoded once per recording here (``align()`` decodes it on every call); the v
 those of ``align_checked`` (``fit_report``: the loop, then the edit grammar). Speed: seconds of audio per second of work for the right
 transcripts, alignment alone and with the fit check, in CPU time and wall-clock time.
 
-    python benchmarks/align_fit.py [--recording WAV TEXT]... [--details]
+With ``--fresh``, a fresh held-out set too (:data:`FRESH_SENTENCES` in each voice and
+pocketsphinx-testdata's goforward.raw), added after the limits were chosen and reported in a
+table of its own, outside "all", the halves and the speed.
+
+    python benchmarks/align_fit.py [--recording WAV TEXT]... [--details] [--fresh]
 """
 
 from __future__ import annotations
@@ -52,6 +56,14 @@ SENTENCES = ["the quick brown fox jumps over the lazy dog",
              "my father found a box of old letters in the attic",
              "she walked to the station in the rain", "we were away a year ago",
              "please call stella and ask her to bring these things from the store"]
+# Added after the limits and edit costs were chosen, and never used to choose them: a fresh
+# held-out set, reported on its own (``--fresh``).
+FRESH_SENTENCES = ["he put the book on a shelf near the door",
+                   "the children ran to the park after school",
+                   "she told him that the train was late again",
+                   "a man in a grey coat sat by the window",
+                   "they found an old map under the floor", "we will meet at the station at noon"]
+GOFORWARD = TESTDATA / "goforward.raw"  # 16 kHz, 16-bit: "go forward ten meters"
 VOICES = {"kal": "kal_diphone", "ked": "ked_diphone", "slt": "cmu_us_slt_arctic_hts"}
 FUNCTION = {"the": "a", "a": "the", "and": "or", "of": "in", "to": "for", "he": "she",
             "in": "on", "is": "was", "was": "is", "her": "his", "his": "her", "we": "they",
@@ -76,13 +88,31 @@ def corpus(extra: list[list[str]], folder: Path) -> list[tuple[Path, str]]:
             cases.append((TESTDATA / "cards" / (fid.split("/")[-1] + ".wav"), " ".join(text.split())))
     else:
         print(f"({TESTDATA} missing: apt-get install pocketsphinx-testdata for 10 more)")
+    return cases + synthetic(SENTENCES, folder)
+
+
+def synthetic(sentences: list[str], folder: Path, prefix: str = "") -> list[tuple[Path, str]]:
+    """Each sentence in each Festival voice (text2wave)."""
+    cases = []
     for voice, name in VOICES.items():
-        for i, sentence in enumerate(SENTENCES):
-            wav = folder / f"{voice}_{i}.wav"
+        for i, sentence in enumerate(sentences):
+            wav = folder / f"{prefix}{voice}_{i}.wav"
             (folder / "text.txt").write_text(sentence + "\n")
             subprocess.run(["text2wave", "-eval", f"(voice_{name})", str(folder / "text.txt"),
                             "-o", str(wav)], check=True, capture_output=True)
             cases.append((wav, sentence))
+    return cases
+
+
+def fresh(folder: Path) -> list[tuple[Path, str]]:
+    """The fresh held-out set: :data:`FRESH_SENTENCES` in each voice, and goforward.raw."""
+    cases = synthetic(FRESH_SENTENCES, folder, "fresh_")
+    if GOFORWARD.is_file():
+        import soundfile
+
+        pcm = np.fromfile(GOFORWARD, dtype="<i2").astype(np.float32) / 32768
+        soundfile.write(folder / "goforward.wav", pcm, SAMPLE_RATE_HZ)
+        cases.append((folder / "goforward.wav", "go forward ten meters"))
     return cases
 
 
@@ -147,25 +177,30 @@ def main() -> None:
     parser.add_argument("--recording", nargs=2, action="append", default=[],
                         metavar=("WAV", "TRANSCRIPT"))
     parser.add_argument("--details", action="store_true", help="print every transcript's scores")
+    parser.add_argument("--fresh", action="store_true",
+                        help="also the fresh held-out set (never used to choose the limits), "
+                             "in a table of its own")
     args = parser.parse_args()
     tables: dict[str, dict[str, list[int]]] = {
-        h: defaultdict(lambda: [0, 0]) for h in ("all", "calibration", "held out")}
+        h: defaultdict(lambda: [0, 0]) for h in ("all", "calibration", "held out", "fresh")}
     aligning, looping, editing = Clock(), Clock(), Clock()
     audio_s = 0.0
     shared_festival()
     with tempfile.TemporaryDirectory() as folder:
         cases = corpus(args.recording, Path(folder))
-        for n, (wav, text) in enumerate(cases):
+        extra = fresh(Path(folder)) if args.fresh else []
+        for n, (wav, text) in enumerate(cases + extra):
             samples, rate = read_audio(wav)
             audio = resample(samples, rate)
-            audio_s += len(audio) / SAMPLE_RATE_HZ
-            loop = looping.time(lambda: loop_alignment(audio))
-            half = "calibration" if n % 2 == 0 else "held out"
+            timed = n < len(cases)  # the speed is that of the 30 recordings
+            audio_s += len(audio) / SAMPLE_RATE_HZ if timed else 0.0
+            loop = (looping if timed else Clock()).time(lambda: loop_alignment(audio))
+            half = "fresh" if not timed else "calibration" if n % 2 == 0 else "held out"
             for kind, words in [("correct", text.split())] + list(variants(text).items()):
-                right = kind == "correct"
+                right = kind == "correct" and timed
                 refused, why = judged(audio, words, loop, aligning if right else Clock(),
                                       editing if right else Clock())
-                for h in ("all", half):
+                for h in (("all", half) if timed else (half,)):
                     tables[h][kind][0] += refused
                     tables[h][kind][1] += 1
                 if args.details or refused == (kind == "correct"):  # the table's errors
@@ -181,7 +216,10 @@ def main() -> None:
           f"{looping.cpu / max(aligning.cpu, 1e-9):.1f} and the edit grammar "
           f"{editing.cpu / max(aligning.cpu, 1e-9):.1f} times the alignment's CPU)")
     for h, table in tables.items():
-        print(f"\n{h} ({'every recording' if h == 'all' else 'alternate recordings'})\n")
+        if not table:
+            continue
+        what = {"all": "every recording", "fresh": "the fresh held-out set"}
+        print(f"\n{h} ({what.get(h, 'alternate recordings')})\n")
         print("| transcript | refused | passed |\n|---|---|---|")
         wrong = [0, 0]
         for kind in KINDS:
