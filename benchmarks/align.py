@@ -36,6 +36,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from ruth_engine.align import AlignmentError  # noqa: E402
 from ruth_engine.align.aligner import align_checked, resample  # noqa: E402
 from ruth_engine.align.evaluate import boundary_errors, read_reference  # noqa: E402
+from ruth_engine.align.loop import forget_loops  # noqa: E402
 from align_refine import refined  # noqa: E402
 from ruth_engine.audio import read_audio  # noqa: E402
 from ruth_engine.markup.model import Markup, Word  # noqa: E402
@@ -131,6 +132,7 @@ def main() -> None:
         for wav, grid, tier, text in cases:
             samples, rate = read_audio(wav)
             markup = Markup(tuple(Word(w) for w in text.split()))
+            forget_loops()  # each aligner decodes the recording's phone loop itself
             started, cpu_started = time.perf_counter(), time.process_time()
             try:
                 utterance, misfits = aligner(samples, rate, markup, str(wav))

@@ -45,7 +45,7 @@ from ruth_engine.align.aligner import _pronouncer, fit_report, resample  # noqa:
 from ruth_engine.align.edits import edit_words  # noqa: E402
 from ruth_engine.align.fit import FitReport  # noqa: E402
 from ruth_engine.align.lexicon import lookup  # noqa: E402
-from ruth_engine.align.loop import loop_alignment  # noqa: E402
+from ruth_engine.align.loop import forget_loops, loop_alignment  # noqa: E402
 from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, sphinx_align  # noqa: E402
 from ruth_engine.audio import read_audio  # noqa: E402
 from ruth_engine.speech.synthesize import shared_festival  # noqa: E402
@@ -194,6 +194,7 @@ def main() -> None:
             audio = resample(samples, rate)
             timed = n < len(cases)  # the speed is that of the 30 recordings
             audio_s += len(audio) / SAMPLE_RATE_HZ if timed else 0.0
+            forget_loops()  # the loop's time is measured
             loop = (looping if timed else Clock()).time(lambda: loop_alignment(audio))
             half = "fresh" if not timed else "calibration" if n % 2 == 0 else "held out"
             for kind, words in [("correct", text.split())] + list(variants(text).items()):

@@ -6,12 +6,19 @@ then aligned by the same two passes as a transcript (:func:`.sphinx.sphinx_align
 phone a one-phone word), so that its per-frame scores are in the same units as the
 transcript's. A transcript that fits scores about as well as the loop on every word; a
 wrong word scores far worse there, whatever the voice (:mod:`.fit`).
+
+The loop depends on the audio alone, and costs three times the transcript's alignment, so
+the last few recordings' loops are kept (:data:`CACHED`, keyed by the samples' digest): a
+transcript corrected and aligned again (the workbench, a refused ``ruth align`` retried in
+one process) is checked against the same loop without decoding it again.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import threading
+from collections import OrderedDict
 from typing import Any
 
 import numpy as np
@@ -57,9 +64,35 @@ def loop_phones(samples: npt.NDArray[np.float32]) -> list[str]:
 _KNOWN = set(PHONES)
 
 
+CACHED = 8  # recordings whose loop is kept
+_cache: OrderedDict[str, SphinxAlignment | None] = OrderedDict()
+_cache_lock = threading.Lock()
+
+
 def loop_alignment(samples: npt.NDArray[np.float32]) -> SphinxAlignment | None:
     """The phone loop's decoding, aligned as a transcript would be; None where the loop
-    found no phone or its phones could not be aligned."""
+    found no phone or its phones could not be aligned. Kept for the last :data:`CACHED`
+    recordings (the same samples give the same loop)."""
+    key = hashlib.sha1(np.ascontiguousarray(samples, dtype=np.float32).tobytes()).hexdigest()
+    with _cache_lock:
+        if key in _cache:
+            _cache.move_to_end(key)
+            return _cache[key]
+    loop = _decoded(samples)
+    with _cache_lock:
+        _cache[key] = loop
+        while len(_cache) > CACHED:
+            _cache.popitem(last=False)
+    return loop
+
+
+def forget_loops() -> None:
+    """Decode every loop afresh (benchmarks time the loop; tests count decodings)."""
+    with _cache_lock:
+        _cache.clear()
+
+
+def _decoded(samples: npt.NDArray[np.float32]) -> SphinxAlignment | None:
     phones = loop_phones(samples)
     if not phones:
         return None

@@ -137,3 +137,25 @@ def test_an_edit_the_phone_loop_heard_is_taken_at_the_milder_cost(
         align(DATA / "bobby.wav", wrong, festival)
     assert re.search(r"word 3 'a' at .* sounds like 'the' .*; the free phone loop heard 'dh' "
                      r"there", str(caught.value)), str(caught.value)
+
+
+def test_the_phone_loop_of_a_recording_is_decoded_once_for_several_transcripts(
+        festival: FestivalProcess, monkeypatch: pytest.MonkeyPatch) -> None:
+    from ruth_engine.align import loop
+
+    decoded: list[int] = []
+    real = loop.loop_phones
+
+    def counted(samples: object) -> list[str]:
+        decoded.append(1)
+        return real(samples)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(loop, "loop_phones", counted)
+    loop.forget_loops()
+    assert len(align(DATA / "bobby.wav", "bobby ripped the ledger".split(), festival).words) == 4
+    with pytest.raises(AlignmentError, match="phone loop"):
+        align(DATA / "bobby.wav", "bobby rolled the ledger".split(), festival)
+    assert len(decoded) == 1  # the second transcript was checked against the same loop
+    loop.forget_loops()
+    align(DATA / "bobby.wav", "bobby ripped the ledger".split(), festival)
+    assert len(decoded) == 2
