@@ -4,6 +4,11 @@ three-quarter and profile.
 
     .venv/bin/python tools/face_pictures.py
     .venv/bin/python tools/face_pictures.py --actions-only --engine DIR --out DIR
+    .venv/bin/python tools/face_pictures.py --turnaround-only --engine DIR --out DIR
+
+The turnaround (``turnaround/POSE_CAMERA.png``): neutral and a few action peaks from six
+cameras, the back and a three-quarter from above and below among them
+(``tools/face_turnaround.py``, whose cameras work with any checkout's engine).
 
 ``--engine DIR`` renders with the engine (head, shaders) of another checkout, for "before"
 pictures: ``git archive REV | tar -x -C /tmp/before`` and pass ``--engine /tmp/before``.
@@ -47,9 +52,12 @@ def main() -> int:
     ap.add_argument("--out", type=Path, default=OUT, help="folder for the pictures")
     ap.add_argument("--engine", type=Path, default=ROOT, help="checkout whose engine renders")
     ap.add_argument("--actions-only", action="store_true", help="only the actions from every side")
+    ap.add_argument("--turnaround-only", action="store_true", help="only the turnaround")
     args = ap.parse_args()
     sys.path.insert(0, str(args.engine.resolve()))
     from dataclasses import replace
+
+    import face_turnaround
 
     from ruth_engine.animate.poses import viseme_pose
     from ruth_engine.face.params import DEFORMATIONS, FaceParams
@@ -59,6 +67,16 @@ def main() -> int:
     out: Path = args.out
     (out / "actions").mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    face_turnaround.install_cameras()
+    turn = Offscreen((240, 240), supersample=2)
+    (out / "turnaround").mkdir(exist_ok=True)
+    for pose in face_turnaround.POSES:
+        for camera in face_turnaround.CAMERAS:
+            write_png(turn.image(face_turnaround.pose_params(pose), camera),
+                      out / "turnaround" / f"{pose}_{camera}.png")
+    if args.turnaround_only:
+        print(f"wrote pictures to {out} in {time.perf_counter() - t0:.1f} s")
+        return 0
     big = Offscreen((480, 480), supersample=2)
     small = Offscreen((320, 320), supersample=2)
     for name, kw in ACTIONS.items():

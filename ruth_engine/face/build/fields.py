@@ -19,8 +19,9 @@ def skin_fields(v: F) -> F:
     """Columns lip, inner, hair, cloth, blush (the model's FIELD_NAMES order), (n, 5)."""
     lip = 0.004 - S.lips(v)
     inner = np.minimum(-S.solid(v) - 0.035, 0.03 - S.mouth_opening(v))
-    hair = np.where(S.mouth_opening(v) > 0.05, v[:, 1] - S.hair_height(v), -1.0)
-    collar = -1.24 - 0.15 * np.exp(-((v[:, 0] / 0.3) ** 2)) * smoothstep(-0.3, 0.2, v[:, 2])
+    # no hair on the ears, however low the hairline runs behind them
+    hair = np.where(S.mouth_opening(v) > 0.05, np.minimum(v[:, 1] - S.hair_height(v), S.ears(v) - 0.02), -1.0)
+    collar = -1.17 - 0.15 * np.exp(-((v[:, 0] / 0.3) ** 2)) * smoothstep(-0.3, 0.2, v[:, 2])
     cloth = collar - v[:, 1]
     m = v.copy()
     m[:, 0] = np.abs(m[:, 0])
@@ -33,11 +34,18 @@ def importance(v: F) -> F:
     m[:, 0] = np.abs(m[:, 0])
     w = 1.0 + 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.2)
     w += 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.08)
+    w += 4.0 * _gauss(m, (L.MOUTH_HALF_WIDTH, L.MOUTH_Y + L.MOUTH_UPTURN, L.MOUTH_Z - 0.05), 0.05)  # the corners
     for c in L.EYE_CENTRES[1:]:
         w += 3.0 * _gauss(m, c, 0.26)
+    # the eye openings' rims: coarse triangles there let the lid shells (just under the
+    # skin) show through as grey or pink wedges at the corners
+    near_eyes = np.sum((m - np.asarray(L.EYE_CENTRES[1])) ** 2, axis=1) < 0.3 ** 2
+    rim = np.zeros(len(v))
+    rim[near_eyes] = np.exp(-((S.eye_dimples(v[near_eyes]) / 0.03) ** 2))
+    w += 4.0 * rim
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
-    w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.3)  # hairline
+    w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
     w += 3.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
     w += 1.5 * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))  # the hair's clumps
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades

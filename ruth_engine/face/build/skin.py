@@ -37,9 +37,9 @@ def face_mass(p: F) -> F:
     d = smin(d, ellipsoid(m, (0.47, -0.15, 0.43), (0.2, 0.1, 0.19)), 0.12)
     # the jaw line, from below the ear to the chin: an edge in profile and three-quarter view
     d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.62, 0.4), 0.05), 0.2)
-    d = smin(d, ellipsoid(p, (0.0, -0.68, 0.68), (0.19, 0.125, 0.165)), 0.15)  # chin
-    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.565), (0.27, 0.18, 0.24)), 0.12)  # muzzle
-    d = smin(d, capsule(m, (0.1, 0.22, 0.7), (0.45, 0.24, 0.57), 0.1), 0.14)  # brow ridge
+    d = smin(d, ellipsoid(p, (0.0, -0.7, 0.69), (0.23, 0.13, 0.175)), 0.22)  # chin
+    d = smin(d, ellipsoid(p, (0.0, -0.44, 0.54), (0.3, 0.19, 0.24)), 0.22)  # muzzle
+    d = smin(d, capsule(m, (0.1, 0.22, 0.715), (0.45, 0.245, 0.585), 0.1), 0.14)  # brow ridge
     # the brow ridge's middle (glabella), from which the nose's bridge springs in profile
     d = smin(d, ellipsoid(p, (0.0, 0.16, 0.74), (0.16, 0.09, 0.07)), 0.1)
     return d
@@ -47,9 +47,9 @@ def face_mass(p: F) -> F:
 
 def nose(p: F) -> F:
     m = _mirror(p)
-    d = capsule(p, (0.0, 0.1, 0.765), (0.0, -0.18, 0.885), 0.042)  # bridge, from the brow
-    d = smin(d, ellipsoid(p, (0.0, -0.21, 0.895), (0.066, 0.058, 0.06)), 0.05)  # a small button tip
-    d = smin(d, ellipsoid(m, (0.065, -0.245, 0.835), (0.05, 0.04, 0.05)), 0.045)
+    d = capsule(p, (0.0, 0.08, 0.765), (0.0, -0.185, 0.91), 0.04)  # bridge, from the brow
+    d = smin(d, ellipsoid(p, (0.0, -0.215, 0.92), (0.068, 0.06, 0.062)), 0.05)  # a small button tip
+    d = smin(d, ellipsoid(m, (0.068, -0.25, 0.85), (0.052, 0.042, 0.05)), 0.06)  # the wings
     return d
 
 
@@ -76,9 +76,9 @@ def lips(p: F) -> F:
     m = _curved(_mirror(p))
     q = _curved(p)
     y, z = L.MOUTH_Y, L.MOUTH_Z
-    up = ellipsoid(m, (0.075, y + 0.034, z + 0.02), (0.11, 0.035, 0.05))  # two lobes: cupid's bow
-    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.01), (0.2, 0.027, 0.045)), 0.03)
-    low = ellipsoid(q, (0.0, y - 0.04, z + 0.008), (0.165, 0.042, 0.058))
+    up = ellipsoid(m, (0.075, y + 0.034, z + 0.03), (0.11, 0.037, 0.05))  # two lobes: cupid's bow
+    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.02), (0.2, 0.028, 0.045)), 0.03)
+    low = ellipsoid(q, (0.0, y - 0.04, z + 0.02), (0.165, 0.044, 0.058))
     return smin(up, low, 0.015)
 
 
@@ -93,15 +93,16 @@ def neck_and_shoulders(p: F) -> F:
     m = _mirror(p)
     # A neck that leans forward a little from the shoulders and sits under the back of the
     # skull, with the nape set in below it; the throat meets the jaw's underside in a fold.
-    d = capsule(p, (0.0, -0.5, -0.2), (0.0, -1.65, -0.12), 0.34)
+    d = capsule(p, (0.0, -0.5, -0.14), (0.0, -1.6, -0.2), 0.37)
     d = smin(d, ellipsoid(p, (0.0, -1.0, 0.02), (0.28, 0.36, 0.3)), 0.14)  # throat
     # the trapezius: a slope from the nape out to the shoulders, seen from the front
-    d = smin(d, capsule(m, (0.12, -1.05, -0.34), (0.85, -1.62, -0.3), 0.16), 0.3)
+    d = smin(d, capsule(m, (0.12, -0.98, -0.34), (0.85, -1.52, -0.3), 0.17), 0.3)
     # the neck's long muscles, from behind the ears to the top of the breastbone: a V
     # seen from the front that joins the neck to the head
     d = smin(d, capsule(m, (0.5, -0.42, -0.16), (0.07, -1.38, 0.22), 0.085), 0.16)
-    d = smin(d, capsule(m, (0.25, -1.76, -0.22), (1.3, -1.97, -0.28), 0.38), 0.4)  # shoulders
+    d = smin(d, capsule(m, (0.25, -1.68, -0.22), (1.3, -1.9, -0.28), 0.38), 0.4)  # shoulders
     d = smin(d, ellipsoid(p, (0.0, -2.05, -0.12), (0.98, 0.5, 0.57)), 0.3)  # chest
+    d = smin(d, capsule(m, (1.22, -1.95, -0.26), (1.36, -2.9, -0.24), 0.36), 0.25)  # upper arms
     return d
 
 
@@ -121,13 +122,20 @@ def hair_height(p: F) -> F:
     back = np.clip(-np.cos(ang), 0, 1)
     side = np.exp(-(((np.abs(ang) - 1.62) / 0.32) ** 2))  # clear of the ears
     h = 0.14 + 0.48 * front ** 1.3 - 0.6 * back ** 1.2 + 0.1 * side
+    # behind the ears the hairline drops steeply, then runs low and broad across the nape
+    # (the colour keeps off the ears themselves: fields.skin_fields), so from behind and in
+    # profile the hair comes down to the neck instead of stopping at the ears like a cap
+    a = np.abs(ang)
+    behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.47, -0.37, -0.3))
+    h = h + behind
     x = p[:, 0]
     # a fringe swept from a parting on the model's left: low over the right brow, with soft
     # broad scallops (low frequency, so the colour edge survives decimation)
     sweep = -0.15 + 0.2 * smoothstep(-0.5, 0.4, x) - 0.05 * np.exp(-(((x + 0.12) / 0.2) ** 2))
     # the locks' tips: the hairline dips where a clump's crest meets it (low frequency, the
-    # same clumps the hair is cut into), so the fringe ends in locks, not a helmet's rim
-    tips = 0.07 * (clump_ridge(p) - 0.6) * smoothstep(0.2, 0.9, front)
+    # same clumps the hair is cut into), so the fringe and the nape end in locks, not a
+    # helmet's rim
+    tips = (clump_ridge(p) - 0.6) * (0.07 * smoothstep(0.2, 0.9, front) + 0.06 * smoothstep(0.3, 0.9, back))
     out: F = h + sweep * front - tips
     return out
 
@@ -143,9 +151,10 @@ def cone(p: F, a: tuple[float, float, float], b: tuple[float, float, float], ra:
 
 TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and the nape
     ((0.0, 0.8, -0.24), (0.62, 0.3, 0.55)),
-    ((0.0, 0.32, -0.58), (0.52, 0.42, 0.25)),
-    ((-0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
-    ((0.5, 0.5, -0.05), (0.32, 0.36, 0.5)),
+    ((0.0, 0.3, -0.6), (0.6, 0.5, 0.31)),
+    ((0.0, -0.1, -0.58), (0.56, 0.32, 0.24)),
+    ((-0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
+    ((0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
 )
 
 
