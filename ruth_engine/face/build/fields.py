@@ -17,7 +17,7 @@ def _gauss(v: F, c: tuple[float, float, float], s: float) -> F:
 
 def skin_fields(v: F) -> F:
     """Columns lip, inner, hair, cloth, blush (the model's FIELD_NAMES order), (n, 5)."""
-    lip = 0.004 - S.lips(v)
+    lip = 0.008 - S.lips(v)  # a little past the lips' solid: the smoother muzzle covers their edges
     inner = np.minimum(-S.solid(v) - 0.035, 0.03 - S.mouth_opening(v))
     # no hair on the ears, however low the hairline runs behind them
     hair = np.where(S.mouth_opening(v) > 0.05, np.minimum(v[:, 1] - S.hair_height(v), S.ears(v) - 0.02), -1.0)
