@@ -135,7 +135,7 @@ def hair_height(p: F) -> F:
     # the locks' tips: the hairline dips where a clump's crest meets it (low frequency, the
     # same clumps the hair is cut into), so the fringe and the nape end in locks, not a
     # helmet's rim
-    tips = (clump_ridge(p) - 0.6) * (0.07 * smoothstep(0.2, 0.9, front) + 0.06 * smoothstep(0.3, 0.9, back))
+    tips = (clump_ridge(p) - 0.6) * (0.07 * smoothstep(0.2, 0.9, front) + 0.045 * smoothstep(0.3, 0.9, back))
     out: F = h + sweep * front - tips
     return out
 
@@ -170,7 +170,10 @@ def clump_ridge(p: F) -> F:
     rho = np.hypot(dx, dz)
     phi = np.arctan2(dx, dz)
     wave = 0.5 + 0.5 * np.cos(CLUMPS * phi + 1.5 * rho)
-    out: F = np.sqrt(wave) * smoothstep(0.08, 0.4, rho) + (1.0 - smoothstep(0.08, 0.4, rho))
+    # the grooves fade out well before the whorl, where they would crowd into a tread
+    # pattern after decimation (seen from behind)
+    fade = smoothstep(0.15, 0.55, rho)
+    out: F = np.sqrt(wave) * fade + (1.0 - fade)
     return out
 
 
