@@ -142,7 +142,9 @@ def _json_of(root: Path, env: dict[str, str], script: str, *args: str) -> Any:
     with tempfile.TemporaryDirectory(prefix="ruth-speed-") as tmp:
         numbers = Path(tmp) / "numbers.json"
         command = [sys.executable, str(root / "benchmarks" / script), *args, "--json", str(numbers)]
-        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=1800)
+        # in its own folder: what it starts with ``python -m`` is its own code, not this one's
+        done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=1800,
+                              cwd=root)
         if done.returncode != 0 or not numbers.exists():
             raise BenchError(f"{script} exited {done.returncode}\n{done.stdout[-2000:]}"
                              f"\n{done.stderr[-2000:]}")

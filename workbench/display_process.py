@@ -6,14 +6,20 @@ back (on software GL, most of a frame), so a thread would stop the GUI thread fo
 
 The face's parameters are evaluated by the workbench (``params_at`` is Python: done here it
 would add to every frame's time; done there it overlaps the drawing of the frame before).
-It reads requests from stdin and writes frames to stdout, each a pickled tuple:
+The pixels never go through a pipe: they are read back into a slot of a ring of shared
+memory that the workbench made and shows them from (``workbench.framering``). Requests
+come on stdin and answers go to stdout, each a small pickled tuple:
 
-- ``("draw", number, params, t, width, height)``: the face for ``params`` (the face at
-  ``t`` seconds of the animation);
+- ``("draw", number, params, t, width, height, ring, slot_bytes, slots, slot)``: the face
+  for ``params`` (the face at ``t`` seconds of the animation) into slot ``slot`` of the
+  ring mapped from the file ``ring`` (a path; mapped at its first request, and the mapping
+  of the ring before let go);
 - ``("quit",)``.
 
-Each ``"draw"`` is answered with ``("frame", number, t, params, width, height, rgb)``, ``rgb`` the (height, width, 3) uint8 pixels top row first, as bytes; a
-failure to make a context with ``("failed", message)``, and then the process ends.
+Each ``"draw"`` is answered with ``("frame", number, t, width, height, ring, slot)`` once
+the slot holds the frame: RGBX8888, top row first, ``4 * width`` bytes a row.
+A failure to make a context is answered with ``("failed", message)``, and then the process
+ends; a ring that cannot be mapped likewise.
 
     python -m workbench.display_process
 """
@@ -22,12 +28,35 @@ from __future__ import annotations
 
 import pickle
 import sys
+from pathlib import Path
 from typing import Any, BinaryIO
+
+import numpy as np
+
+from workbench.framering import BYTES_PER_PIXEL, FrameRing
 
 
 def send(out: BinaryIO, message: tuple[Any, ...]) -> None:
     pickle.dump(message, out, protocol=pickle.HIGHEST_PROTOCOL)
     out.flush()
+
+
+class _Target:
+    """The framebuffer of one size, and a buffer to read it back into (GL's rows run
+    bottom up: the slot gets them turned over, a copy of a few hundred microseconds)."""
+
+    def __init__(self, offscreen: Any) -> None:
+        self.offscreen = offscreen
+        w, h = offscreen.size
+        self.raw = bytearray(BYTES_PER_PIXEL * w * h)
+        self.rows = np.frombuffer(self.raw, np.uint8).reshape(h, w, BYTES_PER_PIXEL)
+
+    def draw_into(self, params: Any, slot: memoryview) -> None:
+        self.offscreen.renderer.draw(self.offscreen.fbo, params)
+        self.offscreen.fbo.read_into(self.raw, components=BYTES_PER_PIXEL)  # no conversion
+        out = np.frombuffer(slot, np.uint8).reshape(self.rows.shape)
+        np.copyto(out, self.rows[::-1])
+        del out  # no view of the slot kept past the frame
 
 
 def serve(requests: BinaryIO, out: BinaryIO) -> None:
@@ -42,21 +71,36 @@ def serve(requests: BinaryIO, out: BinaryIO) -> None:
     except Exception as exc:  # moderngl raises plain Exception for a missing EGL
         send(out, ("failed", f"no OpenGL context for the display process: {exc}"))
         return
-    offscreen: Offscreen | None = None
-    while True:
-        try:
-            message = pickle.load(requests)
-        except EOFError:  # the workbench went
-            return
-        if message[0] == "quit":
-            return
-        _, number, params, t, w, h = message
-        if offscreen is None or offscreen.size != (w, h):
-            if offscreen is not None:
-                offscreen.release()
-            offscreen = Offscreen((w, h), renderer=renderer)
-        rgb = offscreen.image(params)
-        send(out, ("frame", number, t, params, w, h, rgb.tobytes()))
+    target: _Target | None = None
+    ring: FrameRing | None = None
+    try:
+        while True:
+            try:
+                message = pickle.load(requests)
+            except EOFError:  # the workbench went
+                return
+            if message[0] == "quit":
+                return
+            _, number, params, t, w, h, path, slot_bytes, slots, slot = message
+            if ring is None or ring.path != Path(path):
+                if ring is not None:
+                    ring.close()
+                try:
+                    ring = FrameRing.attach(Path(path), slot_bytes, slots)
+                except OSError as exc:
+                    send(out, ("failed", f"the display process cannot map its frames: {exc}"))
+                    return
+            if target is None or target.offscreen.size != (w, h):
+                if target is not None:
+                    target.offscreen.release()
+                target = _Target(Offscreen((w, h), renderer=renderer))
+            view = ring.slot(slot, BYTES_PER_PIXEL * w * h)
+            target.draw_into(params, view)
+            view.release()
+            send(out, ("frame", number, t, w, h, path, slot))
+    finally:
+        if ring is not None:
+            ring.close()
 
 
 def main() -> int:

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ruth_engine.animate.track import evaluate
-from ruth_engine.face.params import PARAMETER_NAMES, FaceParams
+from ruth_engine.face.params import FaceParams
 from ruth_engine.schedule.model import Schedule
 
 RATE_HZ = 240.0
@@ -47,7 +47,7 @@ class SampledFaces:
         i = math.floor(x)
         a, b = self._sample(i), self._sample(i + 1)
         row = a + (x - i) * (b - a)
-        return FaceParams(**{n: float(v) for n, v in zip(PARAMETER_NAMES, row)})
+        return FaceParams(*row.tolist())  # (its fields in the order evaluate gives them)
 
     def _sample(self, i: int) -> npt.NDArray[np.float64]:  # (n_params,)
         chunk, j = divmod(i, self.per_chunk)

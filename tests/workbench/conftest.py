@@ -14,7 +14,8 @@ import pytest
 HERE = Path(__file__).resolve().parent
 QT_FREE = {"test_workbench_document.py", "test_workbench_clock.py", "test_workbench_loader.py",
            "test_workbench_tiers.py", "test_workbench_files.py", "test_workbench_autosave.py",
-           "test_workbench_recording.py", "test_workbench_coded.py"}
+           "test_workbench_recording.py", "test_workbench_coded.py",
+           "test_workbench_framering.py", "test_workbench_display_process.py"}
 
 os.environ["QT_QPA_PLATFORM"] = "xcb"
 # QtMultimedia says once per process that it found no PipeWire (it uses FFmpeg and

@@ -9,6 +9,12 @@ plus the media time that passed, for the frames before it, between asking and pa
 The face at that time is evaluated here, while the display process draws the frame before.
 At most ``MAX_FPS`` frames a second. A still (the cursor placed, an edit landed) is drawn
 once, alone.
+
+The frames come through shared memory (``workbench.framering``): each request names a free
+slot of the ring, the answer says the slot holds the frame, and the QImage handed on is a
+view of that slot (RGBX8888, which Qt paints without a conversion of note). The image is
+valid until the next frame is handed on: then its slot may be drawn into again. Only the
+small messages go through the pipes.
 """
 
 from __future__ import annotations
@@ -22,13 +28,16 @@ import time
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from pathlib import Path
+
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QImage
 
 from ruth_engine.face.params import FaceParams
+from workbench.framering import BYTES_PER_PIXEL, FrameRing, SlotPool
 
 MAX_FPS = 120.0  # frames a second at most while playing (software GL draws fewer)
-IN_FLIGHT = 2  # frames on their way at once while playing
+IN_FLIGHT = 3  # frames on their way at once while playing
 MAX_AHEAD_S = 0.1  # the most a frame is drawn ahead of the clock
 LATENCY_WEIGHT = 0.2  # of the newest frame, in the running estimate of the latency
 
@@ -58,7 +67,8 @@ def ahead(clock: Clock, seconds: float) -> float:
 
 
 class FaceDisplay(QObject):
-    frame = Signal(object, object, float, int)  # QImage, FaceParams, media time, number
+    # QImage (a view of shared memory, valid until the next), FaceParams, media time, number
+    frame = Signal(object, object, float, int)
     failed = Signal(str)
     _arrived = Signal(object)  # a message of the display process (from the reader thread)
 
@@ -66,21 +76,27 @@ class FaceDisplay(QObject):
         super().__init__(parent)
         self._size = size
         self._number = 0
-        self._in_flight: list[float] = []  # the media time asked for, of each frame on its way
+        # of each frame on its way: the media time asked for, the ring and slot it goes to
+        self._in_flight: list[tuple[float, Path, int]] = []
+        self._slots = SlotPool()
+        self._shown: tuple[Path, int] | None = None  # the slot of the frame last handed on
+        self._faces: dict[tuple[Path, int], FaceParams] = {}  # asked for, by slot
         self._asked_at = 0.0
         self._latency = 0.0  # media seconds between asking for a frame and painting it
         self._still: tuple[FaceParams, float, int] | None = None
         self._clock: Clock | None = None  # set while playing
         self._playing_number = 0
         self._closed = False
-        self._pixels = b""
         self._face_at: Callable[[float], FaceParams] = lambda t: FaceParams()
         self._pace = QTimer(self)
         self._pace.setSingleShot(True)
         self._pace.timeout.connect(self._pump)
         self._arrived.connect(self._take)
+        # run from the folder this workbench package is in: the child imports the same code
+        # as this process, whatever the current folder holds
         self._proc = subprocess.Popen([sys.executable, "-m", "workbench.display_process"],
-                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                      cwd=Path(__file__).resolve().parents[2])
         self._reader = threading.Thread(target=self._read, name="ruth-display-reader",
                                         daemon=True)
         self._reader.start()
@@ -110,7 +126,7 @@ class FaceDisplay(QObject):
         newer one: the next may be asked for."""
         if not self._in_flight:
             return
-        asked = self._in_flight.pop(0)
+        asked, _, _ = self._in_flight.pop(0)
         if painted and self._clock is not None:
             lag = self._clock.now() - asked
             if 0.0 <= lag <= MAX_AHEAD_S:  # not across a loop's wrap
@@ -132,6 +148,7 @@ class FaceDisplay(QObject):
         for pipe in (self._proc.stdin, self._proc.stdout):
             if pipe is not None:
                 pipe.close()
+        self._slots.close()  # (the memory stays mapped while the last image is held)
 
     # -- the requests -----------------------------------------------------------------
 
@@ -143,22 +160,39 @@ class FaceDisplay(QObject):
             if self._in_flight:
                 return
             params, t, number = self._still
-            self._still = None
-            self._ask(("draw", number, params, t, w, h), t)
+            if self._ask(number, params, t, w, h):
+                self._still = None
         elif self._clock is not None and len(self._in_flight) < IN_FLIGHT:
             wait = self._asked_at + 1.0 / MAX_FPS - time.perf_counter()
             if wait > 0:
                 self._pace.start(max(1, round(1000 * wait)))
                 return
             t = ahead(self._clock, self._latency)
-            self._ask(("draw", self._playing_number, self._face_at(t), t, w, h), t)
+            self._ask(self._playing_number, None, t, w, h)
 
-    def _ask(self, message: tuple[Any, ...], media_t: float) -> None:
-        self._in_flight.append(media_t)
+    def _ask(self, number: int, params: FaceParams | None, media_t: float, w: int,
+             h: int) -> bool:
+        """Ask for a frame into a free slot (``params`` None: the face at ``media_t``);
+        False when no slot is free (one comes back with the next frame shown)."""
+        try:
+            taken = self._slots.take(BYTES_PER_PIXEL * w * h)
+        except OSError as exc:  # no shared memory to be had
+            self._closed = True
+            self.failed.emit(f"no shared memory for the frames: {exc}")
+            return False
+        if taken is None:
+            return False
+        ring, slot = taken
+        if params is None:
+            params = self._face_at(media_t)
+        self._in_flight.append((media_t, ring.path, slot))
+        self._faces[ring.path, slot] = params
         self._asked_at = time.perf_counter()
-        self._send(message)
+        self._send(("draw", number, params, media_t, w, h, str(ring.path), ring.slot_bytes,
+                    ring.slots, slot))
         if self._clock is not None:
             self._pump()  # the next, while this one is drawn
+        return True
 
     def _send(self, message: tuple[Any, ...]) -> None:
         pipe = self._proc.stdin
@@ -191,10 +225,20 @@ class FaceDisplay(QObject):
     def _take(self, message: tuple[Any, ...]) -> None:
         kind = message[0]
         if kind == "frame":
-            _, number, t, params, w, h, rgb = message
-            self._pixels = rgb  # the image's pixels, kept until the next frame replaces it
-            image = QImage(rgb, w, h, 3 * w, QImage.Format.Format_RGB888)
+            _, number, t, w, h, name, slot = message
+            path = Path(name)
+            ring = self._slots.ring_of(path)
+            params = self._faces.pop((path, slot), None)
+            if ring is None or params is None or self._closed:
+                return
+            image = QImage(ring.slot(slot, BYTES_PER_PIXEL * w * h), w, h, BYTES_PER_PIXEL * w,
+                           QImage.Format.Format_RGBX8888)
+            if self._shown is not None:  # the frame before is replaced by this one
+                self._slots.give_back(*self._shown)
+            self._shown = (path, slot)
             self.frame.emit(image, params, t, number)
         elif kind == "failed" or (kind == "gone" and not self._closed):
+            for _, path, slot in self._in_flight:
+                self._slots.give_back(path, slot)
             self._in_flight.clear()
             self.failed.emit(message[1] if kind == "failed" else "the display process ended")

@@ -55,13 +55,16 @@ class FaceTable(QTableWidget):
         if not self.playing:
             self.refresh_now()
 
-    def refresh_now(self) -> None:
-        """Show the face at the cursor now (while playing and hidden: when next shown)."""
+    def refresh_now(self, params: FaceParams | None = None) -> None:
+        """Show the face at the cursor now (while playing and hidden: when next shown);
+        ``params``: that face where the caller has it (while playing: sampled as the
+        viewport draws it, which spares the GUI thread an evaluation of the animation)."""
         if self.playing and not self.isVisible():
             return
         self._stale = False
-        doc = self.qdoc.document
-        params = doc.face_at(doc.cursor)
+        if params is None:
+            doc = self.qdoc.document
+            params = doc.face_at(doc.cursor)
         values = {f.name: getattr(params, f.name) for f in fields(FaceParams)}
         for row, name in enumerate(SHOWN):
             item = self.item(row, 0)

@@ -193,7 +193,10 @@ class DisplayViewport(QWidget):
         state.connect(self._playing)
 
     def release(self) -> None:
-        """End the display process (the window closes)."""
+        """End the display process (the window closes); the face on screen is kept, in
+        memory of its own."""
+        if self._image is not None:
+            self._image = self._image.copy()
         self._display.close()
 
     def _size(self) -> tuple[int, int]:
@@ -206,12 +209,13 @@ class DisplayViewport(QWidget):
         if on:
             self.stats.reset()
             self._still_asked = None
-            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+            self._wanted = self._display.play(self._clock, self.sampled_face, self._size())
         else:
             self._ask_still()
 
-    def _face_at(self, t: float) -> FaceParams:
-        """While playing: the face at ``t`` of the schedule shown (sampled)."""
+    def sampled_face(self, t: float) -> FaceParams:
+        """The face at ``t`` of the schedule shown, from samples of its track (cheap: what
+        playback draws, and what may follow it a few times a second)."""
         doc = self.qdoc.document
         return self._faces.face_at((doc.loaded, doc.tiers, doc.animate), doc.driven_schedule, t)
 
@@ -232,15 +236,17 @@ class DisplayViewport(QWidget):
         super().resizeEvent(event)
         if self.playing and self._clock is not None:
             self._still_asked = None
-            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+            self._wanted = self._display.play(self._clock, self.sampled_face, self._size())
         else:
             self._ask_still()
 
     def _frame(self, image: QImage, params: FaceParams, media_t: float, number: int) -> None:
-        if self._fresh:  # the one before was never painted: passed over
-            self._display.presented(painted=False)
+        passed_over = self._fresh  # the one before was never painted
+        # first let go of the image before: its slot of shared memory is drawn into again
         self._image, self.shown_params, self.shown_time = image, params, media_t
         self._arrived, self._fresh = number, True
+        if passed_over:
+            self._display.presented(painted=False)
         self.repaint()
 
     def _failed(self, message: str) -> None:
@@ -255,7 +261,10 @@ class DisplayViewport(QWidget):
             painter.setPen(Qt.GlobalColor.white)
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, self._failure)
             return
-        painter.drawImage(self.rect(), self._image)
+        if self._image.size() == self.size():  # as drawn: a plain copy, no scaling
+            painter.drawImage(0, 0, self._image)
+        else:  # (a frame of the size before a resize, until the next)
+            painter.drawImage(self.rect(), self._image)
         painter.end()
         current = self._arrived >= self._wanted  # not an older frame, the one asked for on its way
         fresh, self._fresh = self._fresh, False

@@ -244,9 +244,12 @@ class MainWindow(QMainWindow):
         self._slow_refresh()
 
     def _slow_refresh(self) -> None:
-        self.face_table.refresh_now()
+        playing = self.playback.playing
+        sampled = getattr(self.viewport, "sampled_face", None)  # spares an evaluation
+        doc = self.qdoc.document
+        self.face_table.refresh_now(sampled(doc.cursor) if playing and sampled else None)
         stats = getattr(self.viewport, "stats", None)
-        if stats is not None and (stats.shown or self.playback.playing):
+        if stats is not None and (stats.shown or playing):
             self.frames_label.setText(f"frames: {stats.shown} shown, {stats.dropped} dropped")
 
     def _show_time(self, *_: object) -> None:
