@@ -239,6 +239,7 @@ def _display() -> Iterator[dict[str, str]]:
         if not number:
             raise BenchError("Xvfb did not start")
         env["DISPLAY"] = f":{number}"
+        env["RUTH_BENCH_XVFB_PID"] = str(xvfb.pid)  # its CPU time: workbench.py (b)
         yield env
     finally:
         xvfb.terminate()

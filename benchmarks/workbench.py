@@ -16,7 +16,9 @@
     (the window's own viewport), target >= 30 in every second and >= 0.7 x the bare
     renderer; the 99th percentile of the time between frames <= 1.5 video frame intervals
     (1/30 s); dropped frames (video frame intervals of media time no frame showed) counted.
-    Baseline: the bare renderer (draw + read back), in the same run.
+    Baseline: the bare renderer (draw + read back), in the same run: the mean of 2 s just
+    before and 2 s just after the window. Also the CPU time per frame painted of the
+    window's process, the display process and the X server.
 (c) Animation clock against the audio clock during playback: at each frame painted, the
     media time it shows less the sound heard by then, target within one frame (33 ms).
     On a PulseAudio null sink started here (plain process) when pulseaudio is installed,
@@ -132,7 +134,7 @@ def _bare_fps(seconds: float = 2.0) -> float:
 
 
 def _window(seconds: float, gui_repeat: int) -> dict[str, Any]:
-    baseline = _bare_fps()
+    before = _bare_fps()
     with _pulse_server() as pulse_env:
         env = dict(os.environ, **pulse_env)
         command = [sys.executable, __file__, "--window-probe", "--seconds", str(seconds),
@@ -145,7 +147,10 @@ def _window(seconds: float, gui_repeat: int) -> dict[str, Any]:
     if done.returncode != 0:
         raise SystemExit(f"benchmark failed: the window probe exited {done.returncode}\n{done.stderr}")
     result: dict[str, Any] = json.loads(done.stdout.strip().splitlines()[-1])
-    result["bare_fps"] = baseline
+    after = _bare_fps()
+    # before and after the window: on a shared machine the load moves in between
+    result["bare_fps"] = (before + after) / 2
+    result["bare_fps_before_after"] = [before, after]
     result["audio"] = "PulseAudio null sink" if pulse_env else "none: system clock"
     return result
 
@@ -222,10 +227,15 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
             return
         state["moving"] = True
         state["frames0"], state["t0"] = viewport.frames_painted, time.perf_counter()
+        state["cpu0"] = _cpu_seconds(viewport)
         QTimer.singleShot(int(seconds * 1000), finish)
 
     def finish() -> None:
-        state["fps"] = (viewport.frames_painted - state["frames0"]) / (time.perf_counter() - state["t0"])
+        frames = viewport.frames_painted - state["frames0"]
+        state["fps"] = frames / (time.perf_counter() - state["t0"])
+        state["cpu_ms_per_frame"] = {name: 1000 * (t - state["cpu0"][name]) / max(1, frames)
+                                     for name, t in _cpu_seconds(viewport).items()
+                                     if name in state["cpu0"]}
         state["label"] = wb.window.frames_label.text() if hasattr(wb.window, "frames_label") else ""
         wb.playback.stop()
         app.quit()
@@ -243,11 +253,44 @@ def _window_probe(seconds: float, gui_repeat: int) -> dict[str, Any]:
             "worst_second_fps": _worst_second(walls),
             "p99_interval_ms": 1000 * p99 if p99 is not None else None,
             "dropped": stats.dropped, "shown": stats.shown, "status_bar": state.get("label", ""),
+            "cpu_ms_per_frame": state.get("cpu_ms_per_frame", {}),
             "agreement_ms": {"median": 1000 * statistics.median(map(abs, lags)) if lags else None,
                              "p95": 1000 * sorted(map(abs, lags))[int(0.95 * len(lags))] if lags else None,
                              "max": 1000 * max(map(abs, lags)) if lags else None,
                              "frames": len(lags)},
             "gui_edits": gui}
+
+
+def _cpu_seconds(viewport: Any) -> dict[str, float]:
+    """CPU seconds so far of the window's process, its display process (where it has one)
+    and the X server of this display (where it can be found): where a frame's time goes."""
+    out = {"window": time.process_time()}
+    display = getattr(getattr(viewport, "_display", None), "_proc", None)
+    for name, pid in (("display process", getattr(display, "pid", None)),
+                      ("X server", _x_server_pid())):
+        if pid is not None:
+            try:
+                fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            out[name] = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    return out
+
+
+def _x_server_pid() -> int | None:
+    """speed.py's Xvfb (it says which), else one started for this display (xvfb-run)."""
+    if os.environ.get("RUTH_BENCH_XVFB_PID", "").isdigit():
+        return int(os.environ["RUTH_BENCH_XVFB_PID"])
+    display = os.environ.get("DISPLAY", "").split(".")[0]
+    for entry in Path("/proc").iterdir() if display and Path("/proc").is_dir() else []:
+        try:
+            command = (entry / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if entry.name.isdigit() and command[0].endswith((b"Xvfb", b"Xorg")) \
+                and display.encode() in command:
+            return int(entry.name)
+    return None
 
 
 def _worst_second(walls: list[float]) -> float | None:
@@ -394,7 +437,13 @@ def _playback_row(w: dict[str, Any]) -> str:
             f"{w.get('dropped', 'n/a')} dropped of {w.get('shown', 0) + w.get('dropped', 0)} video frames "
             f"(targets >= {TARGETS['fps']:.0f} frames/s in every second, >= {TARGETS['fps_ratio']} x, "
             f"p99 <= {TARGETS['p99_intervals']} intervals) {'PASS' if ok else 'FAIL'}"
-            + (f"\n      status bar: {w['status_bar']}" if w.get("status_bar") else ""))
+            + (f"\n      status bar: {w['status_bar']}" if w.get("status_bar") else "")
+            + (f"\n      bare renderer before / after the window: "
+               + " / ".join(f"{v:.0f}" for v in w["bare_fps_before_after"]) + " frames/s"
+               if w.get("bare_fps_before_after") else "")
+            + ("\n      CPU per frame painted: " + ", ".join(
+                f"{name} {ms:.1f} ms" for name, ms in w["cpu_ms_per_frame"].items())
+               if w.get("cpu_ms_per_frame") else ""))
 
 
 def _report(r: dict[str, Any]) -> None:

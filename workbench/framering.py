@@ -21,7 +21,7 @@ import os
 import tempfile
 from pathlib import Path
 
-SLOTS = 4  # the frame shown and the two on their way while playing
+SLOTS = 4  # the frame shown and three on their way while playing
 BYTES_PER_PIXEL = 4
 SHM_FOLDER = Path("/dev/shm")
 ROOMY_PIXELS = 3840 * 2160  # a ring made for a frame no larger has room for this many

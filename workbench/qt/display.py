@@ -78,7 +78,7 @@ class FaceDisplay(QObject):
         self._number = 0
         # of each frame on its way: the media time asked for, the ring and slot it goes to
         self._in_flight: list[tuple[float, Path, int]] = []
-        self._slots = SlotPool()
+        self._slots = SlotPool(IN_FLIGHT + 1)  # the frame shown and those on their way
         self._shown: tuple[Path, int] | None = None  # the slot of the frame last handed on
         self._faces: dict[tuple[Path, int], FaceParams] = {}  # asked for, by slot
         self._asked_at = 0.0
