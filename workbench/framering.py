@@ -32,6 +32,7 @@ class FrameRing:
 
     def __init__(self, path: Path, slot_bytes: int, slots: int, memory: mmap.mmap) -> None:
         self.path = path
+        self.name = str(path)  # what the messages carry (and a cheap key)
         self.slot_bytes = slot_bytes
         self.slots = slots
         self._memory = memory
@@ -60,7 +61,10 @@ class FrameRing:
         when it is gone)."""
         with open(path, "r+b") as file:
             memory = mmap.mmap(file.fileno(), slot_bytes * slots)
-        path.unlink(missing_ok=True)
+        try:
+            path.unlink(missing_ok=True)
+        except OSError:  # not while the maker has it open (Windows): it removes it itself
+            pass
         return cls(path, slot_bytes, slots, memory)
 
     def slot(self, index: int, nbytes: int) -> memoryview:
@@ -89,8 +93,8 @@ class SlotPool:
     def __init__(self, slots: int = SLOTS) -> None:
         self.slots = slots
         self.ring: FrameRing | None = None
-        self._free: dict[Path, list[int]] = {}
-        self._rings: dict[Path, FrameRing] = {}
+        self._free: dict[str, list[int]] = {}  # by ring name
+        self._rings: dict[str, FrameRing] = {}
 
     def take(self, frame_bytes: int) -> tuple[FrameRing, int] | None:
         """A free slot with room for ``frame_bytes`` (a new ring when the current is too
@@ -98,26 +102,26 @@ class SlotPool:
         if self.ring is None or self.ring.slot_bytes < frame_bytes:
             old = self.ring
             self.ring = FrameRing.create(frame_bytes, self.slots)
-            self._rings[self.ring.path] = self.ring
-            self._free[self.ring.path] = list(range(self.slots))
+            self._rings[self.ring.name] = self.ring
+            self._free[self.ring.name] = list(range(self.slots))
             if old is not None:
                 self._retire_if_done(old)
-        free = self._free[self.ring.path]
+        free = self._free[self.ring.name]
         if not free:
             return None
         return self.ring, free.pop(0)
 
-    def give_back(self, path: Path, slot: int) -> None:
-        free = self._free.get(path)
+    def give_back(self, name: str, slot: int) -> None:
+        free = self._free.get(name)
         if free is None or slot in free:
             return
         free.append(slot)
-        ring = self._rings[path]
+        ring = self._rings[name]
         if ring is not self.ring:
             self._retire_if_done(ring)
 
-    def ring_of(self, path: Path) -> FrameRing | None:
-        return self._rings.get(path)
+    def ring_of(self, name: str) -> FrameRing | None:
+        return self._rings.get(name)
 
     def close(self) -> None:
         for ring in self._rings.values():
@@ -127,6 +131,6 @@ class SlotPool:
         self.ring = None
 
     def _retire_if_done(self, ring: FrameRing) -> None:
-        if len(self._free[ring.path]) == ring.slots:
+        if len(self._free[ring.name]) == ring.slots:
             ring.close()
-            del self._rings[ring.path], self._free[ring.path]
+            del self._rings[ring.name], self._free[ring.name]

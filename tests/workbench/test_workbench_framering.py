@@ -46,8 +46,8 @@ def test_the_pool_lends_each_slot_once_until_it_comes_back() -> None:
     assert sorted(slot for _, slot in taken) == [0, 1, 2]  # type: ignore[misc]
     assert pool.take(FRAME) is None
     ring, slot = taken[1]  # type: ignore[misc]
-    pool.give_back(ring.path, slot)
-    pool.give_back(ring.path, slot)  # twice: still one slot
+    pool.give_back(ring.name, slot)
+    pool.give_back(ring.name, slot)  # twice: still one slot
     assert pool.take(FRAME) == (ring, slot)
     assert pool.take(FRAME) is None
     pool.close()
@@ -62,7 +62,7 @@ def test_a_larger_frame_gets_a_new_ring_and_the_old_goes_when_its_slots_are_back
     larger = old.slot_bytes + 4
     second = pool.take(larger)
     assert second is not None and second[0] is not old and second[0].slot_bytes >= larger
-    assert pool.ring_of(old.path) is old  # a frame of it is still on its way or shown
-    pool.give_back(old.path, slot)
-    assert pool.ring_of(old.path) is None
+    assert pool.ring_of(old.name) is old  # a frame of it is still on its way or shown
+    pool.give_back(old.name, slot)
+    assert pool.ring_of(old.name) is None
     pool.close()

@@ -77,10 +77,10 @@ class FaceDisplay(QObject):
         self._size = size
         self._number = 0
         # of each frame on its way: the media time asked for, the ring and slot it goes to
-        self._in_flight: list[tuple[float, Path, int]] = []
+        self._in_flight: list[tuple[float, str, int]] = []
         self._slots = SlotPool(IN_FLIGHT + 1)  # the frame shown and those on their way
-        self._shown: tuple[Path, int] | None = None  # the slot of the frame last handed on
-        self._faces: dict[tuple[Path, int], FaceParams] = {}  # asked for, by slot
+        self._shown: tuple[str, int] | None = None  # the slot of the frame last handed on
+        self._faces: dict[tuple[str, int], FaceParams] = {}  # asked for, by ring and slot
         self._asked_at = 0.0
         self._latency = 0.0  # media seconds between asking for a frame and painting it
         self._still: tuple[FaceParams, float, int] | None = None
@@ -185,10 +185,10 @@ class FaceDisplay(QObject):
         ring, slot = taken
         if params is None:
             params = self._face_at(media_t)
-        self._in_flight.append((media_t, ring.path, slot))
-        self._faces[ring.path, slot] = params
+        self._in_flight.append((media_t, ring.name, slot))
+        self._faces[ring.name, slot] = params
         self._asked_at = time.perf_counter()
-        self._send(("draw", number, params, media_t, w, h, str(ring.path), ring.slot_bytes,
+        self._send(("draw", number, params, media_t, w, h, ring.name, ring.slot_bytes,
                     ring.slots, slot))
         if self._clock is not None:
             self._pump()  # the next, while this one is drawn
@@ -226,19 +226,18 @@ class FaceDisplay(QObject):
         kind = message[0]
         if kind == "frame":
             _, number, t, w, h, name, slot = message
-            path = Path(name)
-            ring = self._slots.ring_of(path)
-            params = self._faces.pop((path, slot), None)
+            ring = self._slots.ring_of(name)
+            params = self._faces.pop((name, slot), None)
             if ring is None or params is None or self._closed:
                 return
             image = QImage(ring.slot(slot, BYTES_PER_PIXEL * w * h), w, h, BYTES_PER_PIXEL * w,
                            QImage.Format.Format_RGBX8888)
             if self._shown is not None:  # the frame before is replaced by this one
                 self._slots.give_back(*self._shown)
-            self._shown = (path, slot)
+            self._shown = (name, slot)
             self.frame.emit(image, params, t, number)
         elif kind == "failed" or (kind == "gone" and not self._closed):
-            for _, path, slot in self._in_flight:
-                self._slots.give_back(path, slot)
+            for _, name, slot in self._in_flight:
+                self._slots.give_back(name, slot)
             self._in_flight.clear()
             self.failed.emit(message[1] if kind == "failed" else "the display process ended")
