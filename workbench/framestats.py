@@ -5,6 +5,10 @@ A frame is *dropped* when a whole video frame interval of media time (1/30 s, RU
 rate) passes with no frame shown inside it: 30 frames/s at all times means every interval
 gets at least one. A jump back in media time (a loop wrapping, a new play) starts counting
 afresh from there, without counting the jump.
+
+And the other measure a playback keeps of its frames: how long the way from asking for a
+frame to its being painted is (:class:`Latency`), so that each is asked for the time at
+which it will be seen.
 """
 
 from __future__ import annotations
@@ -13,6 +17,9 @@ import math
 from dataclasses import dataclass, field
 
 VIDEO_FPS = 30.0
+MAX_AHEAD_S = 0.1  # the most a frame is drawn ahead of the clock
+LATENCY_WEIGHT = 0.2  # of the newest frame, in the running estimate of the latency
+MAX_LATENCY_SAMPLE_S = 0.5  # longer between asking and painting: a stall or a loop's wrap
 
 
 @dataclass
@@ -47,3 +54,19 @@ class FrameStats:
             return None
         ordered = sorted(self.intervals)
         return ordered[min(len(ordered) - 1, max(0, math.ceil(q / 100 * len(ordered)) - 1))]
+
+
+class Latency:
+    """A running estimate of the media time that passes between asking for a frame and
+    its being painted: a frame asked for ``seconds`` ahead of the clock shows the face of
+    the time it is on screen."""
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+
+    def painted(self, clock_when_asked: float, clock_now: float) -> None:
+        """A frame asked for when the clock read ``clock_when_asked`` is painted now."""
+        passed = clock_now - clock_when_asked
+        if 0.0 <= passed <= MAX_LATENCY_SAMPLE_S:  # (negative: across a loop's wrap)
+            estimate = self.seconds + LATENCY_WEIGHT * (passed - self.seconds)
+            self.seconds = min(MAX_AHEAD_S, estimate)

@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 
 from ruth_engine.animate.track import params_at
 from ruth_engine.face.params import PARAMETER_NAMES
-from workbench.framestats import FrameStats
+from workbench.framestats import MAX_AHEAD_S, FrameStats, Latency
 from workbench.sampledfaces import SampledFaces
 from workbench_fakes import golden_schedule
 
@@ -72,3 +72,16 @@ def test_the_samples_are_kept_while_the_inputs_are_the_same_and_made_anew_after(
     assert faces.chunks_evaluated == 2
     neutral = faces.face_at((object(),), lambda: None, 1.2)  # the inputs changed: no schedule
     assert neutral.jaw == 0.0 and faces.chunks_evaluated == 2
+
+
+def test_frames_are_asked_for_as_far_ahead_as_painting_them_takes() -> None:
+    latency = Latency()
+    for k in range(60):  # each frame painted 40 ms of the clock after it was asked for
+        latency.painted(k * 0.01, k * 0.01 + 0.04)
+    assert latency.seconds == pytest.approx(0.04, abs=1e-3)  # the whole of it, not a part
+    latency.painted(4.2, 0.01)  # across a loop's wrap: no measure of anything
+    latency.painted(1.0, 1.0 + 3.0)  # a stall
+    assert latency.seconds == pytest.approx(0.04, abs=1e-3)
+    for k in range(60):
+        latency.painted(0.0, 0.3)
+    assert latency.seconds == MAX_AHEAD_S

@@ -1,11 +1,13 @@
 """The GUI side of the display process (``workbench.display_process``): asks it for
 frames and hands them to the viewport as QImages.
 
-While playing, at most ``IN_FLIGHT`` frames are on their way (one being drawn while the
-viewport paints the one before); the next is asked for only when the viewport has painted
-(:meth:`FaceDisplay.presented`), so a busy GUI never queues stale frames. Each frame is
-asked for the media time at which it is expected on screen: the animation clock's time now
-plus the media time that passed, for the frames before it, between asking and painting.
+While playing, at most ``IN_FLIGHT`` frames are on their way (one being drawn, the next
+ones waiting, while the viewport paints the one before: the display process does not wait
+for a GUI thread that was late to ask); the next is asked for only when the viewport has
+painted (:meth:`FaceDisplay.presented`), so a busy GUI never queues stale frames. Each
+frame is asked for the media time at which it is expected on screen: the animation clock's
+time now plus the media time that passed, for the frames before it, between asking and
+painting (``workbench.framestats.Latency``).
 The face at that time is evaluated here, while the display process draws the frame before.
 At most ``MAX_FPS`` frames a second. A still (the cursor placed, an edit landed) is drawn
 once, alone.
@@ -26,20 +28,18 @@ import sys
 import threading
 import time
 from collections.abc import Callable
-from typing import Any, Protocol
-
 from pathlib import Path
+from typing import Any, Protocol
 
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QImage
 
 from ruth_engine.face.params import FaceParams
-from workbench.framering import BYTES_PER_PIXEL, FrameRing, SlotPool
+from workbench.framering import BYTES_PER_PIXEL, SlotPool
+from workbench.framestats import Latency
 
 MAX_FPS = 120.0  # frames a second at most while playing (software GL draws fewer)
 IN_FLIGHT = 3  # frames on their way at once while playing
-MAX_AHEAD_S = 0.1  # the most a frame is drawn ahead of the clock
-LATENCY_WEIGHT = 0.2  # of the newest frame, in the running estimate of the latency
 
 
 class Clock(Protocol):
@@ -76,13 +76,14 @@ class FaceDisplay(QObject):
         super().__init__(parent)
         self._size = size
         self._number = 0
-        # of each frame on its way: the media time asked for, the ring and slot it goes to
+        # of each frame on its way: the clock's time when it was asked for, the ring and
+        # slot it goes to
         self._in_flight: list[tuple[float, str, int]] = []
         self._slots = SlotPool(IN_FLIGHT + 1)  # the frame shown and those on their way
         self._shown: tuple[str, int] | None = None  # the slot of the frame last handed on
         self._faces: dict[tuple[str, int], FaceParams] = {}  # asked for, by ring and slot
         self._asked_at = 0.0
-        self._latency = 0.0  # media seconds between asking for a frame and painting it
+        self._latency = Latency()
         self._still: tuple[FaceParams, float, int] | None = None
         self._clock: Clock | None = None  # set while playing
         self._playing_number = 0
@@ -128,9 +129,7 @@ class FaceDisplay(QObject):
             return
         asked, _, _ = self._in_flight.pop(0)
         if painted and self._clock is not None:
-            lag = self._clock.now() - asked
-            if 0.0 <= lag <= MAX_AHEAD_S:  # not across a loop's wrap
-                self._latency += LATENCY_WEIGHT * (lag - self._latency)
+            self._latency.painted(asked, self._clock.now())
         self._pump()
 
     def close(self) -> None:
@@ -167,13 +166,14 @@ class FaceDisplay(QObject):
             if wait > 0:
                 self._pace.start(max(1, round(1000 * wait)))
                 return
-            t = ahead(self._clock, self._latency)
-            self._ask(self._playing_number, None, t, w, h)
+            t = ahead(self._clock, self._latency.seconds)
+            self._ask(self._playing_number, None, t, w, h, self._clock.now())
 
-    def _ask(self, number: int, params: FaceParams | None, media_t: float, w: int,
-             h: int) -> bool:
-        """Ask for a frame into a free slot (``params`` None: the face at ``media_t``);
-        False when no slot is free (one comes back with the next frame shown)."""
+    def _ask(self, number: int, params: FaceParams | None, media_t: float, w: int, h: int,
+             clock_now: float = math.nan) -> bool:
+        """Ask for a frame into a free slot (``params`` None: the face at ``media_t``;
+        ``clock_now``: the clock's time now, while playing); False when no slot is free
+        (one comes back with the next frame shown)."""
         try:
             taken = self._slots.take(BYTES_PER_PIXEL * w * h)
         except OSError as exc:  # no shared memory to be had
@@ -185,7 +185,7 @@ class FaceDisplay(QObject):
         ring, slot = taken
         if params is None:
             params = self._face_at(media_t)
-        self._in_flight.append((media_t, ring.name, slot))
+        self._in_flight.append((clock_now, ring.name, slot))
         self._faces[ring.name, slot] = params
         self._asked_at = time.perf_counter()
         self._send(("draw", number, params, media_t, w, h, ring.name, ring.slot_bytes,
