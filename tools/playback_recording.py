@@ -20,7 +20,11 @@ rendering (on 80x60 grey thumbnails). From the grabs' wall times and media times
 - grab-to-grab steps of the face's media time less the wall time that passed (about 0
   when smooth), and *jumps*: steps more than 1.5 video frames beyond the wall time;
 - the spread (1st to 99th percentile) of media time less wall time (small when the
-  pacing is even).
+  pacing is even);
+- how far the face on screen is behind the newest frame the window had painted by the
+  grab's time (the window's paints are timed on the same monotonic clock): what the X
+  server and the grabbing add, apart from the window's own pacing; and the intervals
+  between the window's paints.
 
 It writes DIR/strip.png (12 consecutive grabs from the middle, side by side, each
 labelled with its wall and media time), DIR/grabs.csv (every grab: wall time, media time,
@@ -106,6 +110,11 @@ def _record(seconds: float, rate: float, out: Path) -> dict[str, Any]:
     viewport.setFixedSize(*SIZE)
     grabs = out / "grabs.npz"
     state: dict[str, Any] = {}
+    paints: list[tuple[float, float]] = []  # (perf_counter, media time) of each frame painted
+
+    def painted() -> None:
+        if wb.playback.playing and "child" in state:
+            paints.append((time.perf_counter(), getattr(viewport, "shown_time", wb.document.cursor)))
 
     def start() -> None:
         wb.playback.loop = True
@@ -133,6 +142,7 @@ def _record(seconds: float, rate: float, out: Path) -> dict[str, Any]:
         wb.playback.stop()
         app.quit()
 
+    viewport.painted.connect(painted)
     wb.qdoc.loaded.connect(lambda _: QTimer.singleShot(300, start))
     wb.session.open(EXAMPLE)
     app.exec()
@@ -143,7 +153,8 @@ def _record(seconds: float, rate: float, out: Path) -> dict[str, Any]:
         raise SystemExit("nothing was recorded (the example did not load, or the grab failed)")
     data = np.load(grabs)
     return {"schedule": schedule, "duration": duration, "wall": data["wall"],
-            "frames": data["frames"], "seen": state["seen"], "window": state["window"]}
+            "frames": data["frames"], "seen": state["seen"], "window": state["window"],
+            "paints": np.array(paints).reshape(-1, 2)}
 
 
 def _grab(x: int, y: int, w: int, h: int, seconds: float, rate: float, file: Path) -> int:
@@ -164,7 +175,8 @@ def _grab(x: int, y: int, w: int, h: int, seconds: float, rate: float, file: Pat
                 break
     finally:
         container.close()
-    np.savez(file, wall=np.array(walls) - walls[0], frames=np.stack(frames))
+    np.savez(file, wall=np.array(walls), frames=np.stack(frames))  # perf_counter: one clock
+    # for every process of this machine (CLOCK_MONOTONIC)
     return 0
 
 
@@ -200,7 +212,7 @@ def _references(schedule: Any, duration: float,
 
 def _analyse(recorded: dict[str, Any], out: Path) -> dict[str, Any]:
     times, refs = _references(recorded["schedule"], recorded["duration"], recorded["seen"])
-    frames, wall = recorded["frames"], recorded["wall"]
+    frames, wall = recorded["frames"], recorded["wall"] - recorded["wall"][0]
     thumbs = np.stack([_thumb(f) for f in frames])
     flat_refs = refs.reshape(len(refs), -1)
     media = np.empty(len(frames))
@@ -211,6 +223,7 @@ def _analyse(recorded: dict[str, Any], out: Path) -> dict[str, Any]:
     changed = np.array([-1] + [int(np.count_nonzero(np.any(a != b, axis=2)))
                                for a, b in zip(frames[:-1], frames[1:])])
     report = _timing(wall, media, changed, refs, recorded["duration"])
+    report |= _behind_the_window(recorded["wall"], media, recorded["paints"], recorded["duration"])
     report["grabs"] = len(frames)
     report["grabbed"] = "x {} y {} w {} h {} of the viewport".format(*recorded["seen"])
     report["match_mean_grey_difference"] = {"median": float(np.median(mismatch)),
@@ -244,6 +257,21 @@ def _timing(wall: npt.NDArray[np.float64], media: npt.NDArray[np.float64],
             "face_step_less_wall_step_ms": _ms(dm - dw),
             "jumps": int(np.count_nonzero(dm - dw > 1.5 * VIDEO_FRAME_S)),
             "face_less_wall_spread_ms": 1000 * float(np.percentile(lag, 99) - np.percentile(lag, 1))}
+
+
+def _behind_the_window(grabbed: npt.NDArray[np.float64], media: npt.NDArray[np.float64],
+                       paints: npt.NDArray[np.float64], duration: float) -> dict[str, Any]:
+    """How far the face on screen was behind the newest frame the window had painted by
+    then (both processes time with the same monotonic clock): what the X server and the
+    grabbing add, apart from the window's own pacing."""
+    if not len(paints):
+        return {}
+    last = np.searchsorted(paints[:, 0], grabbed, side="right") - 1
+    ok = last >= 0
+    behind = np.mod(paints[last[ok], 1] - media[ok] + duration / 2, duration) - duration / 2
+    return {"screen_behind_window_ms": _ms(behind) | {
+                "over_33": int(np.count_nonzero(behind > VIDEO_FRAME_S))},
+            "window_paint_interval_ms": _ms(np.diff(paints[:, 0]))}
 
 
 def _ms(values: npt.NDArray[np.float64]) -> dict[str, float]:
