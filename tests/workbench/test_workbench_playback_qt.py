@@ -99,3 +99,21 @@ def test_the_face_table_follows_at_a_low_rate_while_playing(playing, qtbot) -> N
     wb.window._slow_refresh()  # what its timer does, a few times a second
     assert table.item(0, 0).text() == f"{doc.face_at(doc.cursor).brow_inner:+.3f}" != before
     wb.playback.stop()
+
+
+def test_the_face_at_a_placed_cursor_is_painted_before_the_views_after_it_redraw(  # type: ignore[no-untyped-def]
+        playing, qtbot, monkeypatch) -> None:
+    from workbench.qt import viewport as viewport_module
+
+    wb, _ = playing
+    viewport = wb.window.viewport
+    assert isinstance(viewport, DisplayViewport)
+    wb.document.set_cursor(1.0)
+    qtbot.waitUntil(lambda: viewport.shown_time == 1.0, timeout=10000)  # (and it is ready)
+    monkeypatch.setattr(viewport_module, "STILL_WAIT_S", 30.0)  # however slow the machine
+    seen: list[float] = []
+    wb.qdoc.cursor.connect(lambda _t: seen.append(viewport.shown_time))  # after the viewport
+    wb.document.set_cursor(2.0)
+    assert seen == [2.0]
+    assert viewport.shown_params == wb.document.face_at(2.0)
+    assert not viewport.face_on_its_way

@@ -58,8 +58,11 @@ def test_an_edit_reaches_the_viewport_without_aligning_again(recording_bench, qt
     edit = files.with_attribute(edit, 3, "brow", None)
     times: dict[str, float] = {}
     wb.qdoc.loaded.connect(lambda _l: times.setdefault("loaded", time.perf_counter()))
+    # the viewport paints the new face as soon as it has it (it may do so while the loaded
+    # signal is still being handed round): a paint counts once the document's face is new
     wb.window.viewport.painted.connect(
-        lambda: "loaded" in times and times.setdefault("painted", time.perf_counter()))
+        lambda: wb.document.face_at(1.9) != before
+        and times.setdefault("painted", time.perf_counter()))
     started = time.perf_counter()
     wb.session.resynthesise(edit)
     qtbot.waitUntil(lambda: "painted" in times, timeout=2000)

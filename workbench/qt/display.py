@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import pickle
+import queue
 import subprocess
 import sys
 import threading
@@ -70,7 +71,7 @@ class FaceDisplay(QObject):
     # QImage (a view of shared memory, valid until the next), FaceParams, media time, number
     frame = Signal(object, object, float, int)
     failed = Signal(str)
-    _arrived = Signal(object)  # a message of the display process (from the reader thread)
+    _arrived = Signal()  # a message of the display process is in the inbox (reader thread)
 
     def __init__(self, size: tuple[int, int], parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -92,7 +93,9 @@ class FaceDisplay(QObject):
         self._pace = QTimer(self)
         self._pace.setSingleShot(True)
         self._pace.timeout.connect(self._pump)
-        self._arrived.connect(self._take)
+        self._inbox: queue.SimpleQueue[tuple[Any, ...]] = queue.SimpleQueue()
+        self._handed = 0  # the number of the newest frame handed on
+        self._arrived.connect(self._take_all)
         # run from the folder this workbench package is in: the child imports the same code
         # as this process, whatever the current folder holds
         self._proc = subprocess.Popen([sys.executable, "-m", "workbench.display_process"],
@@ -103,6 +106,28 @@ class FaceDisplay(QObject):
         self._reader.start()
 
     # -- what the viewport asks -------------------------------------------------------
+
+    @property
+    def ready(self) -> bool:
+        """A frame has come (the display process has its context and its head)."""
+        return self._handed > 0
+
+    def wait_for(self, number: int, timeout_s: float) -> bool:
+        """Hand on what comes, here and now, until request ``number``'s frame has been
+        handed on (True) or ``timeout_s`` has passed (False: it comes as usual)."""
+        deadline = time.perf_counter() + timeout_s
+        while self._handed < number:
+            remaining = deadline - time.perf_counter()
+            if remaining <= 0 or self._closed:
+                return False
+            try:
+                message = self._inbox.get(timeout=remaining)
+            except queue.Empty:
+                return False
+            self._take(message)
+            if message[0] != "frame":
+                return False
+        return True
 
     def show_still(self, params: FaceParams, media_t: float, size: tuple[int, int]) -> int:
         """Draw ``params`` at ``size`` (stops following the clock); the request's number."""
@@ -215,12 +240,21 @@ class FaceDisplay(QObject):
                 message = pickle.load(pipe)
             except (EOFError, OSError, ValueError, pickle.UnpicklingError):
                 message = ("gone",)
+            self._inbox.put(message)
             try:
-                self._arrived.emit(message)
+                self._arrived.emit()
             except RuntimeError:  # the display went with its window
                 return
             if message[0] in ("gone", "failed"):
                 return
+
+    def _take_all(self) -> None:
+        while True:
+            try:
+                message = self._inbox.get_nowait()
+            except queue.Empty:
+                return
+            self._take(message)
 
     def _take(self, message: tuple[Any, ...]) -> None:
         kind = message[0]
@@ -235,6 +269,7 @@ class FaceDisplay(QObject):
             if self._shown is not None:  # the frame before is replaced by this one
                 self._slots.give_back(*self._shown)
             self._shown = (name, slot)
+            self._handed = max(self._handed, number)
             self.frame.emit(image, params, t, number)
         elif kind == "failed" or (kind == "gone" and not self._closed):
             for _, name, slot in self._in_flight:

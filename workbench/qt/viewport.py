@@ -26,6 +26,7 @@ from workbench.qt.display import Clock, FaceDisplay
 from workbench.qt.model import QtDocument
 
 VIEWPORT_ENV = "RUTH_WORKBENCH_VIEWPORT"  # "process" (the default), "gl" or "image"
+STILL_WAIT_S = 0.05  # the most the GUI thread waits for a still of the cursor placed
 NO_GL_PLATFORMS = {"offscreen", "minimal", "vnc"}
 
 
@@ -222,15 +223,21 @@ class DisplayViewport(QWidget):
     def _refresh(self, *_: object) -> None:
         self._params = None
         if not self.playing:  # while playing, the frames follow the clock by themselves
-            self._ask_still()
+            self._ask_still(wait=True)
 
-    def _ask_still(self) -> None:
+    def _ask_still(self, wait: bool = False) -> None:
+        """Ask for the face at the cursor; ``wait``: and paint it before anything else the
+        GUI thread has to do (the views that follow the cursor or the edit after this one,
+        which repaint the plots: tens of milliseconds on software GL), waiting at most
+        ``STILL_WAIT_S`` for it (about one frame's drawing)."""
         doc = self.qdoc.document
         still = (self.params, doc.cursor, self._size())
         if still == self._still_asked and not self._failure:
             return  # that face is on screen or on its way (an edit that moves no face)
         self._still_asked = still
         self._wanted = self._display.show_still(*still)
+        if wait and self._display.ready and self.isVisible():
+            self._display.wait_for(self._wanted, STILL_WAIT_S)
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
