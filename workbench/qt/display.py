@@ -32,7 +32,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
-from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QImage
 
 from ruth_engine.face.params import FaceParams
@@ -92,6 +92,7 @@ class FaceDisplay(QObject):
         self._face_at: Callable[[float], FaceParams] = lambda t: FaceParams()
         self._pace = QTimer(self)
         self._pace.setSingleShot(True)
+        self._pace.setTimerType(Qt.TimerType.PreciseTimer)  # (coarse: 5 % late, fewer frames)
         self._pace.timeout.connect(self._pump)
         self._inbox: queue.SimpleQueue[tuple[Any, ...]] = queue.SimpleQueue()
         self._handed = 0  # the number of the newest frame handed on
