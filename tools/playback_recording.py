@@ -29,7 +29,8 @@ rendering (on 80x60 grey thumbnails). From the grabs' wall times and media times
 It writes DIR/strip.png (12 consecutive grabs from the middle, side by side, each
 labelled with its wall and media time), DIR/grabs.csv (every grab: wall time, media time,
 pixels changed) and prints the numbers. The grabbing costs CPU of its own (a shared
-2-core machine plays slower while it records).
+2-core machine plays slower while it records). Festival speaks Figure 6 (kal); the clock
+is the sound's where PulseAudio runs, else the system's.
 """
 
 from __future__ import annotations
@@ -151,9 +152,11 @@ def _record(seconds: float, rate: float, out: Path) -> dict[str, Any]:
     wb.close()
     if schedule is None or state.get("child") is None or state["child"].returncode != 0:
         raise SystemExit("nothing was recorded (the example did not load, or the grab failed)")
-    data = np.load(grabs)
-    return {"schedule": schedule, "duration": duration, "wall": data["wall"],
-            "frames": data["frames"], "seen": state["seen"], "window": state["window"],
+    with np.load(grabs) as data:
+        wall, frames = data["wall"], data["frames"]
+    grabs.unlink()  # (some hundred MB)
+    return {"schedule": schedule, "duration": duration, "wall": wall, "frames": frames,
+            "seen": state["seen"], "window": state["window"],
             "paints": np.array(paints).reshape(-1, 2)}
 
 
