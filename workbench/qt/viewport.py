@@ -26,6 +26,7 @@ from workbench.qt.display import Clock, FaceDisplay
 from workbench.qt.model import QtDocument
 
 VIEWPORT_ENV = "RUTH_WORKBENCH_VIEWPORT"  # "process" (the default), "gl" or "image"
+STILL_WAIT_S = 0.05  # the most the GUI thread waits for a still of the cursor placed
 NO_GL_PLATFORMS = {"offscreen", "minimal", "vnc"}
 
 
@@ -193,7 +194,10 @@ class DisplayViewport(QWidget):
         state.connect(self._playing)
 
     def release(self) -> None:
-        """End the display process (the window closes)."""
+        """End the display process (the window closes); the face on screen is kept, in
+        memory of its own."""
+        if self._image is not None:
+            self._image = self._image.copy()
         self._display.close()
 
     def _size(self) -> tuple[int, int]:
@@ -206,41 +210,50 @@ class DisplayViewport(QWidget):
         if on:
             self.stats.reset()
             self._still_asked = None
-            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+            self._wanted = self._display.play(self._clock, self.sampled_face, self._size())
         else:
             self._ask_still()
 
-    def _face_at(self, t: float) -> FaceParams:
-        """While playing: the face at ``t`` of the schedule shown (sampled)."""
+    def sampled_face(self, t: float) -> FaceParams:
+        """The face at ``t`` of the schedule shown, from samples of its track (cheap: what
+        playback draws, and what may follow it a few times a second)."""
         doc = self.qdoc.document
         return self._faces.face_at((doc.loaded, doc.tiers, doc.animate), doc.driven_schedule, t)
 
     def _refresh(self, *_: object) -> None:
         self._params = None
         if not self.playing:  # while playing, the frames follow the clock by themselves
-            self._ask_still()
+            self._ask_still(wait=True)
 
-    def _ask_still(self) -> None:
+    def _ask_still(self, wait: bool = False) -> None:
+        """Ask for the face at the cursor; ``wait``: and paint it before anything else the
+        GUI thread has to do (the views that follow the cursor or the edit after this one,
+        which repaint the plots: tens of milliseconds on software GL), waiting at most
+        ``STILL_WAIT_S`` for it (about one frame's drawing)."""
         doc = self.qdoc.document
         still = (self.params, doc.cursor, self._size())
         if still == self._still_asked and not self._failure:
             return  # that face is on screen or on its way (an edit that moves no face)
         self._still_asked = still
         self._wanted = self._display.show_still(*still)
+        if wait and self._display.ready and self.isVisible():
+            self._display.wait_for(self._wanted, STILL_WAIT_S)
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
         if self.playing and self._clock is not None:
             self._still_asked = None
-            self._wanted = self._display.play(self._clock, self._face_at, self._size())
+            self._wanted = self._display.play(self._clock, self.sampled_face, self._size())
         else:
             self._ask_still()
 
     def _frame(self, image: QImage, params: FaceParams, media_t: float, number: int) -> None:
-        if self._fresh:  # the one before was never painted: passed over
-            self._display.presented(painted=False)
+        passed_over = self._fresh  # the one before was never painted
+        # first let go of the image before: its slot of shared memory is drawn into again
         self._image, self.shown_params, self.shown_time = image, params, media_t
         self._arrived, self._fresh = number, True
+        if passed_over:
+            self._display.presented(painted=False)
         self.repaint()
 
     def _failed(self, message: str) -> None:
@@ -255,7 +268,10 @@ class DisplayViewport(QWidget):
             painter.setPen(Qt.GlobalColor.white)
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, self._failure)
             return
-        painter.drawImage(self.rect(), self._image)
+        if self._image.size() == self.size():  # as drawn: a plain copy, no scaling
+            painter.drawImage(0, 0, self._image)
+        else:  # (a frame of the size before a resize, until the next)
+            painter.drawImage(self.rect(), self._image)
         painter.end()
         current = self._arrived >= self._wanted  # not an older frame, the one asked for on its way
         fresh, self._fresh = self._fresh, False
