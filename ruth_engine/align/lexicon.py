@@ -4,6 +4,7 @@ rules for words the lexicon lacks), through ``lex.lookup``."""
 from __future__ import annotations
 
 import re
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -23,22 +24,46 @@ class LexSyllable:
 Pronunciation = tuple[LexSyllable, ...]
 
 
+# What each running Festival child said of each word, kept for the child's life (a fresh
+# child, after a failure, asks again): every voice RUTH speaks with uses Festival's CMU
+# lexicon (ruth_engine.speech.voices), so a child's answers stay what they were. A coding
+# timed again after a relabel in the workbench asks for the same few words every time.
+_said: weakref.WeakKeyDictionary[FestivalProcess, tuple[int, dict[str, Pronunciation]]] = \
+    weakref.WeakKeyDictionary()
+
+
 def lookup(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunciation]:
-    """Each distinct word's syllables, in one Festival request."""
+    """Each distinct word's syllables, in one Festival request (none for the words this
+    child was asked before)."""
     distinct = sorted(set(words))
     if not distinct:
         return {}
-    call = "\n".join(
-        f'(format t "RUTH\\t%s\\tLEX\\t%s\\t%l\\n" ruth_id {scheme_string(w)} '
-        f"(lex.lookup {scheme_string(w)} nil))" for w in distinct)
-    found: dict[str, Pronunciation] = {}
-    for fields in festival.request(call, timeout_s=10 + 0.05 * len(distinct)):
-        if len(fields) == 3 and fields[0] == "LEX":
-            found[fields[1]] = parse_entry(fields[2])
-    missing = [w for w in distinct if not found.get(w)]
+    known = _known(festival)
+    asked = [w for w in distinct if w not in known]
+    if asked:
+        call = "\n".join(
+            f'(format t "RUTH\\t%s\\tLEX\\t%s\\t%l\\n" ruth_id {scheme_string(w)} '
+            f"(lex.lookup {scheme_string(w)} nil))" for w in asked)
+        found: dict[str, Pronunciation] = {}
+        for fields in festival.request(call, timeout_s=10 + 0.05 * len(asked)):
+            if len(fields) == 3 and fields[0] == "LEX":
+                found[fields[1]] = parse_entry(fields[2])
+        known = _known(festival)  # (of the child that answered, if it was started anew)
+        known.update((w, p) for w, p in found.items() if p)
+    missing = [w for w in distinct if not known.get(w)]
     if missing:
         raise FestivalError(f"Festival's lexicon gave no pronunciation for {missing}")
-    return found
+    return {w: known[w] for w in distinct}
+
+
+def _known(festival: FestivalProcess) -> dict[str, Pronunciation]:
+    """The words the running child of ``festival`` has answered for."""
+    started = festival.started
+    kept = _said.get(festival)
+    if kept is None or kept[0] != started:
+        kept = (started, {})
+        _said[festival] = kept
+    return kept[1]
 
 
 def parse_entry(text: str) -> Pronunciation:

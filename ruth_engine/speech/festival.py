@@ -44,6 +44,7 @@ class FestivalProcess:
         self._ids = itertools.count(1)
         self._lock = threading.Lock()
         self._loading = False  # started, its "ready" line not yet read
+        self.started = 0  # how many children were started: a new one knows nothing of the last
 
     def __enter__(self) -> FestivalProcess:
         return self
@@ -106,6 +107,7 @@ class FestivalProcess:
         threading.Thread(target=self._read_stdout, args=(self._proc,), daemon=True).start()
         threading.Thread(target=self._read_stderr, args=(self._proc,), daemon=True).start()
         self._loading = True
+        self.started += 1
 
     def _stop(self) -> None:
         proc, self._proc = self._proc, None

@@ -28,6 +28,35 @@ def test_lexicon_entry_gives_syllables_with_stress() -> None:
     assert sphinx_phones(omelet) == "AA M L AH T"
 
 
+class _CountingLexicon:
+    """Stands for a Festival child: answers ``lex.lookup`` calls and counts the words asked."""
+
+    def __init__(self) -> None:
+        self.started = 1
+        self.asked: list[str] = []
+
+    def request(self, call: str, timeout_s: float = 30.0) -> list[list[str]]:
+        import re
+
+        words = re.findall(r'\(lex\.lookup "([^"]+)"', call)
+        self.asked += words
+        return [["LEX", w, f'("{w}" nil (((d ih) 0) ((s k ah) 1)))'] for w in words]
+
+
+def test_a_childs_pronunciations_are_asked_for_once_and_again_from_a_new_child() -> None:
+    from ruth_engine.align.lexicon import lookup
+
+    festival = _CountingLexicon()
+    first = lookup(["bobby", "ledger", "bobby"], festival)  # type: ignore[arg-type]
+    assert festival.asked == ["bobby", "ledger"]
+    again = lookup(["ledger", "the"], festival)  # type: ignore[arg-type]
+    assert festival.asked == ["bobby", "ledger", "the"]  # only the new word
+    assert again["ledger"] == first["ledger"] and set(again) == {"ledger", "the"}
+    festival.started = 2  # Festival was started anew (after a failure): it is asked again
+    lookup(["bobby"], festival)  # type: ignore[arg-type]
+    assert festival.asked[-1] == "bobby"
+
+
 def test_phones_map_onto_syllables_when_counts_match_or_not() -> None:
     assert syllable_of_phones("d ih s k ah v er d".split(), DISCOVERED) == [0, 0, 1, 1, 1, 2, 2, 2]
     # An alternate pronunciation without the final d, and with an extra schwa.
