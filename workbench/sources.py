@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ruth_engine.live.commands import Synthesize
-from ruth_engine.live.prepare import AUDIO_NAME, Prepared, load_saved, prepare
+from ruth_engine.live.prepare import AUDIO_NAME, Prepared, load_saved, synthesised
 from ruth_engine.live.synthesiser import FestivalSynthesiser, Synthesiser
 from ruth_engine.markup.model import Markup
 from workbench.document import Loaded
@@ -40,9 +40,9 @@ def synthesis_job(markup: Markup, synthesiser: Synthesiser) -> Job:
     (the pitch track left to the view, after the face: it costs more than Festival's
     answer)."""
     def job() -> Loaded:
-        prepared = prepare(Synthesize(markup), synthesiser)
-        return Loaded(prepared.schedule, prepared.samples, prepared.sample_rate_hz, NO_PITCH,
-                      prepared.markup, prepared.warnings, pitch_deferred=True)
+        speech, schedule = synthesised(Synthesize(markup), synthesiser)
+        return Loaded(schedule, speech.samples, speech.sample_rate_hz, NO_PITCH, markup,
+                      speech.warnings, pitch_deferred=True)
     return job
 
 

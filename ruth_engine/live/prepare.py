@@ -21,6 +21,7 @@ from ruth_engine.markup.writer import format_markup
 from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.io import load_schedule, schedule_to_json
 from ruth_engine.schedule.model import Schedule
+from ruth_engine.speech.synthesize import Speech
 
 AUDIO_NAME, SCHEDULE_NAME, MARKUP_NAME = "speech.wav", "schedule.json", "utterance.ruth"
 
@@ -45,14 +46,21 @@ class Prepared:
 def prepare(utterance: Utterance, synthesiser: Synthesiser) -> Prepared:
     """Synthesise, or load, one utterance (runs on the loader thread)."""
     if isinstance(utterance, Synthesize):
-        speech = synthesiser(utterance.markup)
-        schedule = derive_schedule(utterance.markup, speech.utterance, AUDIO_NAME,
-                                   voice=speech.voice)
+        speech, schedule = synthesised(utterance, synthesiser)
         return prepared_of(schedule, speech.samples, speech.sample_rate_hz, utterance.markup,
                          speech.warnings)
     if isinstance(utterance, Canned):
         return load_saved(utterance.folder / SCHEDULE_NAME)
     return load_saved(utterance.schedule, utterance.audio)
+
+
+def synthesised(utterance: Synthesize, synthesiser: Synthesiser) -> tuple[Speech, Schedule]:
+    """Festival's speech of the markup and its schedule: ``prepare``'s strategy for
+    ``synthesize`` up to the first frame (the workbench evaluates its face at the cursor,
+    not at 0 s, and waits for no more than this)."""
+    speech = synthesiser(utterance.markup)
+    return speech, derive_schedule(utterance.markup, speech.utterance, AUDIO_NAME,
+                                   voice=speech.voice)
 
 
 def load_saved(schedule_path: Path, audio: Path | None = None) -> Prepared:
