@@ -81,6 +81,7 @@ class Document:
         self._spoken: Markup | None = None  # what the speech on screen says
         self.loaded: Loaded | None = None
         self.cursor = 0.0
+        self._place_at: float | None = None  # see place_when_loaded
         self.selection: tuple[float, float] | None = None
         self._issued = 0
         self._awaited: int | None = None
@@ -172,6 +173,9 @@ class Document:
 
     def _show(self, loaded: Loaded) -> None:
         self.loaded = loaded
+        if self._place_at is not None:  # before any view hears of the speech (below)
+            self.cursor = min(max(self._place_at, 0.0), loaded.duration)
+            self._place_at = None
         # The words the recording did not fit, where the coder chose to go on with them.
         self.speech_problems = fit_warnings(loaded.schedule)
         markup = loaded.markup or markup_of(loaded.schedule)
@@ -458,6 +462,12 @@ class Document:
         self.cursor = min(max(float(t), 0.0), self.duration)
         self.cursor_changed.emit(self.cursor)
 
+    def place_when_loaded(self, t: float) -> None:
+        """Put the cursor at ``t`` seconds when the next speech is shown, before any view
+        hears of it (``ruth-workbench --at``): the first face drawn is the one there, not
+        one at 0 s and then this one."""
+        self._place_at = float(t)
+
     def set_selection(self, span: tuple[float, float] | None) -> None:
         if span is not None:
             a, b = sorted((min(max(s, 0.0), self.duration) for s in span))
@@ -469,11 +479,15 @@ class Document:
         """The face at ``t`` seconds of the current schedule, by rule or as coded; neutral
         before any. The last face is kept: the viewport and the face table ask for the same
         one (on a new result and on the cursor placed after it), it is evaluated once."""
-        schedule = self.coded_schedule()
+        # By rule the face is the speech's schedule's alone (the coding's actions ride
+        # along unused): an edit of the tiers in Festival mode, whose speech has not come
+        # yet, moves no face and costs none.
+        schedule = self.coded_schedule() if self.animate != "rule" or self.loaded is None \
+            else self.loaded.schedule
         last = self._face
         if last is not None and last[0] is schedule and last[1] == self.animate and last[2] == t:
             return last[3]
-        driven = self.driven_schedule()
+        driven = schedule if self.animate == "rule" else self.driven_schedule()
         face = FaceParams() if driven is None else params_at(driven, t)
         self._face = (schedule, self.animate, t, face)
         return face

@@ -78,3 +78,32 @@ def test_the_face_is_neutral_before_anything_is_loaded_and_raised_at_the_brow_pe
     peak = doc.face_at((brow.peak_start + brow.peak_end) / 2)
     rest = doc.face_at(brow.start - 0.05)
     assert peak.brow_inner > 0.5 and rest.brow_inner == pytest.approx(0.0, abs=1e-6)
+
+
+def test_by_rule_an_edit_of_the_tiers_before_its_speech_keeps_the_face(loaded: Loaded) -> None:
+    from workbench.edits import Relabel
+
+    doc = Document()
+    doc.set_markup(figure6_markup())
+    doc.accept(Reply(doc.new_request(), loaded))
+    brow = doc.tiers.interval_tier("brow")
+    index = next(i for i, item in enumerate(brow.items) if item.label == "1+2")
+    before = doc.face_at(1.9)
+    assert doc.edit(Relabel("brow", index, "4"))
+    assert doc.face_at(1.9) is before  # the speech's schedule, not evaluated again
+    doc.set_animate("coded")  # as coded, the tiers drive the face: the frown is there
+    assert doc.face_at(1.9).frown > 0.5 and doc.face_at(1.9) is not before
+
+
+def test_the_cursor_placed_for_the_next_speech_is_there_when_the_views_hear_of_it(
+        loaded: Loaded) -> None:
+    doc = Document()
+    heard: list[float] = []
+    doc.loaded_changed.connect(lambda _: heard.append(doc.cursor))
+    doc.place_when_loaded(99.0)  # (clamped to the speech)
+    doc.accept(Reply(doc.new_request(), loaded))
+    assert heard == [loaded.duration] and doc.cursor == loaded.duration
+    doc.accept(Reply(doc.new_request(), loaded))  # once: the next speech keeps the cursor
+    doc.set_cursor(1.0)
+    doc.accept(Reply(doc.new_request(), loaded))
+    assert doc.cursor == 1.0
