@@ -52,6 +52,20 @@ def test_the_window_has_every_part(workbench: Workbench, qtbot) -> None:  # type
     assert '(far ((register "HL")' in w.markup_text.toPlainText()
 
 
+def test_the_busy_bar_shows_only_a_request_that_takes_a_while(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
+    from workbench.qt.window import BUSY_BAR_AFTER_MS
+
+    doc, bar = workbench.document, workbench.window.busy_bar
+    doc.new_request()  # answered at once (as Festival answers an edit): no bar flickers
+    doc.cancel_requests()
+    qtbot.wait(BUSY_BAR_AFTER_MS + 100)
+    assert not bar.isVisible()
+    doc.new_request()  # still unanswered after a while: the bar says so
+    qtbot.waitUntil(bar.isVisible, timeout=5000)
+    doc.cancel_requests()
+    assert not bar.isVisible()
+
+
 def test_the_viewport_paints_a_face(workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
     frame = fresh_frame(workbench, qtbot)
     h, w, _ = frame.shape

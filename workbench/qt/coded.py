@@ -11,6 +11,7 @@ from PySide6.QtWidgets import (QDockWidget, QMainWindow, QTableWidget, QTableWid
                                QToolBar)
 
 from ruth_engine.schedule.coded import Match, animatable, peak_middle
+from workbench.qt.facefirst import Later, at_once
 from workbench.qt.model import QtDocument
 
 COLUMNS = ("channel", "label", "kind", "coded onset", "coded peak", "coded offset",
@@ -43,9 +44,10 @@ def row_of(match: Match) -> tuple[str, ...]:
 class Comparison(QObject):
     """The Face menu's switch, its tool bar, and the comparison dock, on ``window``."""
 
-    def __init__(self, window: QMainWindow, qdoc: QtDocument) -> None:
+    def __init__(self, window: QMainWindow, qdoc: QtDocument, later: Later = at_once) -> None:
         super().__init__(window)
         self.window, self.qdoc = window, qdoc
+        self._later = later
         self.actions: dict[str, QAction] = {}
         self.table = QTableWidget(0, len(COLUMNS))
         self.table.setHorizontalHeaderLabels(list(COLUMNS))
@@ -59,8 +61,10 @@ class Comparison(QObject):
         window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self.dock)
         self._switch()
         self.matches: tuple[Match, ...] = ()
-        qdoc.loaded.connect(lambda _l: self.refresh())
-        qdoc.tiers.connect(lambda _t: self.refresh())
+        # A table of every coded action is not the edit's face: it is made again after the
+        # face is painted (workbench.qt.facefirst), once for the speech and tiers together.
+        qdoc.loaded.connect(lambda _l: self._later("comparison", self.refresh, True))
+        qdoc.tiers.connect(lambda _t: self._later("comparison", self.refresh, True))
         qdoc.document.animate_changed.connect(self._show_mode)
         self.refresh()
 
@@ -93,7 +97,10 @@ class Comparison(QObject):
         self.actions[mode].setChecked(True)
 
     def refresh(self) -> None:
-        self.matches = self.qdoc.document.comparison()
+        matches = self.qdoc.document.comparison()
+        if matches == self.matches and self.table.rowCount() == len(matches):
+            return  # (the speech again, its actions where they were)
+        self.matches = matches
         table = self.table
         table.setRowCount(len(self.matches))
         for r, match in enumerate(self.matches):

@@ -20,6 +20,14 @@ from PySide6.QtCore import QObject, QTimer
 
 MAX_WAIT_MS = 250
 
+# (key, work, wait): do ``work`` now, or after the new face is painted (AfterFace.call)
+Later = Callable[[str, Callable[[], None], bool], None]
+
+
+def at_once(_key: str, work: Callable[[], None], _wait: bool) -> None:
+    """A ``Later`` that waits for nothing (a view without a window's AfterFace)."""
+    work()
+
 
 class AfterFace(QObject):
     """``viewport``: has ``painted`` and, where its frames come later than asked for (the

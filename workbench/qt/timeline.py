@@ -4,7 +4,6 @@ tiers are edited in place (``workbench.qt.tieredit``)."""
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 
 import numpy as np
 import pyqtgraph as pg
@@ -16,6 +15,7 @@ from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.cursoroverlay import CursorOverlay
 from workbench.qt.measured import MeasuredRows
+from workbench.qt.facefirst import Later, at_once
 from workbench.qt.model import QtDocument
 from workbench.qt.pitchrange import PitchTracker
 from workbench.qt.spectrogram import SpectrogramRow
@@ -33,13 +33,6 @@ PITCH = QColor(30, 90, 220)
 SCROLL_STEPS_PER_S = 1000  # the scrollbar moves in milliseconds
 
 pg.setConfigOptions(foreground="k", antialias=True)
-
-# (key, work, wait): do ``work`` now, or after the new face is painted (workbench.qt.facefirst)
-Later = Callable[[str, Callable[[], None], bool], None]
-
-
-def _at_once(_key: str, work: Callable[[], None], _wait: bool) -> None:
-    work()
 
 
 def tier_font() -> QFont:
@@ -105,7 +98,7 @@ class TimelineView(QWidget):
         self.wave.vb.sigXRangeChanged.connect(self._range_changed)
         # the re-layout of a new result: at once, or after the face on its way is painted
         # (the window sets this: workbench.qt.facefirst)
-        self.later: Later = _at_once
+        self.later: Later = at_once
         qdoc.loaded.connect(self._loaded)
         qdoc.tiers.connect(self._tiers_changed)
         qdoc.cursor.connect(self._move_cursor)

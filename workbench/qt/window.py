@@ -61,6 +61,7 @@ class AspectBox(QWidget):
         super().resizeEvent(event)
 
 
+BUSY_BAR_AFTER_MS = 250  # a request still unanswered this long shows the busy bar
 SLOW_REFRESH_MS = 250  # the face table and the frame counter, while playing
 FILE_FILTER = "RUTH markup or schedule (*.ruth *.json);;All files (*)"
 VIDEO_SUFFIXES = {".mp4", ".mov", ".mkv", ".webm", ".avi", ".m4v"}
@@ -102,7 +103,7 @@ class MainWindow(QMainWindow):
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
-        self.comparison = Comparison(self, qdoc)  # by rule | as coded, and coded vs predicted
+        self.comparison = Comparison(self, qdoc, self.after_face.call)  # by rule | as coded, and coded vs predicted
         self.tier_menu = TierMenu(self, qdoc, self.timeline.editor)  # add, rename, delete, move
         for menu in (self.tier_menu.menu, self.comparison.menu):  # File Edit View Tier Face Play Help
             self.menuBar().insertMenu(self.menus["Play"].menuAction(), menu)
@@ -115,7 +116,7 @@ class MainWindow(QMainWindow):
         qdoc.loaded.connect(self._show_time)
         qdoc.markup.connect(self._retitle)
         qdoc.status.connect(self.statusBar().showMessage)
-        qdoc.busy.connect(self.busy_bar.setVisible)
+        qdoc.busy.connect(self._show_busy)
         playback.state.connect(self._show_playing)
         self.setAcceptDrops(True)
         session.opened.connect(self._opened)
@@ -170,6 +171,13 @@ class MainWindow(QMainWindow):
         self.busy_bar.setRange(0, 0)
         self.busy_bar.setMaximumWidth(140)
         self.busy_bar.setVisible(self.qdoc.document.busy)
+        # Shown only for a request that takes a while: Festival's answer to an edit comes
+        # in a few tens of ms, and a bar shown and hidden again in that time would only
+        # flicker, and lay the status bar out twice while the new face is on its way.
+        self.busy_timer = QTimer(self)
+        self.busy_timer.setSingleShot(True)
+        self.busy_timer.setInterval(BUSY_BAR_AFTER_MS)
+        self.busy_timer.timeout.connect(lambda: self.busy_bar.setVisible(self.qdoc.document.busy))
         self.statusBar().addPermanentWidget(self.busy_bar)
         self.times_label = QLabel()
         self.times_label.setToolTip("Whose times the tiers show: in recording mode the "
@@ -248,6 +256,13 @@ class MainWindow(QMainWindow):
         stats = getattr(self.viewport, "stats", None)
         if stats is not None and (stats.shown or self.playback.playing):
             self.frames_label.setText(f"frames: {stats.shown} shown, {stats.dropped} dropped")
+
+    def _show_busy(self, busy: bool) -> None:
+        if busy:
+            self.busy_timer.start()
+        else:
+            self.busy_timer.stop()
+            self.busy_bar.setVisible(False)
 
     def _show_time(self, *_: object) -> None:
         doc = self.qdoc.document
