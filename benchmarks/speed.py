@@ -59,7 +59,7 @@ def save():
     w.grab().save(sys.argv[1])
     print("screenshot:", sys.argv[1], flush=True)
     app.quit()
-QTimer.singleShot(100, save)  # as ruth-workbench --screenshot waits after the frame
+QTimer.singleShot(0, save)  # once shown (ruth-workbench saves once its face is painted)
 app.exec()
 """
 

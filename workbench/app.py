@@ -223,6 +223,7 @@ def run(args: argparse.Namespace, synthesiser: FestivalSynthesiser | None = None
         open_recording(wb.session, args.file, text_markup(args.test_transcript, "<typed>"),
                        plain=True)
     else:
+        wb.document.place_when_loaded(args.at)
         wb.session.open(args.file or bundled_example())
     if args.measured is not None:
         file_actions.measured.load(args.measured)

@@ -43,9 +43,13 @@ def test_formants_of_a_vowel_are_where_praat_finds_them() -> None:
 def test_the_row_draws_the_open_sound_off_the_gui_thread(
         workbench: Workbench, qtbot) -> None:  # type: ignore[no-untyped-def]
     tl = workbench.window.timeline
+    assert not tl.spectrogram.pending  # no sound yet
     with qtbot.waitSignal(tl.spectrogram.computed, timeout=30000):
         with qtbot.waitSignal(workbench.qdoc.loaded, timeout=10000):
             workbench.session.open(EXAMPLE)
+        workbench.window.after_face.run_pending()  # the new sound, asked for at once
+        assert tl.spectrogram.pending  # (what --screenshot waits for)
+    assert not tl.spectrogram.pending
     image = tl.spectrogram.image.image
     assert image is not None and image.shape[0] > 50 and image.shape[1] > 100
     rect = tl.spectrogram.image.mapRectToParent(tl.spectrogram.image.boundingRect())

@@ -62,11 +62,16 @@ def arrange_screenshot(wb: Workbench, out: Path, at: float, select: Sequence[flo
         def painted() -> None:
             if armed[0]:
                 armed[0] = False
-                QTimer.singleShot(100, save)
+                QTimer.singleShot(0, save)
         viewport.painted.connect(painted)
         viewport.update()
 
     def save() -> None:
+        # The spectrogram comes from a thread of its own, and what waited for the face
+        # (the timeline's rows) is laid out once it is painted: both in the picture.
+        if wb.window.timeline.spectrogram.pending or wb.window.after_face.waiting:
+            QTimer.singleShot(10, save)
+            return
         QApplication.processEvents()
         out.parent.mkdir(parents=True, exist_ok=True)
         if not wb.window.grab().save(str(out)):

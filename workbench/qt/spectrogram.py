@@ -70,6 +70,7 @@ class SpectrogramRow(QObject):
         self.plot.setYRange(0, settings.max_hz, padding=0)
         self._cache: dict[Key, Analysis] = {}
         self._wanted: Key | None = None
+        self._settled: Key | None = None  # the last sound whose analysis came (or failed)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ruth-spectrogram")
         self.ready.connect(self._arrived)
         self.show_intensity(False)
@@ -114,25 +115,35 @@ class SpectrogramRow(QObject):
         self._wanted = key
         if key in self._cache:
             self._draw(self._cache[key])
+            self._settled = key
             return
         future: Future[Analysis] = self._worker.submit(analyse, samples.copy(), rate,
                                                         self.settings)
         future.add_done_callback(lambda f: self._deliver(key, f))
 
+    @property
+    def pending(self) -> bool:
+        """Whether the sound shown last has its analysis still to come (or to be drawn)."""
+        return self._wanted is not None and self._settled != self._wanted
+
     def _deliver(self, key: Key, future: Future[Analysis]) -> None:
-        if future.cancelled() or future.exception() is not None:
-            return  # a sound Praat cannot analyse shows no spectrogram
-        try:
-            self.ready.emit(key, future.result())
+        failed = future.cancelled() or future.exception() is not None
+        try:  # (None: a sound Praat cannot analyse shows no spectrogram)
+            self.ready.emit(key, None if failed else future.result())
         except RuntimeError:  # the row was deleted with its window meanwhile
             pass
 
-    def _arrived(self, key: Key, analysis: Analysis) -> None:
+    def _arrived(self, key: Key, analysis: Analysis | None) -> None:
+        if analysis is None:
+            if key == self._wanted:
+                self._settled = key
+            return
         self._cache = {key: analysis} | {k: v for k, v in self._cache.items() if k != key}
         while len(self._cache) > 4:  # a few recent sounds: undo/redo and mode switches
             self._cache.pop(next(reversed(self._cache)))
         if key == self._wanted:
             self._draw(analysis)
+            self._settled = key
             self.computed.emit()
 
     def _draw(self, analysis: Analysis) -> None:
