@@ -8,7 +8,8 @@ from collections.abc import Callable
 
 from ruth_engine.markup.model import Markup
 from ruth_engine.speech.festival import FestivalProcess
-from ruth_engine.speech.synthesize import Speech, synthesize
+from ruth_engine.errors import FestivalError
+from ruth_engine.speech.synthesize import PendingSpeech, Speech, start_synthesis, synthesize
 from ruth_engine.speech.voices import DEFAULT_VOICE, VOICES
 
 Synthesiser = Callable[[Markup], Speech]
@@ -26,6 +27,7 @@ class FestivalSynthesiser:
         self._festival: FestivalProcess | None = festival
         self._lock = threading.Lock()
         self._early: tuple[Markup, Speech] | None = None  # what prefetch() synthesised
+        self._unread: list[PendingSpeech] = []  # sent by send(), oldest first
 
     def prefetch(self, read: Callable[[], Markup]) -> threading.Thread:
         """Synthesise ``read()`` now, on a thread of its own, so that the first call with
@@ -59,7 +61,40 @@ class FestivalSynthesiser:
             early, self._early = self._early, None
             if early is not None and early[0] == markup:
                 return early[1]
-            return synthesize(markup, self.voice, self._process())
+            passed, self._unread = self._unread, []
+            try:
+                return synthesize(markup, self.voice, self._process())
+            finally:
+                _discard(passed)
+
+    def send(self, markup: Markup) -> Callable[[], Speech] | None:
+        """Send the request for ``markup`` now, on the caller's thread, and return what
+        waits for its answer (to be called on another thread); None where Festival is busy
+        with another call (then the call does it all). A request sent and never waited for
+        (a newer one replaced it) is passed over when a later one is read."""
+        if not self._lock.acquire(blocking=False):
+            return None
+        try:
+            early, self._early = self._early, None
+            if early is not None and early[0] == markup:
+                speech = early[1]
+                return lambda: speech
+            pending = start_synthesis(markup, self.voice, self._process())
+            self._unread.append(pending)
+        finally:
+            self._lock.release()
+
+        def wait() -> Speech:
+            with self._lock:
+                if pending not in self._unread:  # a later call read past it
+                    raise FestivalError("the request was passed over for a newer one")
+                at = self._unread.index(pending)
+                passed, self._unread = self._unread[:at], self._unread[at + 1:]
+                try:
+                    return pending.result()  # (past the answers of those sent before it)
+                finally:
+                    _discard(passed)
+        return wait
 
     def set_voice(self, voice: str) -> None:
         """Speak with ``voice`` from the next call (Festival is started again)."""
@@ -70,6 +105,14 @@ class FestivalSynthesiser:
 
     def close(self) -> None:
         with self._lock:
+            passed, self._unread = self._unread, []
+            _discard(passed)
             if self._festival is not None:
                 self._festival.close()
                 self._festival = None
+
+
+def _discard(passed: list[PendingSpeech]) -> None:
+    """The speech files of requests sent and never read (Festival has answered them)."""
+    for pending in passed:
+        pending.discard()

@@ -17,6 +17,7 @@ import subprocess
 import threading
 import time
 from collections import deque
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import NoReturn
@@ -32,6 +33,14 @@ INSTALL_HINT = "install it with `make setup` (Debian: apt-get install festival f
 Reply = list[list[str]]  # the fields after "RUTH<TAB>id<TAB>", one list per line
 
 
+@dataclass(frozen=True)
+class Ticket:
+    """A request sent (:meth:`FestivalProcess.send`) whose reply is still to be read."""
+
+    request_id: str
+    started: int  # the child it went to (FestivalProcess.started when sent)
+
+
 class FestivalProcess:
     """Talks to one Festival child; restarts it after any failure."""
 
@@ -42,7 +51,7 @@ class FestivalProcess:
         self._lines: queue.Queue[str | None] = queue.Queue()
         self._stderr: deque[str] = deque(maxlen=40)
         self._ids = itertools.count(1)
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self._loading = False  # started, its "ready" line not yet read
         self.started = 0  # how many children were started: a new one knows nothing of the last
 
@@ -62,15 +71,31 @@ class FestivalProcess:
         The request is framed by ``(ruth_begin "N")`` and ``(ruth_end)``, so ``call`` is
         sent as it is: the id never has to be spliced into text that holds user data.
         """
+        with self._lock:  # (no other request between this one's sending and its reply)
+            return self.reply(self.send(call), timeout_s)
+
+    def send(self, call: str) -> Ticket:
+        """Send one call now and return at once (Festival works on it meanwhile);
+        :meth:`reply` waits for its answer. Tickets are replied to in the order sent: a
+        reply passes over the answers of requests sent before it (stale ones)."""
         with self._lock:
             if not self.running:
                 self._spawn()
+            request_id = str(next(self._ids))
+            self._send(f'(ruth_begin "{request_id}")\n{call}\n(ruth_end)\n')
+            return Ticket(request_id, self.started)
+
+    def reply(self, ticket: Ticket, timeout_s: float = 30.0) -> Reply:
+        """The reply lines of the request ``ticket`` was sent as."""
+        with self._lock:
+            if ticket.started != self.started or not self.running:
+                raise FestivalError("Festival was stopped after the request was sent (a "
+                                    "failure, or another voice); the next request starts "
+                                    "a fresh Festival.")
             if self._loading:
                 self._collect("ready", START_TIMEOUT_S)
                 self._loading = False
-            request_id = str(next(self._ids))
-            self._send(f'(ruth_begin "{request_id}")\n{call}\n(ruth_end)\n')
-            return self._collect(request_id, timeout_s)
+            return self._collect(ticket.request_id, timeout_s)
 
     def start(self, preload: str = "") -> None:
         """Start Festival now without waiting: it loads while the caller works.

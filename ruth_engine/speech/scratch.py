@@ -6,7 +6,7 @@ TMPDIR with "ü", a quote, a backslash or a newline would make every synthesis f
 folder is made below the first of TMPDIR, /tmp, /var/tmp and ~/.cache whose path is plain
 printable ASCII, and its own name is ``ruth-`` and random letters.
 
-``scratch_file`` hands out one file at a time in a folder made once per process (removed
+``scratch_path`` hands out one file at a time in a folder made once per process (removed
 at exit): making and removing a folder for every utterance cost 5-10 ms of the live
 command-to-first-frame time on a loaded machine.
 """
@@ -19,8 +19,6 @@ import os
 import shutil
 import tempfile
 import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 from ruth_engine.errors import FestivalError
@@ -57,17 +55,13 @@ _shared: tempfile.TemporaryDirectory[str] | None = None
 _serial = itertools.count(1)
 
 
-@contextmanager
-def scratch_file(name: str) -> Iterator[Path]:
+def scratch_path(name: str) -> Path:
     """A path ``NUMBER-name`` of its own in the process's private scratch folder, made on
-    first use (and again if something removed it); the file is removed afterwards."""
+    first use (and again if something removed it); the caller removes the file (the
+    folder goes at exit in any case)."""
     global _shared
     with _lock:
         if _shared is None or not os.path.isdir(_shared.name):
             _shared = scratch_dir()
             atexit.register(shutil.rmtree, _shared.name, True)
-        path = Path(_shared.name) / f"{next(_serial)}-{name}"
-    try:
-        yield path
-    finally:
-        path.unlink(missing_ok=True)
+        return Path(_shared.name) / f"{next(_serial)}-{name}"

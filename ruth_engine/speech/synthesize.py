@@ -18,10 +18,10 @@ import soundfile
 from ruth_engine.markup.model import Markup
 from ruth_engine.homographs import homograph_pos
 from ruth_engine.markup.validate import validate
-from ruth_engine.speech.festival import FestivalProcess
+from ruth_engine.speech.festival import FestivalProcess, Ticket
 from ruth_engine.speech.readback import RawReply, parse_reply, timed_utterance
 from ruth_engine.speech.scheme import FestivalWord, scheme_string, scheme_word_list
-from ruth_engine.speech.scratch import scratch_file
+from ruth_engine.speech.scratch import scratch_path
 from ruth_engine.speech.spoken import SpokenWord, spoken_words
 from ruth_engine.speech.voices import DEFAULT_VOICE, Voice, get_voice
 from ruth_engine.errors import FestivalError, MarkupError, Problem
@@ -52,24 +52,64 @@ def shared_festival() -> FestivalProcess:
 def synthesize(markup: Markup, voice: str = DEFAULT_VOICE,
                festival: FestivalProcess | None = None) -> Speech:
     """Validate the markup, have Festival say it, and read back every timing."""
+    return start_synthesis(markup, voice, festival).result()
+
+
+def start_synthesis(markup: Markup, voice: str = DEFAULT_VOICE,
+                    festival: FestivalProcess | None = None) -> PendingSpeech:
+    """``synthesize`` up to Festival's answer: the markup validated and the request sent,
+    so that Festival works while the caller goes on (the workbench sends an edit's request
+    from the GUI thread before it lays out its views again, and reads the answer on its
+    loader thread). Replies are read in the order sent."""
     validate(markup)
     chosen = get_voice(voice)
     spoken = spoken_words(markup)
     words, owner = festival_words(markup, spoken)
     process = festival or shared_festival()
-    with scratch_file("speech.wav") as wav:  # never below a TMPDIR Festival cannot be sent
-        reply = process.request(_synth_call(chosen, wav, words), timeout_s=15 + 0.5 * len(words))
-        raw = _parse(reply, process)
-        samples, rate = _read_wave(wav)
-    _check_pronounced(markup, raw.syllables, owner)
-    utterance = timed_utterance(raw, [w.text for w in markup.words], owner)
-    warnings = tuple(f"Festival's rules made an out-of-order F0 target at {t.time:.3f} s; "
-                     "it was dropped" for t in utterance.dropped_targets)
-    if not chosen.follows_f0:
-        from ruth_engine.speech.impose import impose_targets
+    wav = scratch_path("speech.wav")  # never below a TMPDIR Festival cannot be sent
+    try:
+        ticket = process.send(_synth_call(chosen, wav, words))
+    except BaseException:
+        wav.unlink(missing_ok=True)
+        raise
+    return PendingSpeech(markup, chosen, owner, process, ticket, wav, 15 + 0.5 * len(words))
 
-        samples = impose_targets(samples, rate, utterance.targets)
-    return Speech(utterance, samples, rate, chosen.name, warnings)
+
+@dataclass(frozen=True, eq=False)
+class PendingSpeech:
+    """A synthesis sent to Festival whose answer is not read yet."""
+
+    markup: Markup
+    voice: Voice
+    owner: list[int]  # the markup word of each Festival word
+    process: FestivalProcess
+    ticket: Ticket
+    wav: Path  # where Festival writes the speech (removed once read, or by ``discard``)
+    timeout_s: float
+
+    def result(self) -> Speech:
+        """Wait for Festival's answer and read back the speech and every timing."""
+        try:
+            reply = self.process.reply(self.ticket, self.timeout_s)
+            raw = _parse(reply, self.process)
+            samples, rate = _read_wave(self.wav)
+        finally:
+            self.discard()
+        markup, owner = self.markup, self.owner
+        _check_pronounced(markup, raw.syllables, owner)
+        utterance = timed_utterance(raw, [w.text for w in markup.words], owner)
+        warnings = tuple(f"Festival's rules made an out-of-order F0 target at {t.time:.3f} s; "
+                         "it was dropped" for t in utterance.dropped_targets)
+        if not self.voice.follows_f0:
+            from ruth_engine.speech.impose import impose_targets
+
+            samples = impose_targets(samples, rate, utterance.targets)
+        return Speech(utterance, samples, rate, self.voice.name, warnings)
+
+    def discard(self) -> None:
+        """Remove the speech file (for a synthesis never read: once Festival answered it,
+        i.e. once a request sent after it was read)."""
+        self.wav.unlink(missing_ok=True)
 
 
 def festival_words(markup: Markup, spoken: Sequence[SpokenWord]) -> tuple[list[FestivalWord], list[int]]:

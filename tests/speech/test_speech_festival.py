@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -115,3 +116,43 @@ def test_a_scheme_error_in_a_request_is_reported(festival: FestivalProcess) -> N
     with pytest.raises(FestivalError, match="could not synthesise"):
         parse_reply(reply)
     assert festival.running
+
+
+def test_a_request_sent_now_is_read_later_and_a_later_reply_passes_over_an_unread_one(
+        festival: FestivalProcess) -> None:
+    first = festival.send('(format t "RUTH\\t%s\\tSAID\\tone\\n" ruth_id)')
+    second = festival.send('(format t "RUTH\\t%s\\tSAID\\ttwo\\n" ruth_id)')
+    assert festival.reply(second) == [["SAID", "two"]]  # the first's answer passed over
+    third = festival.send('(format t "RUTH\\t%s\\tSAID\\tthree\\n" ruth_id)')
+    assert festival.reply(third) == [["SAID", "three"]]
+    assert first.request_id != second.request_id
+
+
+def test_a_reply_to_a_request_sent_to_a_child_since_stopped_is_an_error() -> None:
+    with FestivalProcess() as process:
+        ticket = process.send("(+ 1 2)")
+        process.close()
+        with pytest.raises(FestivalError, match="stopped after the request was sent"):
+            process.reply(ticket)
+
+
+def test_the_synthesiser_sends_now_and_a_newer_request_passes_the_older_over() -> None:
+    from ruth_engine.live.synthesiser import FestivalSynthesiser
+
+    synth = FestivalSynthesiser("kal")
+    try:
+        older = synth.send(parse_markup(SENTENCE))
+        newer = synth.send(parse_markup('((long ((accent "H*") (tone "L-L%"))))'))
+        assert older is not None and newer is not None
+        speech = newer()
+        assert [w.text for w in speech.utterance.words] == ["long"]
+        with pytest.raises(FestivalError, match="passed over"):
+            older()
+        from ruth_engine.speech import scratch
+
+        assert scratch._shared is not None  # the older one's speech file went too
+        assert not list(Path(scratch._shared.name).glob("*-speech.wav"))
+        assert synth(parse_markup(SENTENCE)).utterance == synthesize(
+            parse_markup(SENTENCE), festival=synth._process()).utterance  # still in step
+    finally:
+        synth.close()
