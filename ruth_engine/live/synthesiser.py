@@ -36,6 +36,8 @@ class FestivalSynthesiser:
         synthesises and raises as ever."""
         def run() -> None:
             with self._lock:
+                if self._unread:  # asked for already (send): its answer must not be read here
+                    return
                 try:
                     markup = read()
                     self._early = (markup, synthesize(markup, self.voice, self._process()))
