@@ -176,6 +176,11 @@ class Document:
         if self._place_at is not None:  # before any view hears of the speech (below)
             self.cursor = min(max(self._place_at, 0.0), loaded.duration)
             self._place_at = None
+        if self.animate == "rule":
+            # By rule the face at the cursor is the new speech's alone: the viewport hears
+            # of it now and asks for it before the tiers are retimed and checked (as
+            # set_animate says the face at the cursor is driven anew).
+            self.set_cursor(self.cursor)
         # The words the recording did not fit, where the coder chose to go on with them.
         self.speech_problems = fit_warnings(loaded.schedule)
         markup = loaded.markup or markup_of(loaded.schedule)

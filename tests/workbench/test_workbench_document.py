@@ -107,3 +107,18 @@ def test_the_cursor_placed_for_the_next_speech_is_there_when_the_views_hear_of_i
     doc.set_cursor(1.0)
     doc.accept(Reply(doc.new_request(), loaded))
     assert doc.cursor == 1.0
+
+
+def test_by_rule_the_new_speechs_face_at_the_cursor_is_told_before_the_tiers(
+        loaded: Loaded) -> None:
+    doc = Document()
+    doc.set_markup(figure6_markup())
+    doc.set_cursor(0.0)
+    seen: list[tuple[str, float]] = []
+    doc.cursor_changed.connect(lambda t: seen.append(("cursor", doc.face_at(t).brow_inner)))
+    doc.tiers_changed.connect(lambda _: seen.append(("tiers", 0.0)))
+    brow = next(a for a in loaded.schedule.actions if a.channel == "brow")
+    doc.place_when_loaded((brow.peak_start + brow.peak_end) / 2)
+    doc.accept(Reply(doc.new_request(), loaded))
+    assert seen[0][0] == "cursor" and seen[0][1] > 0.5  # the new face, raised brows
+    assert ("tiers", 0.0) in seen[1:]
