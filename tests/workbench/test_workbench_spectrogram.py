@@ -58,7 +58,9 @@ def test_the_row_draws_the_open_sound_off_the_gui_thread(
     assert rect.right() == pytest.approx(duration, abs=0.02)  # on the sound's time axis
     assert float(image.std()) > 0.05  # speech, not a blank
     assert not tl.spectrogram.formants_shown and not tl.spectrogram.intensity_shown
-    tl.spectrogram.show_formants(True)
+    assert len(tl.spectrogram.formant_dots.data) == 0  # hidden: not even tracked
+    with qtbot.waitSignal(tl.spectrogram.computed, timeout=30000):
+        tl.spectrogram.show_formants(True)  # tracked now, off the GUI thread
     tl.spectrogram.show_intensity(True)
     assert len(tl.spectrogram.formant_dots.data) > 50
     xs, ys = tl.spectrogram.intensity_curve.getData()

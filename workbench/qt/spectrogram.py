@@ -1,6 +1,6 @@
 """The spectrogram row of the timeline, as in Praat's Sound editor: the broad-band
 spectrogram in grey (black loud), intensity (yellow, its own dB axis on the right) and
-formants (red dots) as toggles.
+formants (red dots) as toggles (the formants tracked only once shown).
 
 Computed off the GUI thread (one worker, parselmouth) and cached per recording and
 settings; the result comes back to the GUI thread by a queued signal, and a result for a
@@ -9,8 +9,10 @@ sound no longer shown is dropped.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -31,14 +33,22 @@ Key = tuple[int, int, SpectrogramSettings]
 @dataclass(frozen=True)
 class Analysis:
     spectrogram: Spectrogram
-    formants: Formants
     intensity: Track
+    formants: Formants | None = None  # None: not tracked (they are hidden until asked for)
 
 
-def analyse(samples: npt.NDArray[np.float32], rate: int,
-            settings: SpectrogramSettings) -> Analysis:
-    return Analysis(spectrogram(samples, rate, settings), formants(samples, rate),
-                    intensity_track(samples, rate))
+def analyse(samples: npt.NDArray[np.float32], rate: int, settings: SpectrogramSettings,
+            with_formants: bool = False) -> Analysis:
+    # Formants are twice the spectrogram's time (Praat's Burg, 40 ms for Figure 6's 4 s),
+    # on the worker while a new sound's face and rows are drawn: tracked only when shown.
+    return Analysis(spectrogram(samples, rate, settings), intensity_track(samples, rate),
+                    formants(samples, rate) if with_formants else None)
+
+
+def with_formants_of(analysis: Analysis, samples: npt.NDArray[np.float32],
+                     rate: int) -> Analysis:
+    """``analysis`` with the formants of its sound tracked."""
+    return replace(analysis, formants=formants(samples, rate))
 
 
 def grey_lut() -> npt.NDArray[np.uint8]:
@@ -71,6 +81,8 @@ class SpectrogramRow(QObject):
         self._cache: dict[Key, Analysis] = {}
         self._wanted: Key | None = None
         self._settled: Key | None = None  # the last sound whose analysis came (or failed)
+        self._sound: tuple[npt.NDArray[np.float32], int] | None = None  # the wanted one's
+        self._formants_on = False
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ruth-spectrogram")
         self.ready.connect(self._arrived)
         self.show_intensity(False)
@@ -97,7 +109,15 @@ class SpectrogramRow(QObject):
         self.plot.getAxis("right").setVisible(on)
 
     def show_formants(self, on: bool) -> None:
+        """Show the formants (tracked now where the sound shown has none yet: ``computed``
+        says when they are drawn)."""
+        self._formants_on = on
         self.formant_dots.setVisible(on)
+        key, sound = self._wanted, self._sound
+        shown = self._cache.get(key) if key is not None else None
+        if on and key is not None and shown is not None and shown.formants is None \
+                and sound is not None:
+            self._submit(key, with_formants_of, shown, sound[0].copy(), sound[1])
 
     @property
     def intensity_shown(self) -> bool:
@@ -105,20 +125,25 @@ class SpectrogramRow(QObject):
 
     @property
     def formants_shown(self) -> bool:
-        return bool(self.formant_dots.isVisible())
+        return self._formants_on
 
     # -- data -------------------------------------------------------------------------
 
     def show(self, samples: npt.NDArray[np.float32], rate: int) -> None:
         """Show the analysis of this sound: at once when cached, else when computed."""
         key = (id(samples), rate, self.settings)
-        self._wanted = key
-        if key in self._cache:
-            self._draw(self._cache[key])
+        self._wanted, self._sound = key, (samples, rate)
+        cached = self._cache.get(key)
+        if cached is not None:
+            self._draw(cached)
             self._settled = key
+            if self._formants_on and cached.formants is None:
+                self._submit(key, with_formants_of, cached, samples.copy(), rate)
             return
-        future: Future[Analysis] = self._worker.submit(analyse, samples.copy(), rate,
-                                                        self.settings)
+        self._submit(key, analyse, samples.copy(), rate, self.settings, self._formants_on)
+
+    def _submit(self, key: Key, work: Callable[..., Analysis], *args: Any) -> None:
+        future: Future[Analysis] = self._worker.submit(work, *args)
         future.add_done_callback(lambda f: self._deliver(key, f))
 
     @property
@@ -154,11 +179,14 @@ class SpectrogramRow(QObject):
             self.image.setRect(QRectF(grid.t0, grid.f0 - 0.5 * grid.df, grid.duration, height))
         else:
             self.image.clear()
-        hz = analysis.formants.hz
-        times = np.repeat(analysis.formants.times(), hz.shape[1])
-        flat = hz.reshape(-1)
-        keep = np.isfinite(flat) & (flat <= self.settings.max_hz)
-        self.formant_dots.setData(times[keep], flat[keep])
+        if analysis.formants is None:
+            self.formant_dots.setData([], [])
+        else:
+            hz = analysis.formants.hz
+            times = np.repeat(analysis.formants.times(), hz.shape[1])
+            flat = hz.reshape(-1)
+            keep = np.isfinite(flat) & (flat <= self.settings.max_hz)
+            self.formant_dots.setData(times[keep], flat[keep])
         track = analysis.intensity
         values = np.asarray(track.values, dtype=np.float64)
         self.intensity_curve.setData(track.times(), np.where(values > 0, values, np.nan),
