@@ -14,8 +14,8 @@ from PySide6.QtWidgets import QScrollBar, QVBoxLayout, QWidget
 from ruth_engine.tiers.model import TierSet
 from workbench.document import Loaded
 from workbench.qt.cursoroverlay import CursorOverlay
-from workbench.qt.measured import MeasuredRows
 from workbench.qt.facefirst import Later, at_once
+from workbench.qt.measured import MeasuredRows
 from workbench.qt.model import QtDocument
 from workbench.qt.pitchrange import PitchTracker
 from workbench.qt.spectrogram import SpectrogramRow

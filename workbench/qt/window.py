@@ -103,7 +103,8 @@ class MainWindow(QMainWindow):
         self._status_bar()
         self.problem_list = ProblemList(qdoc)
         self.problem_dock = problem_dock(self, self.problem_list)
-        self.comparison = Comparison(self, qdoc, self.after_face.call)  # by rule | as coded, and coded vs predicted
+        # by rule | as coded, and coded vs predicted (its table made after the new face)
+        self.comparison = Comparison(self, qdoc, self.after_face.call)
         self.tier_menu = TierMenu(self, qdoc, self.timeline.editor)  # add, rename, delete, move
         for menu in (self.tier_menu.menu, self.comparison.menu):  # File Edit View Tier Face Play Help
             self.menuBar().insertMenu(self.menus["Play"].menuAction(), menu)
