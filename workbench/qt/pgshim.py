@@ -9,7 +9,8 @@ executed the three PySide6 modules list no names, so the copy finds nothing to c
 pyqtgraph reads its Qt names as before; only when each class is made changes.
 
 ``install()`` (called by ``workbench.qt``, so that the window, the tests and every tool
-import pyqtgraph the same way) does nothing once pyqtgraph is imported.
+import pyqtgraph the same way) does nothing once pyqtgraph is imported, and a pyqtgraph whose
+Qt layer has no such mirror modules is imported as it is.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import sys
 import types
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 QT_MODULES = ("QtCore", "QtGui", "QtWidgets")
@@ -39,9 +41,21 @@ class _Finder(importlib.abc.MetaPathFinder):
             return None
         sys.meta_path.remove(self)  # once
         spec = importlib.machinery.PathFinder.find_spec(fullname, path)
-        if spec is not None and isinstance(spec.loader, importlib.abc.Loader):
+        if spec is not None and isinstance(spec.loader, importlib.abc.Loader) \
+                and _has_mirrors(spec):
             spec.loader = _Loader(spec.loader)
         return spec
+
+
+def _has_mirrors(spec: importlib.machinery.ModuleSpec) -> bool:
+    """Whether this pyqtgraph's Qt layer is the one with mirror modules of its own (0.14's:
+    ``pyqtgraph/Qt/QtCore/__init__.py`` and the like, empty files); any other is imported
+    as it is."""
+    for folder in spec.submodule_search_locations or ():
+        mirrors = [Path(folder) / name / "__init__.py" for name in QT_MODULES]
+        if all(m.is_file() and m.stat().st_size < 200 for m in mirrors):
+            return True
+    return False
 
 
 class _Loader(importlib.abc.Loader):
