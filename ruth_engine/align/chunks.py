@@ -87,7 +87,8 @@ def shifted(alignment: SphinxAlignment, seconds: float, first_word: int,
                              w.first_frame + first_frame, w.min_frames)
                   for w in alignment.words)
     phones = tuple(SphinxPhone(p.phone, t(p.start), t(p.end),
-                               None if p.word is None else p.word + first_word)
+                               None if p.word is None else p.word + first_word,
+                               p.first_frame + first_frame, p.frames)
                    for p in alignment.phones)
     return SphinxAlignment(words, phones, alignment.score_per_frame, alignment.fillers,
                            alignment.frame_scores)

@@ -12,7 +12,12 @@ A transcript is refused when, against the loop,
 
 - the whole recording scores worse than ``utterance`` per frame, or
 - a word of ``word_min_frames`` frames or more scores worse than ``word`` per frame, or
-- a word's frames together score worse than ``word_total``, or
+- a word's frames together score worse than ``word_total`` (a word of
+  ``spread_min_phones`` phones or more without its worst phone, where one phone of the loop,
+  the same phone, covers most of its frames: one phone of a right word can fit the model far worse
+  than the loop's same phone there, where the word's context picks a triphone whose states
+  the voice does not match, as slt's 'uw' of "school" after 'k' against the loop's 'uw'
+  after 'b'; a phone stretched over a word left out is not the loop's phone there), or
 - a word is squeezed into the fewest frames its phones allow (one 10 ms frame per HMM
   state: "the" in 60 ms) and scores worse than ``squeezed_word`` per frame: a transcript
   that says more than was spoken (an inserted or changed function word) squeezes a word
@@ -43,6 +48,9 @@ class FitThresholds:
     word: float = -55.0  # least score per frame of a word, against the loop
     word_total: float = -500.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
+    # A word of this many phones or more is judged on its frames together without its worst
+    # phone (against the loop), so that one triphone the voice does not match cannot refuse it.
+    spread_min_phones: int = 3
     squeezed_word: float = -30.0  # least score per frame of a word at its fewest frames
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
     fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
@@ -120,7 +128,8 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
         a, b = word.first_frame, word.first_frame + word.frames
         own = sum(scores[a:b]) / max(word.frames, 1)
         other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
-        problem = _word_problem(word, own, other, limits)
+        worst = _worst_phone(alignment, loop, word.index, limits) if loop is not None else None
+        problem = _word_problem(word, own, other, limits, worst)
         labels.append(f"word {word.index + 1} {words[word.index]!r} at "
                       f"{word.start:.2f}-{word.end:.2f} s")
         fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
@@ -134,8 +143,32 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
                      tuple(fits), tuple(problems), tuple(labels))
 
 
+def _worst_phone(alignment: SphinxAlignment, loop: SphinxAlignment, index: int,
+                 limits: FitThresholds) -> tuple[str, float] | None:
+    """The word's phone that fits worst against the loop over its own frames, and how much
+    worse in all (negative), where one phone of the loop, the same phone, covers most of
+    those frames (the phone is right; its context's triphone fits the voice badly); None
+    where the loop heard another there, or several (a phone stretched over a word left out:
+    slt's 'l' of "letters" over the "old" that the transcript lacks, 40 frames that the loop
+    heard as 'l' 'l' 'v' 'l'), or for a
+    word of fewer than ``spread_min_phones`` phones (or phones without frames): judged whole."""
+    phones = [p for p in alignment.phones if p.word == index and p.frames > 0]
+    if len(phones) < max(limits.spread_min_phones, 1):
+        return None
+    scores, looped = alignment.frame_scores, loop.frame_scores
+    deficit, worst = min(((sum(scores[p.first_frame:p.first_frame + p.frames])
+                           - sum(looped[p.first_frame:p.first_frame + p.frames])), k)
+                         for k, p in enumerate(phones))
+    phone = phones[worst]
+    a, b = phone.first_frame, phone.first_frame + phone.frames
+    heard = max((min(b, q.first_frame + q.frames) - max(a, q.first_frame)
+                 for q in loop.phones if q.word is not None and q.phone == phone.phone),
+                default=0)
+    return (phone.phone, deficit) if deficit < 0 and 2 * heard > phone.frames else None
+
+
 def _word_problem(word: SphinxWord, own: float, loop: float | None,
-                  limits: FitThresholds) -> str | None:
+                  limits: FitThresholds, worst: tuple[str, float] | None = None) -> str | None:
     frames = word.frames
     if loop is None:
         if frames >= limits.word_min_frames and own < limits.fallback_word:
@@ -145,10 +178,16 @@ def _word_problem(word: SphinxWord, own: float, loop: float | None,
     if frames >= limits.word_min_frames and own - loop < limits.word:
         return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
                 f"{frames * FRAME_S:.2f} s: {worse:.1f} worse (limit {-limits.word:.0f})")
-    if (own - loop) * frames < limits.word_total:
+    total = (own - loop) * frames
+    if worst is None and total < limits.word_total:
         return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
                 f"{frames * FRAME_S:.2f} s: {worse * frames:.0f} worse in all "
                 f"(limit {-limits.word_total:.0f})")
+    if worst is not None and total - worst[1] < limits.word_total:
+        return (f"scores {own:.1f} per frame, the free phone loop {loop:.1f} over the same "
+                f"{frames * FRAME_S:.2f} s: {worse * frames:.0f} worse in all, "
+                f"{worst[1] - total:.0f} without its worst phone {worst[0]!r}, which the loop "
+                f"heard there too (limit {-limits.word_total:.0f})")
     if 0 < frames <= word.min_frames and own - loop < limits.squeezed_word:
         return (f"is squeezed into {frames * FRAME_S:.2f} s, the least its phones can last "
                 f"(one 10 ms frame per HMM state), and scores {own:.1f} per frame, the free "

@@ -36,6 +36,8 @@ class SphinxPhone:
     start: float
     end: float
     word: int | None  # index into the words aligned; None for pauses
+    first_frame: int = 0  # index into SphinxAlignment.frame_scores
+    frames: int = 0  # 0 where unknown
 
 
 @dataclass(frozen=True)
@@ -259,7 +261,8 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
             pause = index is None or label == "sil" or label.startswith("+")
             phones.append(SphinxPhone("pau" if pause else label, _time(phone.start, duration),
                                       _time(phone.start + phone.duration, duration),
-                                      None if pause else index))
+                                      None if pause else index, int(phone.start),
+                                      int(phone.duration)))
     if len(out_words) != len(words):
         raise _NoPath
     return SphinxAlignment(tuple(out_words), tuple(p for p in phones if p.end > p.start),

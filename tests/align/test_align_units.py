@@ -214,3 +214,40 @@ def test_an_edit_at_the_milder_cost_stands_only_where_the_phone_loop_heard_it() 
                                  Said("rolled", 0.4, 0.9), Said("a", 0.93, 1.03),
                                  Said("barrel", 1.03, 1.5)])
     assert [e.index for e in start] == [0] and _corroborated(start[0], loop, spoken, 1.6) is None
+
+
+def test_one_phone_that_fits_badly_where_the_loop_heard_it_does_not_refuse_a_word() -> None:
+    # A right word can fit the model far worse than the loop in one phone that the loop heard
+    # too (a triphone whose states the voice does not match: slt's 'uw' of "school" after
+    # 'k', 1100 worse than the loop's 'uw' after 'b'); a wrong word fits badly in more than
+    # one, or in a phone stretched where the loop heard others.
+    framed = replace(ALIGNMENT, phones=tuple(
+        replace(p, first_frame=round(p.start * 100), frames=round((p.end - p.start) * 100))
+        for p in ALIGNMENT.phones))
+    loop = _with_scores(framed, [-20.0] * 160)  # the loop heard the same phones
+    words = ["they", "discovered", "it"]
+    limits = FitThresholds(utterance=-10.0)  # the word limits alone (the clip is short)
+
+    def scored(bad: list[tuple[int, int]]) -> SphinxAlignment:
+        scores = [-20.0] * 160
+        for a, b in bad:  # 60 worse per frame over these frames
+            scores[a:b] = [-80.0] * (b - a)
+        return _with_scores(framed, scores)
+
+    # 'ah' of "discovered" (frames 55-69): 900 worse in all, 15 per frame over the word.
+    one = scored([(55, 70)])
+    report = assess_fit(one, loop, words, limits)
+    assert report.fits and report.words[1].relative == -15.0
+    # Judged whole (as before, and as a word of fewer phones is), 900 is over the limit.
+    assert [w.index for w in assess_fit(one, loop, words,
+                                        replace(limits, spread_min_phones=99)).misfits] == [1]
+    # The loop heard two phones where the transcript has one 'ah': judged whole.
+    split = tuple(q for p in framed.phones for q in (
+        [replace(p, phone="l", end=0.63, frames=8),
+         replace(p, phone="ah", start=0.63, first_frame=63, frames=7)] if p.phone == "ah" else [p]))
+    other = _with_scores(replace(framed, phones=split), [-20.0] * 160)
+    assert [w.index for w in assess_fit(one, other, words, limits).misfits] == [1]
+    # 'ah' and 'er' (frames 75-89): 900 worse without its worst phone.
+    report = assess_fit(scored([(55, 70), (75, 90)]), loop, words, limits)
+    assert [w.index for w in report.misfits] == [1]
+    assert "900 without its worst phone" in (report.misfits[0].problem or "")
