@@ -13,11 +13,12 @@ A transcript is refused when, against the loop,
 - the whole recording scores worse than ``utterance`` per frame, or
 - a word of ``word_min_frames`` frames or more scores worse than ``word`` per frame, or
 - a word's frames together score worse than ``word_total`` (a word of
-  ``spread_min_phones`` phones or more without its worst phone, where one phone of the loop,
-  the same phone, covers most of its frames: one phone of a right word can fit the model far worse
-  than the loop's same phone there, where the word's context picks a triphone whose states
-  the voice does not match, as slt's 'uw' of "school" after 'k' against the loop's 'uw'
-  after 'b'; a phone stretched over a word left out is not the loop's phone there), or
+  ``spread_min_phones`` phones or more without its worst phone, where one phone of the
+  loop, the same phone, covers most of its frames: one phone of a right word can fit the
+  model far worse than the loop's same phone there, where the word's context picks a
+  triphone whose states the voice does not match, as slt's 'uw' of "school" after 'k'
+  against the loop's 'uw' after 'b'; a phone stretched over a word left out is not the
+  loop's phone there), or
 - a word is squeezed into the fewest frames its phones allow (one 10 ms frame per HMM
   state: "the" in 60 ms) and scores worse than ``squeezed_word`` per frame: a transcript
   that says more than was spoken (an inserted or changed function word) squeezes a word
@@ -49,7 +50,8 @@ class FitThresholds:
     word_total: float = -500.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
     # A word of this many phones or more is judged on its frames together without its worst
-    # phone (against the loop), so that one triphone the voice does not match cannot refuse it.
+    # phone where the loop heard that phone there too (one triphone the voice does not match
+    # cannot refuse a right word).
     spread_min_phones: int = 3
     squeezed_word: float = -30.0  # least score per frame of a word at its fewest frames
     longest_phone_s: float = 1.0  # no spoken phone lasts longer
@@ -150,8 +152,8 @@ def _worst_phone(alignment: SphinxAlignment, loop: SphinxAlignment, index: int,
     those frames (the phone is right; its context's triphone fits the voice badly); None
     where the loop heard another there, or several (a phone stretched over a word left out:
     slt's 'l' of "letters" over the "old" that the transcript lacks, 40 frames that the loop
-    heard as 'l' 'l' 'v' 'l'), or for a
-    word of fewer than ``spread_min_phones`` phones (or phones without frames): judged whole."""
+    heard as 'l' 'l' 'v' 'l'), or for a word of fewer than ``spread_min_phones`` phones (or
+    phones without frames): then the word is judged whole."""
     phones = [p for p in alignment.phones if p.word == index and p.frames > 0]
     if len(phones) < max(limits.spread_min_phones, 1):
         return None
