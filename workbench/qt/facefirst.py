@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import shiboken6
 from PySide6.QtCore import QObject, QTimer
 
 MAX_WAIT_MS = 250
@@ -52,6 +53,11 @@ class AfterFace(QObject):
         """Whether work is held back for the face."""
         return bool(self._pending)
 
+    def _alive(self) -> bool:
+        # A signal of the document (which outlives its window) can still reach this after
+        # the window, and with it this object's timer, was deleted.
+        return shiboken6.isValid(self) and shiboken6.isValid(self._timer)
+
     def _face_on_its_way(self) -> bool:
         return bool(getattr(self._viewport, "face_on_its_way", False))
 
@@ -70,6 +76,8 @@ class AfterFace(QObject):
     def call(self, key: str, work: Callable[[], None], wait: bool = True) -> None:
         """Do ``work`` once the face on its way is painted, or now if none is or ``wait``
         is False (then the work that waits first)."""
+        if not self._alive():  # the window went, and the views the work is for with it
+            return
         if wait and self._holding():
             self._pending.pop(key, None)  # the latest goes last, as asked
             self._pending[key] = work
@@ -87,6 +95,9 @@ class AfterFace(QObject):
 
     def run_pending(self) -> None:
         """Do the work held back, now (also what a view that must be current calls)."""
+        if not self._alive():
+            self._pending.clear()
+            return
         self._timer.stop()
         pending, self._pending = self._pending, {}
         for work in pending.values():
