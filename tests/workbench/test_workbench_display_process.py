@@ -46,7 +46,7 @@ def _ask(proc: subprocess.Popen[bytes], message: tuple[Any, ...]) -> tuple[Any, 
 
 
 def test_a_frame_lands_in_its_slot_as_offscreen_draws_it(display: subprocess.Popen[bytes]) -> None:
-    from ruth_engine.render.offscreen import Offscreen
+    from ruth_engine.render.offscreen import Offscreen, standalone_context
 
     ring = FrameRing.create(4 * W * H, slots=2)
     faces = {0: FaceParams(), 1: FaceParams(jaw=1.0, head_yaw=10.0)}
@@ -54,14 +54,17 @@ def test_a_frame_lands_in_its_slot_as_offscreen_draws_it(display: subprocess.Pop
         answer = _ask(display, ("draw", 5 + slot, face, 0.25, W, H, str(ring.path),
                                 ring.slot_bytes, ring.slots, slot))
         assert answer == ("frame", 5 + slot, 0.25, W, H, str(ring.path), slot)
-    offscreen = Offscreen((W, H))
-    try:
-        for slot, face in faces.items():
-            rgbx = np.frombuffer(ring.slot(slot, 4 * W * H), np.uint8).reshape(H, W, 4)
-            np.testing.assert_array_equal(rgbx[..., :3], offscreen.image(face))
-            del rgbx
-    finally:
-        offscreen.release()
+    # A Qt test before this one may have left its own GL context current on this thread:
+    # the engine's standalone context is made current here (and the other put back after).
+    with standalone_context():
+        offscreen = Offscreen((W, H))
+        try:
+            for slot, face in faces.items():
+                rgbx = np.frombuffer(ring.slot(slot, 4 * W * H), np.uint8).reshape(H, W, 4)
+                np.testing.assert_array_equal(rgbx[..., :3], offscreen.image(face))
+                del rgbx
+        finally:
+            offscreen.release()
     assert ring.close()
 
 
