@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from ruth_engine.face.deform import deform
 from ruth_engine.face.model import HeadModel, Part, load_head
 from ruth_engine.face.params import FaceParams
-from ruth_engine.render import shaders
+from ruth_engine.render import lighting, shaders
 from ruth_engine.render.camera import projection, view_matrix
 
 
@@ -57,11 +57,16 @@ class HeadRenderer:
         w, h = fbo.size
         camera = (view, w, h)
         if camera != self._camera:  # the programs keep their uniforms from frame to frame
-            view_bytes = view_matrix(view).T.tobytes()
+            vm = view_matrix(view)
+            view_bytes = vm.T.tobytes()
             proj_bytes = projection(w / h, view).T.tobytes()
+            lights = {"u_key": lighting.key_light(vm).tobytes(), "u_crown": lighting.crown(vm).tobytes()}
             for prog in self._progs:
                 self._uniform(prog, "u_view").write(view_bytes)
                 self._uniform(prog, "u_proj").write(proj_bytes)
+                for name, value in lights.items():
+                    if name in prog:  # a part's program may compile a light out
+                        self._uniform(prog, name).write(value)
             self._camera = camera
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)

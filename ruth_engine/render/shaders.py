@@ -1,7 +1,13 @@
 """GLSL for the head: per-material colours from signed fields, soft wrapped lighting.
 
-Lights sit in view space (a portrait set-up that follows the camera): a warm key from
-above left, a cool fill from the right, a rim from behind. Normals are used as given:
+A warm key from above left, a cool fill from the right, a rim from behind. The fill and
+the rim follow the camera; the key (``u_key``, lighting.key_light) is partly fixed in the
+scene, so that a three-quarter view and a profile are modelled by it (lit from the face's
+front, the far cheek in soft shade) instead of lit flat from where they are seen, while the
+front view keeps the portrait key exactly. The hair (the skin's hair field) has a strand
+sheen (Kajiya-Kay: highlights across strands that run from the crown, ``u_crown``) and is
+darker in the grooves between its clumps; the spare field darkens hollows (the ears' bowls,
+the hair's grooves) that the coarse mesh cannot shade by itself. Normals are used as given:
 the mesh is wound outward, so nothing is flipped here.
 """
 
@@ -39,7 +45,9 @@ FRAGMENT = """
 in vec3 v_pos;
 in vec3 v_normal;
 in vec4 v_f0;  // lip, inner, hair, cloth
-in vec4 v_f1;  // blush, iris, lash, spare
+in vec4 v_f1;  // blush, iris, lash, shade (hollows)
+uniform vec3 u_key;  // the key light's direction, view space, unit
+uniform vec3 u_crown;  // the hair's whorl, view space
 out vec4 f_color;
 
 const vec3 SKIN = vec3(0.88, 0.65, 0.50);
@@ -61,8 +69,8 @@ float edge(float f) {
     return smoothstep(-w, w, f);
 }
 
-void material(out vec3 albedo, out float spec, out float shine, out float warm) {
-    spec = 0.06; shine = 9.0; warm = 0.0;
+void material(out vec3 albedo, out float spec, out float shine, out float warm, out float hair) {
+    spec = 0.06; shine = 9.0; warm = 0.0; hair = 0.0;
 #if PART == 0
     albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
     float lip = edge(v_f0.x);
@@ -72,11 +80,13 @@ void material(out vec3 albedo, out float spec, out float shine, out float warm) 
     float depth = max(v_f0.y, 0.0);
     albedo = mix(albedo, MOUTH * exp(-depth * 12.0), inner);
     spec *= 1.0 - inner;
-    float hair = edge(v_f0.z);
+    hair = edge(v_f0.z);
     albedo = mix(albedo, HAIR, hair);
-    spec = mix(spec, 0.18, hair); shine = mix(shine, 18.0, hair);
+    // hair takes its highlight from the strand sheen (main), not from the skin's lobe
+    spec = mix(spec, 0.02, hair);
     float cloth = edge(v_f0.w);
     albedo = mix(albedo, CLOTH, cloth);
+    albedo *= 1.0 - mix(0.35, 0.5, hair) * clamp(v_f1.w, 0.0, 1.0);  // hollows and grooves
     warm = (1.0 - inner) * (1.0 - hair) * (1.0 - cloth);
 #elif PART == 1
     float iris = edge(v_f1.y);
@@ -104,10 +114,10 @@ void main() {
     vec3 n = normalize(v_normal);
     vec3 v = normalize(-v_pos);
     vec3 albedo; float spec; float shine;
-    float warm;
-    material(albedo, spec, shine, warm);
-    // unit light directions (key above left, fill right, rim behind), folded at compile time
-    const vec3 KEY = vec3(-0.49693, 0.54210, 0.67763);
+    float warm; float hair;
+    material(albedo, spec, shine, warm, hair);
+    // unit light directions (fill right, rim behind, folded at compile time; the key a uniform)
+    vec3 KEY = u_key;
     const vec3 FILL = vec3(0.79603, -0.09950, 0.59702);
     const vec3 RIM = vec3(0.30305, 0.50508, -0.80812);
     float nk = dot(n, KEY);
@@ -135,6 +145,22 @@ void main() {
     c += (spec * exp2(shine * lh) + warm * 0.045 * p40) * vec3(1.0, 0.97, 0.92);
 #else
     c += (spec * exp2(shine * lh)) * vec3(1.0, 0.97, 0.92);
+#endif
+#if PART == 0
+    // the hair's strand sheen (Kajiya-Kay): strands run from the crown down over the head;
+    // a bright narrow highlight shifted towards the tips and a broader one tinted by the hair,
+    // both weaker in the grooves between clumps
+    vec3 d = v_pos - u_crown;
+    vec3 tn = d - n * dot(n, d);
+    vec3 hv = normalize(KEY + v);
+    float dn = dot(n, hv);
+    float t1 = dot(tn, hv) * inversesqrt(max(dot(tn, tn), 1e-8));
+    float s1 = 1.0 - (t1 - 0.12 * dn) * (t1 - 0.12 * dn);
+    float s2 = 1.0 - (t1 + 0.2 * dn) * (t1 + 0.2 * dn);
+    s1 = max(s1, 0.0); s1 *= s1; s1 *= s1; s1 *= s1; s1 *= s1; s1 *= s1;  // ^32, sin^64
+    s2 = max(s2, 0.0); s2 *= s2; s2 *= s2; s2 *= s2;  // ^8, sin^16
+    float lit = smoothstep(-0.1, 0.4, nk) * (1.0 - 0.7 * clamp(v_f1.w, 0.0, 1.0));
+    c += (hair * lit) * (0.09 * s1 * vec3(1.0, 0.95, 0.86) + 0.14 * s2 * HAIR * vec3(1.6, 1.4, 1.2));
 #endif
 #if PART == 1
     // a crisp catchlight on the cornea, and a faint one from the fill

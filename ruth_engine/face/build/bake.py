@@ -10,7 +10,7 @@ import numpy as np
 from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
-from ruth_engine.face.build.fields import importance, skin_fields
+from ruth_engine.face.build.fields import importance, shade_field, skin_fields
 from ruth_engine.face.build.mesh import I, decimate, marching, refine, vertex_normals
 from ruth_engine.face.build.sdf import F, gradient, smax
 from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
@@ -74,6 +74,8 @@ def assemble(skin: P.Piece) -> Assembly:
             f[:, :5] = skin_fields(pc.v)
         f[:, 5] = pc.iris
         f[:, 6] = pc.lash
+        if part == Part.SKIN:
+            f[:, 7] = shade_field(pc.v)
         f[:, 4] = np.where(part == Part.SKIN, f[:, 4], 0.0)
         fields.append(f)
         eyes.append(np.full(k, eye, np.int8))

@@ -29,6 +29,15 @@ def skin_fields(v: F) -> F:
     return np.stack([lip, inner, hair, cloth, blush], axis=1)
 
 
+def shade_field(v: F) -> F:
+    """The spare field: 0 to 1, how much the shader darkens a point for a hollow that the coarse
+    mesh cannot shade by itself: the ears' bowls, and the grooves between the hair's clumps
+    (nothing at the hairline, where the grooves start), (n,)."""
+    groove = (1.0 - S.clump_ridge(v)) * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))
+    out: F = np.maximum(S.ear_cavity(v), groove)
+    return out
+
+
 def importance(v: F) -> F:
     m = v.copy()
     m[:, 0] = np.abs(m[:, 0])
@@ -43,10 +52,16 @@ def importance(v: F) -> F:
     rim = np.zeros(len(v))
     rim[near_eyes] = np.exp(-((S.eye_dimples(v[near_eyes]) / 0.03) ** 2))
     w += 4.0 * rim
+    # the lips' colour edge (a threshold of the lip field): steps show where it crosses coarse
+    # triangles, most at the corners
+    near_mouth = _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.25) > 0.01
+    lip_edge = np.zeros(len(v))
+    lip_edge[near_mouth] = np.exp(-((S.lips(v[near_mouth]) / 0.015) ** 2))
+    w += 3.0 * lip_edge
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
-    w += 3.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
+    w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
     w += 1.5 * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))  # the hair's clumps
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
     w *= np.where(v[:, 1] < -1.5, 0.3, 1.0)

@@ -24,6 +24,8 @@ JAW_HINGE = (0.0, -0.12, -0.02)  # axis along x, in front of the ears
 JAW_OPEN_DEG = 17.0
 TONGUE_OUT_JAW_DEG = 4.5  # tongue_out parts the jaw this much (fully from tongue_out 0.25 on)
 
+HAIR_CROWN = (0.08, 0.86, -0.32)  # the whorl the hair's clumps radiate from (and its strands run from)
+
 NECK_PIVOT = (0.0, -0.5, -0.18)  # head rotations turn about this point
 NECK_FADE = (-1.42, -0.78)  # below the first y nothing moves, above the second all does
 

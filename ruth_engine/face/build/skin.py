@@ -47,29 +47,50 @@ def face_mass(p: F) -> F:
 
 def nose(p: F) -> F:
     m = _mirror(p)
-    d = capsule(p, (0.0, 0.08, 0.765), (0.0, -0.185, 0.91), 0.04)  # bridge, from the brow
-    d = smin(d, ellipsoid(p, (0.0, -0.215, 0.92), (0.068, 0.06, 0.062)), 0.05)  # a small button tip
-    d = smin(d, ellipsoid(m, (0.068, -0.25, 0.85), (0.052, 0.042, 0.05)), 0.06)  # the wings
+    # a bridge that springs from the brow and stands clear of the face in profile, narrower
+    # between the eyes than at the tip
+    d = cone(p, (0.0, 0.1, 0.77), (0.0, -0.18, 0.94), 0.034, 0.045)
+    d = smin(d, ellipsoid(p, (0.0, -0.215, 0.942), (0.07, 0.062, 0.066)), 0.05)  # the tip
+    # the wings: flat shells swept back from the tip to the cheek along the nostril's rim
+    # (not balls beside the tip), joined to the tip by the alar rim
+    d = smin(d, ellipsoid(m, (0.07, -0.245, 0.865), (0.05, 0.045, 0.07)), 0.05)
+    d = smin(d, capsule(m, (0.025, -0.245, 0.925), (0.075, -0.26, 0.85), 0.03), 0.04)
     return d
+
+
+def _ear_frame(p: F) -> F:
+    """Points in the ear's frame (mirrored): tilted back a little and flared from the head,
+    so the ear shows from the front."""
+    q = _mirror(p) - np.array([0.75, -0.06, -0.06])
+    c, s = np.cos(0.42), np.sin(0.42)
+    return np.stack([q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c], axis=1)
+
+
+def _ear_outer(q: F) -> F:
+    outer = ellipsoid(q, (0.0, 0.02, 0.0), (0.07, 0.2, 0.135))
+    return smin(outer, ellipsoid(q, (-0.005, -0.17, 0.02), (0.05, 0.07, 0.065)), 0.05)  # lobe
 
 
 def ears(p: F) -> F:
     """Ears with form: a rim (helix) round a bowl, a ridge inside it (antihelix), a lobe
     and a small flap (tragus) in front of the opening."""
-    m = _mirror(p)
-    q = m - np.array([0.75, -0.06, -0.06])
-    # tilt the ear back a little and flare it from the head, so it shows from the front
-    c, s = np.cos(0.42), np.sin(0.42)
-    q = np.stack([q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c], axis=1)
-    outer = ellipsoid(q, (0.0, 0.02, 0.0), (0.07, 0.2, 0.135))
-    outer = smin(outer, ellipsoid(q, (-0.005, -0.17, 0.02), (0.05, 0.07, 0.065)), 0.05)  # lobe
-    bowl = ellipsoid(q, (0.055, 0.03, 0.005), (0.05, 0.15, 0.095))
-    d = smax(outer, -bowl, 0.025)
+    q = _ear_frame(p)
+    outer = _ear_outer(q)
+    # a deeper bowl and a thinner rim than a cup's: the helix reads as a rolled edge
+    bowl = ellipsoid(q, (0.06, 0.03, 0.005), (0.058, 0.158, 0.105))
+    d = smax(outer, -bowl, 0.018)
     d = smin(d, capsule(q, (0.02, 0.1, -0.03), (0.02, -0.06, 0.03), 0.025), 0.03)  # antihelix
-    concha = ellipsoid(q, (0.045, -0.04, 0.035), (0.04, 0.05, 0.04))
+    concha = ellipsoid(q, (0.045, -0.04, 0.035), (0.045, 0.055, 0.045))
     d = smax(d, -concha, 0.02)
     d = smin(d, ellipsoid(q, (0.01, -0.06, 0.11), (0.03, 0.035, 0.025)), 0.02)  # tragus
     return d
+
+
+def ear_cavity(p: F) -> F:
+    """0 outside the ears, up to 1 deep in their bowls: how far a point of the surface lies
+    inside the ear's outer envelope (the shader darkens by it, so the bowl reads as a hollow)."""
+    out: F = smoothstep(0.0, 0.05, -_ear_outer(_ear_frame(p)))
+    return out
 
 
 def lips(p: F) -> F:
@@ -77,8 +98,8 @@ def lips(p: F) -> F:
     q = _curved(p)
     y, z = L.MOUTH_Y, L.MOUTH_Z
     up = ellipsoid(m, (0.075, y + 0.034, z + 0.03), (0.11, 0.037, 0.05))  # two lobes: cupid's bow
-    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.02), (0.2, 0.028, 0.045)), 0.03)
-    low = ellipsoid(q, (0.0, y - 0.04, z + 0.02), (0.165, 0.044, 0.058))
+    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.028), (0.2, 0.028, 0.045)), 0.03)
+    low = ellipsoid(q, (0.0, y - 0.04, z + 0.028), (0.165, 0.044, 0.058))
     return smin(up, low, 0.015)
 
 
@@ -158,9 +179,9 @@ TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and th
 )
 
 
-CROWN = (0.08, 0.86, -0.32)  # the whorl the hair's clumps radiate from
+CROWN = L.HAIR_CROWN
 CLUMPS = 11  # clumps round the head
-CLUMP_DEPTH = 0.026  # how deep the grooves between clumps are cut
+CLUMP_DEPTH = 0.034  # how deep the grooves between clumps are cut
 
 
 def clump_ridge(p: F) -> F:
@@ -169,7 +190,8 @@ def clump_ridge(p: F) -> F:
     dx, dz = p[:, 0] - CROWN[0], p[:, 2] - CROWN[2]
     rho = np.hypot(dx, dz)
     phi = np.arctan2(dx, dz)
-    wave = 0.5 + 0.5 * np.cos(CLUMPS * phi + 1.5 * rho)
+    # unevenly spaced (a low harmonic in the phase), so the locks are not a melon's ribs
+    wave = 0.5 + 0.5 * np.cos(CLUMPS * phi + 1.5 * rho + 0.8 * np.sin(2.0 * phi + 0.7))
     # the grooves fade out well before the whorl, where they would crowd into a tread
     # pattern after decimation (seen from behind)
     fade = smoothstep(0.15, 0.55, rho)
