@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ruth_engine.face.deform import deform
-from ruth_engine.face.model import HeadModel, Part, load_head
+from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part, load_head
 from ruth_engine.face.params import FaceParams
 from ruth_engine.render import lighting, shaders
 from ruth_engine.render.camera import projection, view_matrix
@@ -25,7 +25,7 @@ class HeadRenderer:
         # One program per part (shaders.fragment), each drawing its own run of the index
         # buffer: the skin first, the biggest occluder, then what lies on it or under it.
         self._progs = [ctx.program(vertex_shader=shaders.VERTEX, fragment_shader=shaders.fragment(k))
-                       for k in range(shaders.PARTS)]
+                       for k in range(shaders.PROGRAMS)]
         self._camera: tuple[str, int, int] | None = None  # the view and size last drawn
         self._pos = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
         self._nrm = ctx.buffer(reserve=m.n_vertices * 12, dynamic=True)
@@ -74,8 +74,8 @@ class HeadRenderer:
         # The head first, back faces culled (every part is wound outward), then the backdrop
         # at the far plane: the depth test drops its hidden pixels before they are shaded.
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        for part, first, count in self._runs:
-            self._vaos[part].render(moderngl.TRIANGLES, vertices=count, first=first)
+        for program, first, count in self._runs:
+            self._vaos[program].render(moderngl.TRIANGLES, vertices=count, first=first)
         self.ctx.disable(moderngl.CULL_FACE)
         self._backdrop.render(moderngl.TRIANGLES)
 
@@ -112,21 +112,35 @@ def _grid_triangles() -> NDArray[np.uint32]:
     return np.ascontiguousarray(quads.reshape(-1), np.uint32)
 
 
-# The order the parts are drawn in: skin, then what lies on it (brows) or shows through it.
-DRAW_ORDER = (Part.SKIN, Part.BROW, Part.LID, Part.EYE, Part.TEETH, Part.TONGUE)
+# The order the parts are drawn in: skin (its hair last), then what lies on it (brows) or
+# shows through it; each entry a program of shaders.fragment.
+DRAW_ORDER = (int(Part.SKIN), shaders.HAIR_PROGRAM, int(Part.BROW), int(Part.LID), int(Part.EYE),
+              int(Part.TEETH), int(Part.TONGUE))
+HAIR_REACH = -0.01  # a skin triangle with a vertex's hair field above this is drawn as hair
+
+
+def _programs(m: HeadModel, triangles: NDArray[np.uint32]) -> NDArray[np.int64]:
+    """The program each triangle is drawn with: its part's, or the hair's for the skin's
+    triangles that the hair's colour reaches (none of which the lips', the mouth's or the
+    clothes' colour reaches: the hair's program has no terms for those)."""
+    program = m.part[triangles[:, 0]].astype(np.int64)
+    hair_field = m.fields[:, FIELD_NAMES.index("hair")]
+    hair = (program == int(Part.SKIN)) & (hair_field[triangles].max(axis=1) > HAIR_REACH)
+    program[hair] = shaders.HAIR_PROGRAM
+    return program
 
 
 def _by_part(m: HeadModel) -> tuple[NDArray[np.uint32], list[tuple[int, int, int]]]:
-    """The triangles grouped by part in DRAW_ORDER, front to back within each, and each
-    group's (part, first index, index count)."""
+    """The triangles grouped by program in DRAW_ORDER, front to back within each, and each
+    group's (program, first index, index count)."""
     ordered = _front_to_back(m)
-    part = m.part[ordered[:, 0]]
+    program = _programs(m, ordered)
     groups, runs, first = [], [], 0
     for p in DRAW_ORDER:
-        tris = ordered[part == p]
+        tris = ordered[program == p]
         if len(tris):
             groups.append(tris)
-            runs.append((int(p), first, 3 * len(tris)))
+            runs.append((p, first, 3 * len(tris)))
             first += 3 * len(tris)
     return np.concatenate(groups), runs
 

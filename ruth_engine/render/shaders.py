@@ -42,6 +42,7 @@ FRAGMENT = """
 #ifndef PART
 #define PART 0
 #endif
+#define HAIR_PART 6
 in vec3 v_pos;
 in vec3 v_normal;
 in vec4 v_f0;  // lip, inner, hair, cloth
@@ -71,8 +72,9 @@ float edge(float f) {
 
 void material(out vec3 albedo, out float spec, out float shine, out float warm, out float hair) {
     spec = 0.06; shine = 9.0; warm = 0.0; hair = 0.0;
-#if PART == 0
+#if PART == 0 || PART == HAIR_PART
     albedo = mix(SKIN, BLUSH, clamp(v_f1.x, 0.0, 1.0) * 0.35);
+#if PART == 0
     float lip = edge(v_f0.x);
     albedo = mix(albedo, LIP, lip);
     spec = mix(spec, 0.25, lip); shine = mix(shine, 30.0, lip);
@@ -80,14 +82,18 @@ void material(out vec3 albedo, out float spec, out float shine, out float warm, 
     float depth = max(v_f0.y, 0.0);
     albedo = mix(albedo, MOUTH * exp(-depth * 12.0), inner);
     spec *= 1.0 - inner;
+    float cloth = edge(v_f0.w);
+    albedo = mix(albedo, CLOTH, cloth);
+    albedo *= 1.0 - 0.35 * clamp(v_f1.w, 0.0, 1.0);  // hollows (the ears' bowls)
+    warm = (1.0 - inner) * (1.0 - cloth);
+#else
     hair = edge(v_f0.z);
     albedo = mix(albedo, HAIR, hair);
     // hair takes its highlight from the strand sheen (main), not from the skin's lobe
     spec = mix(spec, 0.02, hair);
-    float cloth = edge(v_f0.w);
-    albedo = mix(albedo, CLOTH, cloth);
     albedo *= 1.0 - mix(0.35, 0.5, hair) * clamp(v_f1.w, 0.0, 1.0);  // hollows and grooves
-    warm = (1.0 - inner) * (1.0 - hair) * (1.0 - cloth);
+    warm = 1.0 - hair;
+#endif
 #elif PART == 1
     float iris = edge(v_f1.y);
     float pupil = edge(v_f1.y - 22.0);
@@ -125,7 +131,7 @@ void main() {
     vec3 light = vec3(0.85, 0.816, 0.765) * kw
                + vec3(0.2625, 0.287, 0.35) * max(dot(n, FILL) * (1.0 / 1.6) + (0.6 / 1.6), 0.0)
                + vec3(0.30, 0.30, 0.32);
-#if PART == 0 || PART == 2
+#if PART == 0 || PART == 2 || PART == HAIR_PART
     // subsurface-like warmth: where the wrapped key reaches past the plain terminator, skin
     // glows a little red instead of greying (light scattered under the skin)
     light += (warm * (kw - max(nk, 0.0))) * vec3(0.30, 0.07, 0.03);
@@ -134,7 +140,7 @@ void main() {
     // the specular lobe (and the cornea's catchlight) as powers of one log2(n.h)
     float nh = max(dot(n, normalize(KEY + v)), 1e-6);
     float lh = log2(nh);
-#if PART == 0 || PART == 2
+#if PART == 0 || PART == 2 || PART == HAIR_PART
     // a soft second lobe: skin's sheen, narrower and faint (soft specular, not vinyl);
     // n.h^40 by squaring, one exp2 fewer
     float p40 = nh * nh;
@@ -146,7 +152,7 @@ void main() {
 #else
     c += (spec * exp2(shine * lh)) * vec3(1.0, 0.97, 0.92);
 #endif
-#if PART == 0
+#if PART == HAIR_PART
     // the hair's strand sheen (Kajiya-Kay): strands run from the crown down over the head;
     // a bright narrow highlight shifted towards the tips and a broader one tinted by the hair,
     // both weaker in the grooves between clumps
@@ -175,6 +181,11 @@ void main() {
 """
 
 PARTS = 6  # Part.SKIN .. Part.BROW
+# The skin's triangles that the hair's colour reaches are drawn with a program of their own (the
+# skin's with the hair's terms, without the lips', the mouth's and the clothes'): the strand
+# sheen is paid for on the hair's pixels only, and the rest of the skin's program is lighter.
+HAIR_PROGRAM = 6
+PROGRAMS = 7
 
 
 def fragment(part: int) -> str:
