@@ -56,7 +56,10 @@ class Masks:
         self.corner = np.clip((self.x / L.MOUTH_HALF_WIDTH) ** 2, 0.0, 1.5)
         self.u = np.clip(self.x / L.MOUTH_HALF_WIDTH, -1.5, 1.5)
         brows = a.part == Part.BROW
-        self.brow_region = (self.face * smoothstep(0.35, 0.65, self.z) + brows) * smoothstep(0.06, 0.2, self.y)
+        # the skin's part fades out within 6 mm below the hairline: the brows move the forehead,
+        # not the hair's colour edge
+        below_hair = smoothstep(0.0, 0.06, -a.fields[:, 2])
+        self.brow_region = (self.face * below_hair * smoothstep(0.35, 0.65, self.z) + brows) * smoothstep(0.06, 0.2, self.y)
 
     def part(self, part: Part, lid: int | None = None) -> NDArray[np.bool_]:
         sel: NDArray[np.bool_] = self.a.part == part

@@ -184,18 +184,36 @@ CLUMPS = 11  # clumps round the head
 CLUMP_DEPTH = 0.034  # how deep the grooves between clumps are cut
 
 
-def clump_ridge(p: F) -> F:
-    """0 in the grooves between clumps of hair, 1 on their crests; the clumps radiate from
-    the crown with a slight twist, so the hair reads as combed locks rather than a cap."""
+LAYER_Y = 0.02  # at the back, where the upper locks end over a lower layer
+LAYER_STEP = 0.01  # how far the lower layer lies under the upper
+
+
+def _clump_wave(p: F) -> tuple[F, F]:
+    """The upper layer's clump wave (0 in its grooves, 1 on its crests) and how much of the
+    lower layer shows (0 above LAYER_Y and at the front, 1 below it at the back)."""
     dx, dz = p[:, 0] - CROWN[0], p[:, 2] - CROWN[2]
     rho = np.hypot(dx, dz)
     phi = np.arctan2(dx, dz)
     # unevenly spaced (a low harmonic in the phase), so the locks are not a melon's ribs
     wave = 0.5 + 0.5 * np.cos(CLUMPS * phi + 1.5 * rho + 0.8 * np.sin(2.0 * phi + 0.7))
+    # the upper locks' tips hang lower at their crests, so their ends are rounded, not a line
+    tip_y = LAYER_Y - 0.07 * (np.sqrt(wave) - 0.5)
+    lower = smoothstep(tip_y + 0.03, tip_y - 0.03, p[:, 1]) * smoothstep(0.05, -0.35, p[:, 2])
+    return wave, lower
+
+
+def clump_ridge(p: F) -> F:
+    """0 in the grooves between clumps of hair, 1 on their crests; the clumps radiate from
+    the crown with a slight twist, so the hair reads as combed locks rather than a cap. At
+    the back a lower layer of locks, between the upper ones (half a period across), shows
+    below their tips."""
+    wave, lower = _clump_wave(p)
+    dx, dz = p[:, 0] - CROWN[0], p[:, 2] - CROWN[2]
     # the grooves fade out well before the whorl, where they would crowd into a tread
     # pattern after decimation (seen from behind)
-    fade = smoothstep(0.15, 0.55, rho)
-    out: F = np.sqrt(wave) * fade + (1.0 - fade)
+    fade = smoothstep(0.15, 0.55, np.hypot(dx, dz))
+    layered = np.sqrt(wave) * (1.0 - lower) + np.sqrt(1.0 - wave) * lower
+    out: F = layered * fade + (1.0 - fade)
     return out
 
 
@@ -213,7 +231,8 @@ def hair(p: F) -> F:
     cap = cranium(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
-    out: F = cap + CLUMP_DEPTH * (1.0 - clump_ridge(p)) * grow
+    lower = _clump_wave(p)[1]
+    out: F = cap + (CLUMP_DEPTH * (1.0 - clump_ridge(p)) + LAYER_STEP * lower) * grow
     return out
 
 
