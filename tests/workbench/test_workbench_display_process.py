@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 
 from ruth_engine.face.params import FaceParams
 from workbench.framering import FrameRing
@@ -45,26 +46,34 @@ def _ask(proc: subprocess.Popen[bytes], message: tuple[Any, ...]) -> tuple[Any, 
     return answer
 
 
-def test_a_frame_lands_in_its_slot_as_offscreen_draws_it(display: subprocess.Popen[bytes]) -> None:
-    from ruth_engine.render.offscreen import Offscreen, standalone_context
+_DRAW = """
+import pickle, sys
+from ruth_engine.render.offscreen import Offscreen
+face, w, h = pickle.load(sys.stdin.buffer)
+sys.stdout.buffer.write(Offscreen((w, h)).image(face).tobytes())
+"""
 
+
+def _offscreen_image(face: FaceParams) -> NDArray[np.uint8]:
+    done = subprocess.run([sys.executable, "-c", _DRAW], cwd=ROOT, check=True,
+                          input=pickle.dumps((face, W, H)), capture_output=True, timeout=60)
+    return np.frombuffer(done.stdout, np.uint8).reshape(H, W, 3)
+
+
+def test_a_frame_lands_in_its_slot_as_offscreen_draws_it(display: subprocess.Popen[bytes]) -> None:
     ring = FrameRing.create(4 * W * H, slots=2)
     faces = {0: FaceParams(), 1: FaceParams(jaw=1.0, head_yaw=10.0)}
     for slot, face in faces.items():
         answer = _ask(display, ("draw", 5 + slot, face, 0.25, W, H, str(ring.path),
                                 ring.slot_bytes, ring.slots, slot))
         assert answer == ("frame", 5 + slot, 0.25, W, H, str(ring.path), slot)
-    # A Qt test before this one may have left its own GL context current on this thread:
-    # the engine's standalone context is made current here (and the other put back after).
-    with standalone_context():
-        offscreen = Offscreen((W, H))
-        try:
-            for slot, face in faces.items():
-                rgbx = np.frombuffer(ring.slot(slot, 4 * W * H), np.uint8).reshape(H, W, 4)
-                np.testing.assert_array_equal(rgbx[..., :3], offscreen.image(face))
-                del rgbx
-        finally:
-            offscreen.release()
+    # The reference is drawn by Offscreen in a process of its own: in this one, earlier tests
+    # (Qt's GL widgets, the engine's cached standalone context used on other threads) may
+    # leave GL state that makes an in-process draw crash.
+    for slot, face in faces.items():
+        rgbx = np.frombuffer(ring.slot(slot, 4 * W * H), np.uint8).reshape(H, W, 4)
+        np.testing.assert_array_equal(rgbx[..., :3], _offscreen_image(face))
+        del rgbx
     assert ring.close()
 
 
