@@ -41,24 +41,6 @@ def send(out: BinaryIO, message: tuple[Any, ...]) -> None:
     out.flush()
 
 
-class _Target:
-    """The framebuffer of one size, and a buffer to read it back into (GL's rows run
-    bottom up: the slot gets them turned over, a copy of a few hundred microseconds)."""
-
-    def __init__(self, offscreen: Any) -> None:
-        self.offscreen = offscreen
-        w, h = offscreen.size
-        self.raw = bytearray(BYTES_PER_PIXEL * w * h)
-        self.rows = np.frombuffer(self.raw, np.uint8).reshape(h, w, BYTES_PER_PIXEL)
-
-    def draw_into(self, params: Any, slot: memoryview) -> None:
-        self.offscreen.renderer.draw(self.offscreen.fbo, params)
-        self.offscreen.fbo.read_into(self.raw, components=BYTES_PER_PIXEL)  # no conversion
-        out = np.frombuffer(slot, np.uint8).reshape(self.rows.shape)
-        np.copyto(out, self.rows[::-1])
-        del out  # no view of the slot kept past the frame
-
-
 def serve(requests: BinaryIO, out: BinaryIO) -> None:
     try:
         import moderngl
@@ -71,7 +53,7 @@ def serve(requests: BinaryIO, out: BinaryIO) -> None:
     except Exception as exc:  # moderngl raises plain Exception for a missing EGL
         send(out, ("failed", f"no OpenGL context for the display process: {exc}"))
         return
-    target: _Target | None = None
+    offscreen: Offscreen | None = None
     ring: FrameRing | None = None
     try:
         while True:
@@ -82,7 +64,7 @@ def serve(requests: BinaryIO, out: BinaryIO) -> None:
             if message[0] == "quit":
                 return
             _, number, params, t, w, h, path, slot_bytes, slots, slot = message
-            if ring is None or ring.path != Path(path):
+            if ring is None or ring.name != path:
                 if ring is not None:
                     ring.close()
                 try:
@@ -90,12 +72,14 @@ def serve(requests: BinaryIO, out: BinaryIO) -> None:
                 except OSError as exc:
                     send(out, ("failed", f"the display process cannot map its frames: {exc}"))
                     return
-            if target is None or target.offscreen.size != (w, h):
-                if target is not None:
-                    target.offscreen.release()
-                target = _Target(Offscreen((w, h), renderer=renderer))
+            if offscreen is None or offscreen.size != (w, h):
+                if offscreen is not None:
+                    offscreen.release()
+                offscreen = Offscreen((w, h), renderer=renderer)
             view = ring.slot(slot, BYTES_PER_PIXEL * w * h)
-            target.draw_into(params, view)
+            pixels = np.frombuffer(view, np.uint8).reshape(h, w, BYTES_PER_PIXEL)
+            offscreen.image_into(pixels, params)  # RGBA as read back: no conversion
+            del pixels  # no view of the slot kept past the frame
             view.release()
             send(out, ("frame", number, t, w, h, path, slot))
     finally:

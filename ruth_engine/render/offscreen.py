@@ -46,8 +46,8 @@ class Offscreen:
         big = (size[0] * supersample, size[1] * supersample)
         self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(big)],
                                    depth_attachment=ctx.depth_renderbuffer(big))
-        self._raw = bytearray(big[0] * big[1] * 3)  # read back into, frame after frame
-        self._pixels = np.frombuffer(self._raw, np.uint8).reshape(big[1], big[0], 3)
+        # read back into, frame after frame: by the number of components (RGB, RGBA)
+        self._readbacks: dict[int, tuple[bytearray, NDArray[np.uint8]]] = {}
 
     def image(self, params: FaceParams | None = None, view: str = "front") -> NDArray[np.uint8]:
         """The rendered frame, (height, width, 3) uint8, top row first."""
@@ -56,15 +56,29 @@ class Offscreen:
 
     def image_into(self, out: NDArray[np.uint8], params: FaceParams | None = None,
                    view: str = "front") -> NDArray[np.uint8]:
-        """The rendered frame written into ``out`` ((height, width, 3) uint8, C-contiguous)
-        and returned: no allocation per frame (video)."""
+        """The rendered frame written into ``out`` and returned: no allocation per frame
+        (video; the display process's shared memory). ``out`` is (height, width, 3) uint8
+        for RGB, or (height, width, 4) for RGBA read back as it is (no conversion; not
+        supersampled), C-contiguous, top row first."""
         self.renderer.draw(self.fbo, params, view)
+        components = out.shape[2]
         if self.ss > 1:
+            if components != 3:
+                raise ValueError("a supersampled frame is read back as RGB only")
             out[...] = self.read()
             return out
-        self.fbo.read_into(self._raw, components=3)
-        np.copyto(out, self._pixels[::-1])  # GL's rows run bottom up
+        raw, pixels = self._readback(components)
+        self.fbo.read_into(raw, components=components)
+        np.copyto(out, pixels[::-1])  # GL's rows run bottom up
         return out
+
+    def _readback(self, components: int) -> tuple[bytearray, NDArray[np.uint8]]:
+        if components not in self._readbacks:
+            w, h = self.fbo.size
+            raw = bytearray(w * h * components)
+            self._readbacks[components] = raw, np.frombuffer(raw, np.uint8).reshape(
+                h, w, components)
+        return self._readbacks[components]
 
     def read(self) -> NDArray[np.uint8]:
         w, h = self.fbo.size
