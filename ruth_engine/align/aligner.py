@@ -119,7 +119,7 @@ def fit_report(audio: npt.NDArray[np.float32], words: Sequence[str],
     if limits.edit_penalty is None:
         return report
     edits = transcript_edits(audio, words, pronounce, limits.edit_penalty, loop,
-                             limits.edit_heard_penalty)
+                             limits.edit_heard_penalty, alignment)
     return with_edits(report, [(e.index, e.message) for e in edits])
 
 

@@ -20,10 +20,16 @@ the decoder takes one only where the audio is explained far better by it. Two st
   within 20 ms of its span, one of its phones (any vowel for a word with the reduced vowel
   AH). A word left out needs no corroboration. Without it a mild cost lets the grammar
   explain a breath, a pause or a linking sound by a function word ("mary" preceded by
-  "is"; "then at leisure"), which the loop does not hear as that word.
+  "is"; "then at leisure"), which the loop does not hear as that word. A phone the loop
+  heard over the transcript's own phone, or over a phone whose near phone it is
+  (:data:`NEAR_PHONES`: 'v' for 'dh', a vowel for a post-vocalic 'r' or a stop's
+  aspiration), is that phone of the transcript, and corroborates no word added there.
 - **taken** (``penalty``, 1e-25): where the milder grammar's edits were not corroborated
   (or the loop could not be decoded), the grammar is decoded again at this cost, and any
-  edit it takes stands.
+  edit it takes stands, except one whose words the loop heard only as the transcript's
+  own phones, one of them at least as a near phone of the transcript's phone there: the
+  grammar's word then explains an accent (ked's 'dh' of "near the door", heard as 'v':
+  "near of the door"), not a word the transcript lacks.
 
 Where an edit stands, the word is named as not fitting: "word 3 'the' at 0.63-0.72 s
 sounds like 'a' at 0.64-0.72 s, not 'the' (...)". The costs were calibrated on right and
@@ -39,14 +45,26 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 
-from ruth_engine.align.sphinx import (SAMPLE_RATE_HZ, Said, SphinxAlignment, decode_grammar,
-                                      pronunciations)
+from ruth_engine.align.sphinx import (SAMPLE_RATE_HZ, Said, SphinxAlignment, SphinxPhone,
+                                      decode_grammar, pronunciations)
 
 DEFAULT_PENALTY = 1e-25
 HEARD_PENALTY = 1e-12  # an edit at this cost stands where the phone loop heard it
 HEARD_MARGIN_S = 0.02  # the loop's phones this close to an added word's span count
 REDUCED = "AH"  # the reduced vowel: any vowel of the loop corroborates it
 VOWELS = frozenset("AA AE AH AO AW AY EH ER EY IH IY OW OY UH UW".split())
+# What a speaker (or the model) makes of a phone of the transcript, as the free phone loop
+# hears it: the dental fricatives as labiodentals and back (th-fronting: London, Cockney,
+# African American English, many learners; the pairs listeners confuse most in Miller and
+# Nicely's 1955 consonant confusions: same voicing and manner, a near place); an 'r' after a
+# vowel as a vowel (r-vocalisation: the non-rhotic accents, "near" as "nee-uh"); and the
+# aspiration of a voiceless stop, a voiceless vowel-like noise, as a vowel (ked's "book"
+# before a pause: the loop heard its 'k' as 'k' 'ih' 'b'). A phone the loop heard over the
+# transcript's phone, one of that phone's near phones, is the transcript's phone said so,
+# not the phone of a word added to it (:func:`_accounted`).
+NEAR_PHONES: dict[str, frozenset[str]] = {
+    "DH": frozenset({"V"}), "V": frozenset({"DH"}), "TH": frozenset({"F"}),
+    "F": frozenset({"TH"}), "R": VOWELS, "P": VOWELS, "T": VOWELS, "K": VOWELS}
 INSERTABLE = ("the", "a", "an", "and", "of", "to", "in", "on", "is", "he", "she", "it", "or",
               "for", "was", "at")
 CLASSES = (("the", "a", "an"),
@@ -74,32 +92,40 @@ class Edit:
     # or the last word where it comes at the end)
     message: str
     heard: tuple[Said, ...] = ()  # the words the edit brings in (none for a word left out)
+    added: bool = False  # the words are added (else they replace the transcript's)
 
 
 def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
                      pronounce: Callable[[list[str]], dict[str, str]],
                      penalty: float = DEFAULT_PENALTY, loop: SphinxAlignment | None = None,
-                     heard_penalty: float | None = HEARD_PENALTY) -> list[Edit]:
+                     heard_penalty: float | None = HEARD_PENALTY,
+                     alignment: SphinxAlignment | None = None) -> list[Edit]:
     """The edits of ``words`` that the recording (16 kHz) supports; [] where none (or where
     the grammar found no path: then the phone loop's check stands alone). ``loop``: the
     phone loop's alignment of the same audio, which corroborates the edits taken at
-    ``heard_penalty`` (None: only the edits taken at ``penalty``)."""
+    ``heard_penalty`` (None: only the edits taken at ``penalty``). ``alignment``: the
+    transcript's own, which accounts for some of what the loop heard (:func:`_accounted`):
+    a phone of the transcript said with an accent is no word added to it."""
+    duration = len(samples) / SAMPLE_RATE_HZ
     if heard_penalty is not None and loop is not None:
         said = decode_grammar(samples, len(words), _grammar(words, heard_penalty), pronounce)
         if said is not None:
             found = _differences(list(words), said)
             if not found:
                 return []
-            duration = len(samples) / SAMPLE_RATE_HZ
             spoken = pronunciations(sorted({w.word for e in found for w in e.heard}), pronounce)
             heard = [replace(e, message=f"{e.message}; the free phone loop heard {why} there")
                      if why else e
-                     for e in found if (why := _corroborated(e, loop, spoken, duration))
-                     is not None]
+                     for e in found
+                     if (why := _corroborated(e, loop, spoken, duration, alignment)) is not None]
             if heard:
                 return heard
     said = decode_grammar(samples, len(words), _grammar(words, penalty), pronounce)
-    return [] if not said else _differences(list(words), said)
+    found = [] if not said else _differences(list(words), said)
+    if not found or loop is None or alignment is None:
+        return found
+    spoken = pronunciations(sorted({w.word for e in found for w in e.heard}), pronounce)
+    return [e for e in found if not _accent_only(e, loop, spoken, alignment)]
 
 
 def _grammar(words: Sequence[str],
@@ -117,22 +143,69 @@ def _grammar(words: Sequence[str],
 
 
 def _corroborated(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],
-                  duration: float) -> str | None:
-    """What the phone loop heard of a word the edit brings in ("'dh'"); None where nothing
-    ("" for a word left out, which needs no corroboration)."""
+                  duration: float, alignment: SphinxAlignment | None = None) -> str | None:
+    """What the phone loop heard of a word the edit brings in ("'dh'"), and the transcript
+    does not account for (:func:`_accounted`, where ``alignment`` is given); None where
+    nothing ("" for a word left out, which needs no corroboration)."""
     if not edit.heard:
         return ""
     for said in edit.heard:
         if said.start <= 0.0 or said.end >= duration:  # begins or ends in the padding
             continue
-        near = [p.phone.upper() for p in loop.phones if p.word is not None
-                and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S]
-        phones = spoken.get(said.word, set())
-        match = [p for p in near if p in phones] or (
-            [p for p in near if p in VOWELS] if REDUCED in phones else [])
+        exact, vowels = _heard(said, loop, spoken.get(said.word, set()))
+        match = ([p for p in exact if _accounted(p, alignment, edit.added) is None]
+                 or [p for p in vowels if _accounted(p, alignment, edit.added) is None])
         if match:
-            return " ".join(repr(p.lower()) for p in dict.fromkeys(match))
+            return " ".join(repr(p) for p in dict.fromkeys(q.phone.lower() for q in match))
     return None
+
+
+def _heard(said: Said, loop: SphinxAlignment,
+           phones: set[str]) -> tuple[list[SphinxPhone], list[SphinxPhone]]:
+    """The loop's phones within :data:`HEARD_MARGIN_S` of the word's span that are its
+    phones, and those that are vowels where the word has the reduced vowel (else [])."""
+    near = [p for p in loop.phones if p.word is not None
+            and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S]
+    exact = [p for p in near if p.phone.upper() in phones]
+    vowels = [p for p in near if p.phone.upper() in VOWELS] if REDUCED in phones else []
+    return exact, vowels
+
+
+def _accounted(heard: SphinxPhone, alignment: SphinxAlignment | None,
+               added: bool) -> str | None:
+    """How the transcript's own alignment accounts for a phone the loop heard: "near" (the
+    transcript has a near phone of it over most of its span, :data:`NEAR_PHONES`: ked's
+    'dh' heard as 'v'), "own" (the same phone, where the edit adds a word: the loop heard
+    the transcript's phone, which a word changed may share with its replacement: 'iy' of
+    "she" and "he"); None where it does not, or ``alignment`` is None."""
+    if alignment is None:
+        return None
+    overlap, ours = max(((min(heard.end, p.end) - max(heard.start, p.start), p.phone.upper())
+                         for p in alignment.phones if p.word is not None), default=(0.0, ""))
+    theirs = heard.phone.upper()
+    if 2 * overlap <= heard.end - heard.start:
+        return None
+    if theirs in NEAR_PHONES.get(ours, ()):
+        return "near"
+    return "own" if added and ours == theirs else None
+
+
+def _accent_only(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],
+                 alignment: SphinxAlignment) -> bool:
+    """True where each word the edit brings in was heard by the loop only as the
+    transcript's own phones and, one at least, as a near phone of the transcript's phone
+    there: the grammar's word explains an accent (ked's "near the door", whose 'dh' the
+    model hears as 'v', "near of the door" to the strict grammar), not a word the transcript
+    lacks. An edit the loop heard nothing of stands (the grammar hears what the loop
+    cannot), and so does a word left out."""
+    if not edit.heard:
+        return False
+    for said in edit.heard:
+        exact, vowels = _heard(said, loop, spoken.get(said.word, set()))
+        how = [_accounted(p, alignment, edit.added) for p in (exact or vowels)]
+        if not how or None in how or "near" not in how:
+            return False
+    return True
 
 
 def _differences(words: list[str], said: list[Said]) -> list[Edit]:
@@ -158,5 +231,5 @@ def _differences(words: list[str], said: list[Said]) -> list[Edit]:
             side = "preceded" if a0 < len(words) else "followed"
             out.append(Edit(index, f"is {side} by {ours} at {where}, which the transcript "
                                    f"lacks (the grammar that allows one edit of the "
-                                   f"transcript added it)", tuple(said[b0:b1])))
+                                   f"transcript added it)", tuple(said[b0:b1]), True))
     return out
