@@ -51,6 +51,18 @@ def lookup(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunc
         known = _known(festival)  # (of the child that answered, if it was started anew)
         known.update((w, p) for w, p in found.items() if p)
     missing = [w for w in distinct if not known.get(w)]
+    bare = {w: w.replace("'", "") for w in missing if w.replace("'", "").isalpha()}
+    if bare and bare.keys() != set(bare.values()):
+        # Festival's letter-to-sound rules give nothing for a word with an apostrophe that
+        # its lexicon lacks ("beauty's", "feed'st", LibriVox's sonnet): the apostrophe is
+        # not said, so the word without it is ("beautys").
+        try:
+            said = lookup(sorted(set(bare.values())), festival)
+        except FestivalError:
+            said = {}
+        known = _known(festival)
+        known.update((w, said[b]) for w, b in bare.items() if said.get(b))
+        missing = [w for w in distinct if not known.get(w)]
     if missing:
         raise FestivalError(f"Festival's lexicon gave no pronunciation for {missing}")
     return {w: known[w] for w in distinct}
