@@ -53,18 +53,51 @@ HEARD_PENALTY = 1e-12  # an edit at this cost stands where the phone loop heard 
 HEARD_MARGIN_S = 0.02  # the loop's phones this close to an added word's span count
 REDUCED = "AH"  # the reduced vowel: any vowel of the loop corroborates it
 VOWELS = frozenset("AA AE AH AO AW AY EH ER EY IH IY OW OY UH UW".split())
+# Consonants by manner, place (lips to velum, in order) and voicing, for the near phones.
+_CONSONANTS = {
+    "P": ("stop", 0, False), "B": ("stop", 0, True), "T": ("stop", 3, False),
+    "D": ("stop", 3, True), "K": ("stop", 6, False), "G": ("stop", 6, True),
+    "CH": ("affricate", 4, False), "JH": ("affricate", 4, True),
+    "F": ("fricative", 1, False), "V": ("fricative", 1, True), "TH": ("fricative", 2, False),
+    "DH": ("fricative", 2, True), "S": ("fricative", 3, False), "Z": ("fricative", 3, True),
+    "SH": ("fricative", 4, False), "ZH": ("fricative", 4, True),
+    "M": ("nasal", 0, True), "N": ("nasal", 3, True), "NG": ("nasal", 6, True),
+    "L": ("liquid", 3, True), "R": ("liquid", 4, True), "W": ("glide", 0, True),
+    "Y": ("glide", 5, True)}
+STOPS = frozenset(p for p, (manner, _, _) in _CONSONANTS.items() if manner == "stop")
+
+
+def _one_feature_apart(a: str, b: str) -> bool:
+    """The same manner, and either the same place and the other voicing, or the same
+    voicing and the next place of that manner ('t' ~ 'd', 'd' ~ 'b', 'th' ~ 'f', 'n' ~ 'm')."""
+    (manner, place, voiced), (manner_b, place_b, voiced_b) = _CONSONANTS[a], _CONSONANTS[b]
+    if manner != manner_b or a == b:
+        return False
+    if place == place_b:
+        return voiced != voiced_b
+    places = sorted({q for m, q, v in _CONSONANTS.values() if m == manner and v == voiced})
+    return voiced == voiced_b and abs(places.index(place) - places.index(place_b)) == 1
+
+
 # What a speaker (or the model) makes of a phone of the transcript, as the free phone loop
-# hears it: the dental fricatives as labiodentals and back (th-fronting: London, Cockney,
-# African American English, many learners; the pairs listeners confuse most in Miller and
-# Nicely's 1955 consonant confusions: same voicing and manner, a near place); an 'r' after a
-# vowel as a vowel (r-vocalisation: the non-rhotic accents, "near" as "nee-uh"); and the
-# aspiration of a voiceless stop, a voiceless vowel-like noise, as a vowel (ked's "book"
-# before a pause: the loop heard its 'k' as 'k' 'ih' 'b'). A phone the loop heard over the
-# transcript's phone, one of that phone's near phones, is the transcript's phone said so,
-# not the phone of a word added to it (:func:`_accounted`).
+# hears it. A consonant as one a single feature away (the same manner; the other voicing,
+# or the next place): the confusions listeners make most (Miller and Nicely 1955), and the
+# accents' own: th-fronting ('dh' as 'v', 'th' as 'f': London, Cockney, African American
+# English, many learners; ked's "near the door"), final
+# devoicing ('d' as 't': German, Dutch, Slavic learners; the LibriVox reader's "bud"). An
+# 'r' after a vowel as a vowel (r-vocalisation: the non-rhotic accents, "near" as
+# "nee-uh"). A stop's release, its aspiration a voiceless vowel-like noise, as a vowel
+# (ked's "book" before a pause: the loop heard its 'k' as 'k' 'ih' 'b'), and a pause as a
+# stop (a stop's closure is silence). And where a word is added, a vowel as another vowel
+# (accents differ most in their vowels; the reduced vowel is heard as any vowel already).
+# A phone the loop heard over the transcript's phone, one of that phone's near phones, is
+# the transcript's phone said so, not the phone of a word added to it (:func:`_accounted`).
 NEAR_PHONES: dict[str, frozenset[str]] = {
-    "DH": frozenset({"V"}), "V": frozenset({"DH"}), "TH": frozenset({"F"}),
-    "F": frozenset({"TH"}), "R": VOWELS, "P": VOWELS, "T": VOWELS, "K": VOWELS}
+    **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) for a in _CONSONANTS},
+    "R": frozenset(b for b in _CONSONANTS if _one_feature_apart("R", b)) | VOWELS,
+    **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) | VOWELS
+       for a in ("P", "T", "K")},
+    "PAU": STOPS}
 INSERTABLE = ("the", "a", "an", "and", "of", "to", "in", "on", "is", "he", "she", "it", "or",
               "for", "was", "at")
 CLASSES = (("the", "a", "an"),
@@ -181,13 +214,15 @@ def _accounted(heard: SphinxPhone, alignment: SphinxAlignment | None,
     if alignment is None:
         return None
     overlap, ours = max(((min(heard.end, p.end) - max(heard.start, p.start), p.phone.upper())
-                         for p in alignment.phones if p.word is not None), default=(0.0, ""))
+                         for p in alignment.phones), default=(0.0, ""))
     theirs = heard.phone.upper()
     if 2 * overlap <= heard.end - heard.start:
         return None
+    if ours == theirs:
+        return "own" if added else None
     if theirs in NEAR_PHONES.get(ours, ()):
         return "near"
-    return "own" if added and ours == theirs else None
+    return None
 
 
 def _accent_only(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],

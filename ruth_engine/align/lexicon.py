@@ -51,21 +51,38 @@ def lookup(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunc
         known = _known(festival)  # (of the child that answered, if it was started anew)
         known.update((w, p) for w, p in found.items() if p)
     missing = [w for w in distinct if not known.get(w)]
-    bare = {w: w.replace("'", "") for w in missing if w.replace("'", "").isalpha()}
-    if bare and bare.keys() != set(bare.values()):
-        # Festival's letter-to-sound rules give nothing for a word with an apostrophe that
-        # its lexicon lacks ("beauty's", "feed'st", LibriVox's sonnet): the apostrophe is
-        # not said, so the word without it is ("beautys").
-        try:
-            said = lookup(sorted(set(bare.values())), festival)
-        except FestivalError:
-            said = {}
-        known = _known(festival)
-        known.update((w, said[b]) for w, b in bare.items() if said.get(b))
+    if any("'" in w for w in missing):
+        known.update(_apostrophes(missing, festival))
         missing = [w for w in distinct if not known.get(w)]
     if missing:
         raise FestivalError(f"Festival's lexicon gave no pronunciation for {missing}")
     return {w: known[w] for w in distinct}
+
+
+_SIBILANTS = frozenset("s z sh zh ch jh".split())
+_VOICELESS = frozenset("p t k f th".split())
+
+
+def _apostrophes(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunciation]:
+    """Festival's letter-to-sound rules give nothing for a word with an apostrophe that its
+    lexicon lacks (LibriVox's sonnet: "beauty's", "feed'st"): a possessive "'s" is said as
+    its stem and the ending ("beauty" + z, "world" + z, "light" + s, "rose" + ih z), any
+    other such word as its letters without the apostrophe ("feedst")."""
+    stems = {w: w[:-2] for w in words if w.endswith("'s") and w[:-2].isalpha()}
+    bare = {w: w.replace("'", "") for w in words
+            if w not in stems and "'" in w and w.replace("'", "").isalpha()}
+    try:
+        said = lookup(sorted(set(stems.values()) | set(bare.values())), festival)
+    except FestivalError:
+        return {}
+    out = {w: said[b] for w, b in bare.items()}
+    for word, stem in stems.items():
+        *first, last = said[stem]
+        end = last.phones[-1] if last.phones else ""
+        out[word] = tuple(first) + (
+            (last, LexSyllable(("ih", "z"), 0)) if end in _SIBILANTS else
+            (LexSyllable(last.phones + ("s" if end in _VOICELESS else "z",), last.stress),))
+    return out
 
 
 def _known(festival: FestivalProcess) -> dict[str, Pronunciation]:

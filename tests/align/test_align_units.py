@@ -280,3 +280,72 @@ def test_one_phone_that_fits_badly_where_the_loop_heard_it_does_not_refuse_a_wor
     report = assess_fit(scored([(55, 70), (75, 90)]), loop, words, limits)
     assert [w.index for w in report.misfits] == [1]
     assert "900 without its worst phone" in (report.misfits[0].problem or "")
+
+
+def test_a_phone_the_loop_heard_as_a_near_phone_of_the_transcripts_corroborates_no_word() -> None:
+    from ruth_engine.align.edits import (NEAR_PHONES, _accent_only, _corroborated,
+                                         _differences)
+    from ruth_engine.align.sphinx import Said
+
+    assert "V" in NEAR_PHONES["DH"] and "F" in NEAR_PHONES["TH"] and "T" in NEAR_PHONES["D"]
+    assert "K" not in NEAR_PHONES["P"] and "N" not in NEAR_PHONES["L"]  # two features apart
+    assert "AH" in NEAR_PHONES["R"] and "IH" in NEAR_PHONES["K"] and "IH" not in NEAR_PHONES["D"]
+    # ked's "... near the door": the transcript's 'dh' (after 'r'), where the loop heard
+    # 'eh' 'v' and then the transcript's own 'ah'; the grammar adds "of" (ah v) before "the".
+    words = ["near", "the", "door"]
+    transcript = SphinxAlignment((), _phones([
+        ("n", 0.0, 0.05, 0), ("ih", 0.05, 0.13, 0), ("r", 0.13, 0.21, 0), ("dh", 0.21, 0.29, 1),
+        ("ah", 0.29, 0.34, 1), ("d", 0.34, 0.43, 2), ("ao", 0.43, 0.62, 2), ("r", 0.62, 0.69, 2),
+        ("pau", 0.69, 0.8, None)]), -10.0, True)
+    loop = SphinxAlignment((), _phones([
+        ("n", 0.0, 0.05, 0), ("iy", 0.05, 0.13, 1), ("er", 0.13, 0.19, 2), ("eh", 0.19, 0.22, 3),
+        ("v", 0.22, 0.27, 4), ("ah", 0.27, 0.34, 5), ("d", 0.34, 0.42, 6), ("ao", 0.42, 0.62, 7),
+        ("pau", 0.62, 0.8, None)]), -9.0, True)
+    spoken = {"of": {"AH", "V"}, "to": {"T", "AH", "UW"}}
+    near_of = _differences(words, [Said("near", 0.0, 0.19), Said("of", 0.19, 0.26),
+                                   Said("the", 0.26, 0.34), Said("door", 0.34, 0.69)])
+    assert [e.added for e in near_of] == [True]
+    # Without the transcript's alignment, as before: the loop heard 'v' 'ah' of "of".
+    assert _corroborated(near_of[0], loop, spoken, 0.8) == "'v' 'ah'"
+    # With it: 'v' over the transcript's 'dh', 'ah' over its own 'ah', the vowels over its
+    # 'r': the transcript's phones, so nothing of "of"; and to the strict grammar an accent.
+    assert _corroborated(near_of[0], loop, spoken, 0.8, transcript) is None
+    assert _accent_only(near_of[0], loop, spoken, transcript)
+    # A word the transcript lacks stays corroborated: "to" where the loop heard 't' over the
+    # transcript's 'ih' (no near phone of it), and the strict grammar's edit stands.
+    heard_t = SphinxAlignment((), _phones([("t", 0.06, 0.1, 0)]), -9.0, True)
+    near_to = _differences(words, [Said("near", 0.0, 0.05), Said("to", 0.05, 0.13),
+                                   Said("the", 0.21, 0.34), Said("door", 0.34, 0.69)])
+    assert _corroborated(near_to[0], heard_t, spoken, 0.8, transcript) == "'t'"
+    assert not _accent_only(near_to[0], heard_t, spoken, transcript)
+    # A changed word shares phones with the transcript's: the loop's 'ah' over the
+    # transcript's own 'ah' of "the" still corroborates "to" in its place (only a word
+    # added is judged so by its own phones).
+    changed = _differences(words, [Said("near", 0.0, 0.21), Said("to", 0.21, 0.34),
+                                   Said("door", 0.34, 0.69)])
+    assert [e.added for e in changed] == [False]
+    assert _corroborated(changed[0], loop, spoken, 0.8, transcript) == "'ah'"
+
+
+def test_a_word_with_an_apostrophe_festival_cannot_say_is_its_stem_or_its_letters() -> None:
+    import re
+
+    from ruth_engine.align.lexicon import lookup
+
+    class Festival:  # Festival's lexicon: nothing for a word with an apostrophe it lacks
+        started = 1
+
+        def request(self, call: str, timeout_s: float = 30.0) -> list[list[str]]:
+            entries = {"beauty": "(((b y uw) 1) ((t iy) 0))", "rose": "(((r ow z) 1))",
+                       "light": "(((l ay t) 1))", "feedst": "(((f iy d s t) 1))"}
+            words = re.findall(r'\(lex\.lookup "([^"]+)"', call)
+            return [["LEX", w, f'("{w}" nil {entries.get(w, "nil")})'] for w in words]
+
+    said = lookup(["beauty's", "rose's", "light's", "feed'st"], Festival())  # type: ignore[arg-type]
+    assert sphinx_phones(said["beauty's"]) == "B Y UW T IY Z"
+    assert [s.stress for s in said["beauty's"]] == [1, 0]
+    assert sphinx_phones(said["rose's"]) == "R OW Z IH Z" and len(said["rose's"]) == 2
+    assert sphinx_phones(said["light's"]) == "L AY T S"
+    assert sphinx_phones(said["feed'st"]) == "F IY D S T"
+    with pytest.raises(Exception, match="no pronunciation for \\[\"o'zzz\"\\]"):
+        lookup(["o'zzz"], Festival())  # type: ignore[arg-type]
