@@ -65,6 +65,10 @@ _CONSONANTS = {
     "L": ("liquid", 3, True), "R": ("liquid", 4, True), "W": ("glide", 0, True),
     "Y": ("glide", 5, True)}
 STOPS = frozenset(p for p, (manner, _, _) in _CONSONANTS.items() if manner == "stop")
+# A diphthong glides from one vowel quality to another, which the loop may hear apart (and
+# accents move its start: Canadian raising, London's 'ay' and 'ow').
+_DIPHTHONGS = {"AY": "AA AE AH IH IY", "AW": "AA AE AH UH UW", "EY": "EH AE IH IY",
+               "OW": "AO AH UH UW", "OY": "AO OW IH IY"}
 
 
 def _one_feature_apart(a: str, b: str) -> bool:
@@ -88,8 +92,7 @@ def _one_feature_apart(a: str, b: str) -> bool:
 # 'r' after a vowel as a vowel (r-vocalisation: the non-rhotic accents, "near" as
 # "nee-uh"). A stop's release, its aspiration a voiceless vowel-like noise, as a vowel
 # (ked's "book" before a pause: the loop heard its 'k' as 'k' 'ih' 'b'), and a pause as a
-# stop (a stop's closure is silence). And where a word is added, a vowel as another vowel
-# (accents differ most in their vowels; the reduced vowel is heard as any vowel already).
+# stop (a stop's closure is silence). A diphthong as either of its vowels.
 # A phone the loop heard over the transcript's phone, one of that phone's near phones, is
 # the transcript's phone said so, not the phone of a word added to it (:func:`_accounted`).
 NEAR_PHONES: dict[str, frozenset[str]] = {
@@ -97,7 +100,7 @@ NEAR_PHONES: dict[str, frozenset[str]] = {
     "R": frozenset(b for b in _CONSONANTS if _one_feature_apart("R", b)) | VOWELS,
     **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) | VOWELS
        for a in ("P", "T", "K")},
-    "PAU": STOPS}
+    "PAU": STOPS, **{a: frozenset(parts.split()) for a, parts in _DIPHTHONGS.items()}}
 INSERTABLE = ("the", "a", "an", "and", "of", "to", "in", "on", "is", "he", "she", "it", "or",
               "for", "was", "at")
 CLASSES = (("the", "a", "an"),
