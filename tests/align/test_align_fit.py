@@ -159,3 +159,22 @@ def test_the_phone_loop_of_a_recording_is_decoded_once_for_several_transcripts(
     loop.forget_loops()
     align(DATA / "bobby.wav", "bobby ripped the ledger".split(), festival)
     assert len(decoded) == 2
+
+
+def test_a_phone_said_as_its_near_phone_is_not_a_word_added(festival: FestivalProcess,
+                                                            tmp_path: Path) -> None:
+    import subprocess
+
+    # Festival's ked (text2wave, as benchmarks/align_fit.py's fresh set makes it): the model
+    # and the free phone loop hear its 'dh' of "near the door" as 'v', and the release of
+    # the 'k' of "book" before a pause as 'ih'; the edit grammar explained them by an "of"
+    # before "the" and an "it" after "book", and refused this right transcript.
+    text = "he put the book on a shelf near the door"
+    (tmp_path / "text.txt").write_text(text + "\n")
+    wav = tmp_path / "ked.wav"
+    subprocess.run(["text2wave", "-eval", "(voice_ked_diphone)", str(tmp_path / "text.txt"),
+                    "-o", str(wav)], check=True, capture_output=True)
+    assert [w.text for w in align(wav, text.split(), festival).words] == text.split()
+    for wrong in ("near door", "near the the door"):
+        with pytest.raises(AlignmentError, match="does not fit"):
+            align(wav, text.replace("near the door", wrong).split(), festival)
