@@ -87,14 +87,14 @@ def _one_feature_apart(a: str, b: str) -> bool:
 # hears it. A consonant as one a single feature away (the same manner; the other voicing,
 # or the next place): the confusions listeners make most (Miller and Nicely 1955), and the
 # accents' own: th-fronting ('dh' as 'v', 'th' as 'f': London, Cockney, African American
-# English, many learners; ked's "near the door"), final
-# devoicing ('d' as 't': German, Dutch, Slavic learners; the LibriVox reader's "bud"). An
-# 'r' after a vowel as a vowel (r-vocalisation: the non-rhotic accents, "near" as
-# "nee-uh"). A stop's release, its aspiration a voiceless vowel-like noise, as a vowel
-# (ked's "book" before a pause: the loop heard its 'k' as 'k' 'ih' 'b'), and a pause as a
-# stop (a stop's closure is silence). A diphthong as either of its vowels.
-# A phone the loop heard over the transcript's phone, one of that phone's near phones, is
-# the transcript's phone said so, not the phone of a word added to it (:func:`_accounted`).
+# English, many learners; ked's "near the door"), final devoicing ('d' as 't': German,
+# Dutch, Slavic learners; the LibriVox reader's "bud"). An 'r' after a vowel as a vowel
+# (r-vocalisation: the non-rhotic accents, "near" as "nee-uh"). A voiceless stop as a
+# vowel: its release, aspiration, is a voiceless vowel-like noise (ked's "book" before a
+# pause: the loop heard its 'k' as 'k' 'ih' 'b'). A pause as a stop (a stop's closure is
+# silence). A diphthong as either of its vowels. A phone the loop heard over the
+# transcript's phone, one of that phone's near phones, is the transcript's phone said so,
+# not the phone of a word added to it (:func:`_accounted`).
 NEAR_PHONES: dict[str, frozenset[str]] = {
     **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) for a in _CONSONANTS},
     "R": frozenset(b for b in _CONSONANTS if _one_feature_apart("R", b)) | VOWELS,

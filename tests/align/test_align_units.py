@@ -290,6 +290,7 @@ def test_a_phone_the_loop_heard_as_a_near_phone_of_the_transcripts_corroborates_
     assert "V" in NEAR_PHONES["DH"] and "F" in NEAR_PHONES["TH"] and "T" in NEAR_PHONES["D"]
     assert "K" not in NEAR_PHONES["P"] and "N" not in NEAR_PHONES["L"]  # two features apart
     assert "AH" in NEAR_PHONES["R"] and "IH" in NEAR_PHONES["K"] and "IH" not in NEAR_PHONES["D"]
+    assert "T" in NEAR_PHONES["PAU"] and "AE" in NEAR_PHONES["AY"] and "IY" not in NEAR_PHONES["AW"]
     # ked's "... near the door": the transcript's 'dh' (after 'r'), where the loop heard
     # 'eh' 'v' and then the transcript's own 'ah'; the grammar adds "of" (ah v) before "the".
     words = ["near", "the", "door"]
