@@ -25,7 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, pcm_of, sphinx_align
+from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, pcm_of, run, sphinx_align
 
 # The 39 phones of CMUdict / the en-us model (silence and noise are fillers).
 PHONES = ("AA AE AH AO AW AY B CH D DH EH ER EY F G HH IH IY JH K L M N NG OW OY P R S SH T "
@@ -55,9 +55,7 @@ def loop_phones(samples: npt.NDArray[np.float32]) -> list[str]:
     """The phones (CMU, upper case) of the best free phone-loop decoding of 16 kHz audio."""
     with _lock:
         decoder = _allphone()
-        decoder.start_utt()
-        decoder.process_raw(pcm_of(samples), full_utt=True)
-        decoder.end_utt()
+        run(decoder, pcm_of(samples))
         return [seg.word for seg in decoder.seg() if seg.word in _KNOWN]
 
 

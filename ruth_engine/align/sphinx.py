@@ -130,7 +130,7 @@ def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
         try:
             decoder.add_fsg("ruth_count", decoder.create_fsg("ruth_count", 0, n, transitions))
             decoder.activate_search("ruth_count")
-            _run(decoder, pcm)
+            run(decoder, pcm)
             hyp = decoder.hyp()
         except RuntimeError:
             _decoders.pop(True, None)
@@ -163,7 +163,7 @@ def decode_grammar(samples: npt.NDArray[np.float32], final: int,
             decoder.add_fsg("ruth_grammar", decoder.create_fsg("ruth_grammar", 0, final,
                                                                list(transitions)))
             decoder.activate_search("ruth_grammar")
-            _run(decoder, pcm)
+            run(decoder, pcm)
             if decoder.hyp() is None:
                 return None
             segments = [(_VARIANT.sub("", seg.word).lower(), seg.start_frame, seg.end_frame)
@@ -218,17 +218,22 @@ def _add_words(decoder: Any, words: Sequence[str], pronounce: Callable[[list[str
 def _two_passes(decoder: Any, pcm: bytes, text: str) -> Any:
     try:
         decoder.set_align_text(text)
-        _run(decoder, pcm)
+        run(decoder, pcm)
         if decoder.hyp() is None:
             raise _NoPath
         decoder.set_alignment()
-        _run(decoder, pcm)
+        run(decoder, pcm)
         return decoder.get_alignment()
     except RuntimeError as exc:
         raise _NoPath from exc
 
 
-def _run(decoder: Any, pcm: bytes) -> None:
+def run(decoder: Any, pcm: bytes) -> None:
+    """One pass of ``decoder`` over the whole of ``pcm``, from a fresh front end: its noise
+    estimate (``remove_noise``, fe_noise.c, never reset between utterances) would otherwise
+    carry over from the audio decoded before, so that a pass's features and scores depended
+    on what the decoder had decoded earlier in the process (0.04 ms a pass)."""
+    decoder.reinit_feat()
     decoder.start_utt()
     decoder.process_raw(pcm, full_utt=True)
     decoder.end_utt()

@@ -93,3 +93,27 @@ def test_out_of_dictionary_words_are_pronounced_by_festival(festival: FestivalPr
     utt = align(tmp_path / "s.wav", ["the", "blorptang", "sang"], festival)
     assert len(utt.syllables_of(1)) == 2
     assert np.isclose(utt.words[1].start, speech.utterance.words[1].start, atol=0.05)
+
+
+def test_a_recording_aligns_the_same_whatever_was_aligned_before() -> None:
+    """sphinx.run resets the front end before every pass: its noise estimate used to carry
+    over from the audio decoded before (bobby scored -7.26 per frame aligned first, -7.47
+    right after mary)."""
+    from ruth_engine.align.aligner import resample
+    from ruth_engine.align.sphinx import sphinx_align
+    from ruth_engine.audio import read_audio
+
+    def audio(name: str) -> np.ndarray:
+        samples, rate = read_audio(DATA / name)
+        return resample(samples, rate)
+
+    def known(missing: list[str]) -> dict[str, str]:
+        raise AssertionError(f"in pocketsphinx's dictionary: {missing}")
+
+    bobby, mary = audio("bobby.wav"), audio("mary.wav")
+    words = "bobby ripped the ledger".split()
+    first = sphinx_align(bobby, words, known)
+    other = sphinx_align(mary, "mary rolled the barrel".split(), known)
+    again = sphinx_align(bobby, words, known)
+    assert again == first
+    assert other.frame_scores != first.frame_scores
