@@ -95,12 +95,10 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     if len(audio) > LONG_S * SAMPLE_RATE_HZ:
         alignment, report = _in_parts(audio, parts, pronounce, source, limits, check)
     else:
-        # The loop first: its pass evaluates nearly all of the acoustic model, and the
-        # passes after it over the same audio reuse those Gaussians (.senones).
-        loop = loop_alignment(audio) if check else None
         alignment = _sphinx(audio, parts, pronounce, source)
         if check:
-            report = fit_report(audio, parts, pronounce, alignment, loop, limits)
+            report = fit_report(audio, parts, pronounce, alignment, loop_alignment(audio),
+                                limits)
     if report is not None and not force:
         check_fit(report, source)
     if boundaries:
@@ -156,7 +154,6 @@ def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
         if not rest:
             raise AlignmentError(f"{where}: the transcript's words are all said before this "
                                  f"part of the recording")
-        loop = loop_alignment(piece) if check else None  # first, as in align_checked
         if k == len(pieces) - 1:
             rest = list(words[placed:])
         else:
@@ -167,6 +164,7 @@ def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
         part = _sphinx(piece, rest, pronounce, where)
         aligned.append(shifted(part, a / SAMPLE_RATE_HZ, placed, frames))
         if check:
+            loop = loop_alignment(piece)
             report = assess_fit(part, loop, rest, limits)
             problems += [f"(in the part at {a / SAMPLE_RATE_HZ:.2f}-{b / SAMPLE_RATE_HZ:.2f} "
                          f"s) {p}" for p in report.recording_problems]

@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ruth_engine.align import senones
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.sphinx import SAMPLE_RATE_HZ, SphinxAlignment, pcm_of, run, sphinx_align
 
@@ -49,7 +48,6 @@ def _allphone() -> Any:
         _decoder.append(Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL", allphone=lm,
                                 lm=None, allphone_ci=True, lw=2.0, pip=10.0,
                                 beam=1e-30, pbeam=1e-30))
-        senones.share(_decoder[0])
     return _decoder[0]
 
 

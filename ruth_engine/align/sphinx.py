@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ruth_engine.align import senones
 from ruth_engine.align.errors import AlignmentError
 
 SAMPLE_RATE_HZ = 16000
@@ -88,7 +87,6 @@ def _decoder(fillers: bool) -> Any:
         # ("Alignment failed in frame N"; pocketsphinx PR #500) on correct transcripts.
         _decoders[fillers] = Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL",
                                      fsgusefiller=fillers, lm=None, bestpath=False)
-        senones.share(_decoders[fillers])  # its passes reuse the Gaussians (senones.py)
     return _decoders[fillers]
 
 
@@ -108,8 +106,7 @@ def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
                 return _parse(_two_passes(decoder, pcm, " ".join(words)), words, duration,
                               fillers, decoder.n_frames())
             except _NoPath:
-                # a failed search can leave state behind
-                senones.forget(_decoders.pop(fillers, None))
+                _decoders.pop(fillers, None)  # a failed search can leave state behind
     raise AlignmentError(
         f"the transcript does not fit the recording: pocketsphinx found no way to say its "
         f"{len(words)} words in {duration:.2f} s of audio")
@@ -136,7 +133,7 @@ def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
             run(decoder, pcm)
             hyp = decoder.hyp()
         except RuntimeError:
-            senones.forget(_decoders.pop(True, None))
+            _decoders.pop(True, None)
             return 0
     if hyp is None:
         return 0
@@ -172,7 +169,7 @@ def decode_grammar(samples: npt.NDArray[np.float32], final: int,
             segments = [(_VARIANT.sub("", seg.word).lower(), seg.start_frame, seg.end_frame)
                         for seg in decoder.seg()]
         except RuntimeError:
-            senones.forget(_decoders.pop(True, None))
+            _decoders.pop(True, None)
             return None
     # "(null)": a null transition of the grammar (a word left out), no word said.
     return [Said(w, _time(a, duration), _time(b + 1, duration)) for w, a, b in segments
@@ -235,10 +232,11 @@ def run(decoder: Any, pcm: bytes) -> None:
     """One pass of ``decoder`` over the whole of ``pcm``, from a fresh front end: its noise
     estimate (``remove_noise``, fe_noise.c, never reset between utterances) would otherwise
     carry over from the audio decoded before, so that a pass's features and scores depended
-    on what the decoder had decoded earlier in the process (0.04 ms a pass). So every pass
-    over the same audio has the same features, and they share its Gaussians (.senones)."""
+    on what the decoder had decoded earlier in the process (0.04 ms a pass)."""
     decoder.reinit_feat()
-    senones.decode(decoder, pcm)
+    decoder.start_utt()
+    decoder.process_raw(pcm, full_utt=True)
+    decoder.end_utt()
 
 
 def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
