@@ -11,13 +11,15 @@ from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import importance, shade_field, skin_fields
-from ruth_engine.face.build.mesh import I, decimate, marching, refine, vertex_normals
-from ruth_engine.face.build.sdf import F, gradient, smax
+from ruth_engine.face.build.mesh import I, decimate, marching, mirror_weld, refine, vertex_normals
+from ruth_engine.face.build.sdf import F, gradient, smax, smoothstep
 from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
 SKIN_FACES = 4400
+EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
+BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 GRID_STEP = 0.02 if os.environ.get("RUTH_BAKE_FAST") else 0.0125
 LO, HI = (-1.75, -2.72, -1.1), (1.75, 1.3, 1.12)
 
@@ -39,12 +41,32 @@ class Assembly:
     lid: np.ndarray  # 0 none, 1 upper, 2 lower
 
 
+def eye_rim_normals(v: F, t: I, n: F) -> F:
+    """Normals (n, 3) near the eyes, where the field's gradient is not to be trusted: on the
+    eye openings' rims the cut and the face blend, the gradient there is short and points
+    between the two, and a vertex whose normal is far from its triangles' shows as a pale or
+    dark polygon (the fan round it) on the lower lid and beside the nose. There the mesh's
+    own normal takes over, as far as the two disagree."""
+    mesh_n = vertex_normals(v, t)
+    agree = np.einsum("ij,ij->i", mesh_n, n)
+    near = np.min([np.linalg.norm(v - np.asarray(c), axis=1) for c in L.EYE_CENTRES], axis=0) < EYE_RIM_REACH
+    w = np.where(near, smoothstep(0.95, 0.75, agree), 0.0)[:, None]
+    out = (1.0 - w) * n + w * mesh_n
+    normed: F = out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
+    return normed
+
+
 def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
-    v, t = marching(closed_skin, LO, HI, step)
-    v, t = decimate(v, t, faces, importance(v))
+    # Meshed and decimated on the model's left half only (open along x = 0), then closed with
+    # its mirror image: decimating the whole head made the two sides differ, and the inner
+    # corner of one eye took a dark wedge the other did not. Re-projection onto the field puts
+    # the mirrored half on the right side's own surface (the hair's parting is not symmetric).
+    v, t = marching(closed_skin, (0.0, LO[1], LO[2]), HI, step)
+    v, t = decimate(v, t, faces // 2, importance(v), boundary_weight=BOUNDARY_WEIGHT)
+    v, t = mirror_weld(v, t)
     v = refine(closed_skin, v)
     g = gradient(closed_skin, v)
-    n = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
+    n = eye_rim_normals(v, t, g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12))
     z = np.zeros(len(v))
     return P.Piece(v, t, n, z, z, z)
 
@@ -89,7 +111,6 @@ def assemble(skin: P.Piece) -> Assembly:
 
 
 def head_weight(v: F) -> F:
-    from ruth_engine.face.build.sdf import smoothstep
 
     return smoothstep(L.NECK_FADE[0], L.NECK_FADE[1], v[:, 1])
 

@@ -41,18 +41,52 @@ def orient(v: F, t: I) -> tuple[F, I]:
     return v, t
 
 
-def decimate(v: F, t: I, faces: int, importance: F) -> tuple[F, I]:
-    """Quality-weighted quadric decimation: high ``importance`` keeps detail."""
+def decimate(v: F, t: I, faces: int, importance: F, boundary_weight: float = 1.0) -> tuple[F, I]:
+    """Quality-weighted quadric decimation: high ``importance`` keeps detail; a high
+    ``boundary_weight`` keeps an open mesh's boundary where it is (it may still lose vertices)."""
     import pymeshlab
 
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=t, v_scalar_array=importance))
     ms.meshing_decimation_quadric_edge_collapse(
         targetfacenum=faces, qualitythr=0.5, preservenormal=True, preservetopology=True,
-        optimalplacement=True, planarquadric=True, qualityweight=True, autoclean=True)
+        optimalplacement=True, planarquadric=True, qualityweight=True, autoclean=True,
+        boundaryweight=boundary_weight)
     ms.apply_coord_taubin_smoothing(stepsmoothnum=4)
     m = ms.current_mesh()
     return orient(np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64))
+
+
+def boundary_vertices(t: I, n: int) -> NDArray[np.bool_]:
+    """Which of ``n`` vertices lie on an edge that only one triangle uses."""
+    e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+    u, count = np.unique(e, axis=0, return_counts=True)
+    out = np.zeros(n, bool)
+    out[u[count == 1].ravel()] = True
+    return out
+
+
+def mirror_weld(v: F, t: I) -> tuple[F, I]:
+    """Close a half mesh (x >= 0, open along x = 0) with its mirror image: the seam's vertices
+    are put on x = 0 and shared, the mirrored triangles wound the other way. The whole is then
+    exactly symmetric, so the two sides of the face decimate alike."""
+    seam = boundary_vertices(t, len(v))
+    # a triangle with every corner on the seam would lie on its own mirror image
+    t = t[~seam[t].all(axis=1)]
+    used = np.zeros(len(v), bool)
+    used[t.ravel()] = True
+    renumber = np.cumsum(used) - 1
+    v, t, seam = v[used].copy(), renumber[t], seam[used]
+    v[seam, 0] = 0.0
+    if np.any(v[~seam, 0] <= 1e-6):
+        raise ValueError("a vertex off the seam lies on the mirror plane")
+    other = np.flatnonzero(~seam)
+    index = np.arange(len(v))
+    index[other] = len(v) + np.arange(len(other))
+    w = v[other].copy()
+    w[:, 0] = -w[:, 0]
+    tm = index[t][:, ::-1]
+    return np.concatenate([v, w]), np.concatenate([t, tm])
 
 
 def refine(f: SdfFn, v: F) -> F:
