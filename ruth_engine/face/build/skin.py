@@ -19,10 +19,23 @@ def _mirror(p: F) -> F:
     return q
 
 
+CRANIUM_CENTRE = (0.0, 0.22, -0.01)
+CRANIUM_FRONT, CRANIUM_BACK = 0.82, 0.71  # the cranium's depth in front of and behind its centre
+FOREHEAD_SLOPE = 0.16  # how much shallower the cranium is in front at the top than at the brow
+
+
 def cranium(p: F) -> F:
-    # a little shorter behind than in front of the ears, so the back of the head does not
-    # outweigh the face in profile
-    return ellipsoid(p, (0.0, 0.22, -0.01), (0.76, 0.88, 0.82))
+    # shorter behind than in front of the ears, so the back of the head does not outweigh the
+    # face in profile; in front the forehead slopes back a little from the brow ridge
+    # (CRANIUM_FRONT), so the face is not a vertical wall from the hairline to the chin
+    front = p[:, 2] > CRANIUM_CENTRE[2]
+    rz = np.where(front, CRANIUM_FRONT / (1.0 + FOREHEAD_SLOPE * smoothstep(0.15, 0.8, p[:, 1])), CRANIUM_BACK)
+    r = np.stack([np.full(len(p), 0.76), np.full(len(p), 0.88), rz], axis=1)
+    q = (p - np.asarray(CRANIUM_CENTRE)) / r
+    k0 = np.linalg.norm(q, axis=1)
+    k1 = np.linalg.norm(q / r, axis=1)
+    out: F = k0 * (k0 - 1.0) / np.maximum(k1, 1e-9)
+    return out
 
 
 def face_mass(p: F) -> F:
@@ -34,10 +47,10 @@ def face_mass(p: F) -> F:
     d = smin(d, ellipsoid(m, (0.33, -0.24, 0.5), (0.29, 0.25, 0.27)), 0.16)  # full cheeks
     # cheekbones: a soft shelf below and outside the eyes, so the face turns a corner in
     # three-quarter view instead of rounding off like a ball
-    d = smin(d, ellipsoid(m, (0.47, -0.15, 0.43), (0.2, 0.1, 0.19)), 0.12)
+    d = smin(d, ellipsoid(m, (0.46, -0.13, 0.46), (0.2, 0.1, 0.2)), 0.1)
     # the jaw line, from below the ear to the chin: an edge in profile and three-quarter view
-    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.62, 0.4), 0.05), 0.2)
-    d = smin(d, ellipsoid(p, (0.0, -0.7, 0.69), (0.23, 0.13, 0.175)), 0.22)  # chin
+    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.63, 0.4), 0.055), 0.13)
+    d = smin(d, ellipsoid(p, (0.0, -0.72, 0.71), (0.22, 0.13, 0.18)), 0.22)  # chin
     d = smin(d, ellipsoid(p, (0.0, -0.44, 0.54), (0.3, 0.19, 0.24)), 0.22)  # muzzle
     d = smin(d, capsule(m, (0.1, 0.22, 0.715), (0.45, 0.245, 0.585), 0.1), 0.14)  # brow ridge
     # the brow ridge's middle (glabella), from which the nose's bridge springs in profile
@@ -49,12 +62,14 @@ def nose(p: F) -> F:
     m = _mirror(p)
     # a bridge that springs from the brow and stands clear of the face in profile, narrower
     # between the eyes than at the tip
-    d = cone(p, (0.0, 0.1, 0.77), (0.0, -0.18, 0.94), 0.034, 0.045)
-    d = smin(d, ellipsoid(p, (0.0, -0.215, 0.942), (0.07, 0.062, 0.066)), 0.05)  # the tip
+    d = cone(p, (0.0, 0.1, 0.775), (0.0, -0.19, 1.0), 0.032, 0.043)
+    d = smin(d, ellipsoid(p, (0.0, -0.222, 1.0), (0.066, 0.06, 0.064)), 0.05)  # the tip
+    # the columella, from the tip's underside back to the lip: a defined tip in profile
+    d = smin(d, capsule(p, (0.0, -0.255, 0.99), (0.0, -0.29, 0.875), 0.022), 0.03)
     # the wings: flat shells swept back from the tip to the cheek along the nostril's rim
     # (not balls beside the tip), joined to the tip by the alar rim
-    d = smin(d, ellipsoid(m, (0.07, -0.245, 0.865), (0.05, 0.045, 0.07)), 0.05)
-    d = smin(d, capsule(m, (0.025, -0.245, 0.925), (0.075, -0.26, 0.85), 0.03), 0.04)
+    d = smin(d, ellipsoid(m, (0.07, -0.245, 0.875), (0.05, 0.045, 0.07)), 0.05)
+    d = smin(d, capsule(m, (0.03, -0.25, 0.97), (0.075, -0.26, 0.865), 0.03), 0.04)
     return d
 
 
@@ -97,9 +112,9 @@ def lips(p: F) -> F:
     m = _curved(_mirror(p))
     q = _curved(p)
     y, z = L.MOUTH_Y, L.MOUTH_Z
-    up = ellipsoid(m, (0.075, y + 0.034, z + 0.03), (0.11, 0.037, 0.05))  # two lobes: cupid's bow
-    up = smin(up, ellipsoid(q, (0.0, y + 0.024, z + 0.028), (0.2, 0.028, 0.045)), 0.03)
-    low = ellipsoid(q, (0.0, y - 0.04, z + 0.028), (0.165, 0.044, 0.058))
+    up = ellipsoid(m, (0.075, y + 0.037, z + 0.045), (0.11, 0.042, 0.062))  # two lobes: cupid's bow
+    up = smin(up, ellipsoid(q, (0.0, y + 0.025, z + 0.036), (0.2, 0.031, 0.054)), 0.03)
+    low = ellipsoid(q, (0.0, y - 0.043, z + 0.042), (0.165, 0.05, 0.068))
     return smin(up, low, 0.015)
 
 
@@ -132,6 +147,8 @@ def bald(p: F) -> F:
     d = smin(face_mass(p), nose(p), 0.07)
     d = smin(d, ears(p), 0.05)
     d = smin(d, lips(p), 0.035)
+    # the mentolabial fold: a soft groove between the lower lip and the chin, seen in profile
+    d = smax(d, -ellipsoid(p, (0.0, L.MOUTH_Y - 0.118, 0.872), (0.12, 0.022, 0.04)), 0.03)
     return smin(d, neck_and_shoulders(p), 0.15)
 
 
@@ -171,9 +188,9 @@ def cone(p: F, a: tuple[float, float, float], b: tuple[float, float, float], ra:
 
 
 TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and the nape
-    ((0.0, 0.8, -0.24), (0.62, 0.3, 0.55)),
-    ((0.0, 0.3, -0.6), (0.6, 0.5, 0.31)),
-    ((0.0, -0.1, -0.58), (0.56, 0.32, 0.24)),
+    ((0.0, 0.8, -0.2), (0.62, 0.3, 0.53)),
+    ((0.0, 0.3, -0.5), (0.6, 0.5, 0.29)),
+    ((0.0, -0.1, -0.5), (0.56, 0.32, 0.23)),
     ((-0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
     ((0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
 )
