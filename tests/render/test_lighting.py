@@ -40,11 +40,15 @@ def test_the_crown_is_where_the_view_puts_it() -> None:
     np.testing.assert_allclose(lighting.crown(vm), expected, atol=1e-5)
 
 
-def test_the_shade_field_darkens_the_ear_bowls_and_hair_grooves_only() -> None:
+def test_the_shade_field_darkens_the_ear_bowls_nostrils_and_hair_grooves_only() -> None:
     bowl = np.array([[0.78, -0.07, -0.05]])  # inside the ear's outer envelope
     cheek = np.array([[0.45, -0.3, 0.55]])
+    tip = np.array([[0.0, -0.222, 1.06]])  # the front of the nose's tip
     assert shade_field(cheek)[0] == 0.0
+    assert shade_field(tip)[0] == 0.0
     assert S.ear_cavity(bowl)[0] > 0.3
+    nostrils = np.array([[-S.NOSTRIL[0], *S.NOSTRIL[1:]], S.NOSTRIL])
+    np.testing.assert_array_equal(shade_field(nostrils), 1.0)
     # round the head at the back, above the hairline: grooves (dark) and crests (not)
     ang = np.linspace(2.4, 3.9, 200)
     back = np.stack([0.8 * np.sin(ang), np.full_like(ang, 0.4), 0.8 * np.cos(ang) - 0.01], axis=1)

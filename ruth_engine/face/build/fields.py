@@ -31,10 +31,11 @@ def skin_fields(v: F) -> F:
 
 def shade_field(v: F) -> F:
     """The spare field: 0 to 1, how much the shader darkens a point for a hollow that the coarse
-    mesh cannot shade by itself: the ears' bowls, and the grooves between the hair's clumps
-    (nothing at the hairline, where the grooves start), (n,)."""
+    mesh cannot shade by itself: the ears' bowls, the nostrils, and the grooves between the
+    hair's clumps (nothing at the hairline, where the grooves start), (n,)."""
     groove = (1.0 - S.clump_ridge(v)) * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))
-    out: F = np.maximum(S.ear_cavity(v), groove)
+    nostrils = np.minimum(1.4 * S.nostrils(v), 1.0)  # dark over most of the underside beside the columella
+    out: F = np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils)
     return out
 
 

@@ -49,7 +49,7 @@ def face_mass(p: F) -> F:
     # three-quarter view instead of rounding off like a ball
     d = smin(d, ellipsoid(m, (0.46, -0.13, 0.46), (0.2, 0.1, 0.2)), 0.1)
     # the jaw line, from below the ear to the chin: an edge in profile and three-quarter view
-    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.63, 0.4), 0.055), 0.13)
+    d = smin(d, capsule(m, (0.43, -0.47, 0.0), (0.24, -0.63, 0.4), 0.055), 0.16)
     d = smin(d, ellipsoid(p, (0.0, -0.72, 0.71), (0.22, 0.13, 0.18)), 0.22)  # chin
     d = smin(d, ellipsoid(p, (0.0, -0.44, 0.54), (0.3, 0.19, 0.24)), 0.22)  # muzzle
     d = smin(d, capsule(m, (0.1, 0.22, 0.715), (0.45, 0.245, 0.585), 0.1), 0.14)  # brow ridge
@@ -71,6 +71,19 @@ def nose(p: F) -> F:
     d = smin(d, ellipsoid(m, (0.07, -0.245, 0.875), (0.05, 0.045, 0.07)), 0.05)
     d = smin(d, capsule(m, (0.03, -0.25, 0.97), (0.075, -0.26, 0.865), 0.03), 0.04)
     return d
+
+
+NOSTRIL = (0.042, -0.292, 0.93)  # the middle of a nostril, on the nose's underside (mirrored)
+NOSTRIL_RADII = (0.022, 0.014, 0.03)
+
+
+def nostrils(p: F) -> F:
+    """0 away from the nostrils, up to 1 in them: how dark the shader makes the nose's
+    underside either side of the columella, so the nostrils read without openings in the
+    mesh (a carved opening decimated into a bright rim that the key light caught)."""
+    q = (_mirror(p) - np.asarray(NOSTRIL)) / np.asarray(NOSTRIL_RADII)
+    out: F = smoothstep(1.8, 0.4, np.linalg.norm(q, axis=1))  # nothing beyond 1.8 radii
+    return out
 
 
 def _ear_frame(p: F) -> F:
@@ -112,9 +125,9 @@ def lips(p: F) -> F:
     m = _curved(_mirror(p))
     q = _curved(p)
     y, z = L.MOUTH_Y, L.MOUTH_Z
-    up = ellipsoid(m, (0.075, y + 0.037, z + 0.045), (0.11, 0.042, 0.062))  # two lobes: cupid's bow
+    up = ellipsoid(m, (0.085, y + 0.037, z + 0.045), (0.105, 0.042, 0.062))  # two lobes: cupid's bow
     up = smin(up, ellipsoid(q, (0.0, y + 0.025, z + 0.036), (0.2, 0.031, 0.054)), 0.03)
-    low = ellipsoid(q, (0.0, y - 0.043, z + 0.042), (0.165, 0.05, 0.068))
+    low = ellipsoid(q, (0.0, y - 0.043, z + 0.042), (0.18, 0.05, 0.068))
     return smin(up, low, 0.015)
 
 
