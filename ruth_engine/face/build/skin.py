@@ -128,7 +128,10 @@ def lips(p: F) -> F:
     up = ellipsoid(m, (0.085, y + 0.037, z + 0.045), (0.105, 0.042, 0.062))  # two lobes: cupid's bow
     up = smin(up, ellipsoid(q, (0.0, y + 0.025, z + 0.036), (0.2, 0.031, 0.054)), 0.03)
     low = ellipsoid(q, (0.0, y - 0.043, z + 0.042), (0.18, 0.05, 0.068))
-    return smin(up, low, 0.015)
+    # the corners: where the lips' ends thin out, a short roll joins them, so no wedge of skin
+    # shows between the upper lip's end and the lower's (the slit still cuts through it)
+    corner = capsule(m, (0.12, y - 0.006, z + 0.03), (0.185, y - 0.003, z - 0.005), 0.02)
+    return smin(smin(up, low, 0.015), corner, 0.02)
 
 
 def _curved(p: F) -> F:
