@@ -6,6 +6,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import parts as P
@@ -20,6 +21,8 @@ import os
 SKIN_FACES = 4400
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
+FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
+FILTER_REACH = (0.35, 0.35, 0.35)  # not far up the bridge, whose sides it darkened
 GRID_STEP = 0.02 if os.environ.get("RUTH_BAKE_FAST") else 0.0125
 LO, HI = (-1.75, -2.72, -1.1), (1.75, 1.3, 1.12)
 
@@ -56,6 +59,31 @@ def eye_rim_normals(v: F, t: I, n: F) -> F:
     return normed
 
 
+def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
+    """Normals (n, 3) with the field's normals on the plain skin of the lower face averaged over
+    each vertex's one ring of plain-skin neighbours. The field's gradient, sampled at the
+    coarse mesh's vertices, aliases where it turns faster than the triangles are wide (the
+    nose's wings meeting the cheeks, the lips' blend into the muzzle and the chin): a vertex on
+    such a fillet got a normal unlike its neighbours', and the long triangles round it showed
+    as a pale block. Averaging over the ring low-passes the normals to the mesh's sampling.
+    Only about the nose and mouth (FILTER_CENTRE, FILTER_REACH): elsewhere it flattened the
+    ears' bowls and the jaw line in profile. The lips, the mouth's inside and the hair keep the
+    field's normals (the line between the lips and the clumps' grooves live in them) and take
+    no part in the plain skin's average."""
+    acc = n.copy()
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        i, j = t[:, a], t[:, b]
+        both = (plain[i] & plain[j])[:, None]
+        np.add.at(acc, i, n[j] * both)
+        np.add.at(acc, j, n[i] * both)
+    acc /= np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
+    d2 = np.sum(((v - np.asarray(FILTER_CENTRE)) / np.asarray(FILTER_REACH)) ** 2, axis=1)
+    w = np.where(plain, np.exp(-d2), 0.0)[:, None]
+    out = (1.0 - w) * n + w * acc
+    normed: F = out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
+    return normed
+
+
 def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     # Meshed and decimated on the model's left half only (open along x = 0), then closed with
     # its mirror image: decimating the whole head made the two sides differ, and the inner
@@ -67,6 +95,8 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     v = refine(closed_skin, v)
     g = gradient(closed_skin, v)
     n = eye_rim_normals(v, t, g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12))
+    f = skin_fields(v)
+    n = filtered_normals(v, t, n, (f[:, 0] <= 0.0) & (f[:, 1] <= 0.0) & (f[:, 2] <= 0.0))
     z = np.zeros(len(v))
     return P.Piece(v, t, n, z, z, z)
 
