@@ -35,7 +35,10 @@ def shade_field(v: F) -> F:
     hair's clumps (nothing at the hairline, where the grooves start), (n,)."""
     groove = (1.0 - S.clump_ridge(v)) * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))
     nostrils = np.minimum(1.4 * S.nostrils(v), 1.0)  # dark over most of the underside beside the columella
-    out: F = np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils)
+    # a soft shadow on the forehead under the fringe's edge, which stands off the skin
+    below = S.hair_height(v) - v[:, 1]
+    fringe = 0.8 * S.fringe_front(v) * smoothstep(0.05, 0.0, below) * (below > 0.0)
+    out: F = np.maximum(np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils), fringe)
     return out
 
 

@@ -250,6 +250,16 @@ def clump_ridge(p: F) -> F:
     return out
 
 
+FRINGE_EDGE = 0.045  # how far the fringe's edge stands off the forehead
+
+
+def fringe_front(p: F) -> F:
+    """1 over the forehead, fading out towards the temples: where the fringe's edge stands off."""
+    front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1)
+    out: F = smoothstep(0.55, 0.85, front) * smoothstep(0.1, 0.3, p[:, 1])
+    return out
+
+
 def hair(p: F) -> F:
     """Hair volume: a cap thickening towards the crown and a side-swept fringe, cut into
     clumps radiating from the crown."""
@@ -261,6 +271,9 @@ def hair(p: F) -> F:
     grow = g * g * (3.0 - 2.0 * g)
     # fuller over the forehead: the fringe stands off the brow in a soft roll
     thick = (0.035 + 0.07 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
+    # the fringe's edge stands off the forehead: at the front the hair starts a few millimetres
+    # thick (a steep ramp, rounded by the union with the skin) instead of from nothing
+    thick = thick + FRINGE_EDGE * fringe_front(p) * smoothstep(0.0, 0.012, p[:, 1] - h)
     cap = cranium(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
