@@ -22,7 +22,8 @@ SKIN_FACES = 4400
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
-FILTER_REACH = (0.35, 0.35, 0.35)  # not far up the bridge, whose sides it darkened
+FILTER_REACH = (0.35, 0.35, 0.35)
+FILTER_TOP = 0.0  # and below this height (fading in over 12 mm below it)
 GRID_STEP = 0.02 if os.environ.get("RUTH_BAKE_FAST") else 0.0125
 LO, HI = (-1.75, -2.72, -1.1), (1.75, 1.3, 1.12)
 
@@ -66,10 +67,10 @@ def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
     nose's wings meeting the cheeks, the lips' blend into the muzzle and the chin): a vertex on
     such a fillet got a normal unlike its neighbours', and the long triangles round it showed
     as a pale block. Averaging over the ring low-passes the normals to the mesh's sampling.
-    Only about the nose and mouth (FILTER_CENTRE, FILTER_REACH): elsewhere it flattened the
-    ears' bowls and the jaw line in profile. The lips, the mouth's inside and the hair keep the
-    field's normals (the line between the lips and the clumps' grooves live in them) and take
-    no part in the plain skin's average."""
+    Only about the nose and mouth (FILTER_CENTRE, FILTER_REACH, FILTER_TOP): elsewhere it
+    flattened the ears' bowls and the jaw line in profile, and darkened the bridge's sides.
+    The lips, the mouth's inside and the hair keep the field's normals (the line between the
+    lips and the clumps' grooves live in them) and take no part in the plain skin's average."""
     acc = n.copy()
     for a, b in ((0, 1), (1, 2), (2, 0)):
         i, j = t[:, a], t[:, b]
@@ -78,7 +79,8 @@ def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
         np.add.at(acc, j, n[i] * both)
     acc /= np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
     d2 = np.sum(((v - np.asarray(FILTER_CENTRE)) / np.asarray(FILTER_REACH)) ** 2, axis=1)
-    w = np.where(plain, np.exp(-d2), 0.0)[:, None]
+    # not up the nose's bridge, whose sides it shaded as dark lines between the eyes
+    w = np.where(plain, np.exp(-d2) * smoothstep(FILTER_TOP, FILTER_TOP - 0.12, v[:, 1]), 0.0)[:, None]
     out = (1.0 - w) * n + w * acc
     normed: F = out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
     return normed
