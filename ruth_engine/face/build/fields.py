@@ -47,7 +47,7 @@ def importance(v: F) -> F:
     m[:, 0] = np.abs(m[:, 0])
     w = 1.0 + 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.2)
     w += 4.0 * _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.08)
-    w += 6.0 * _gauss(m, (L.MOUTH_HALF_WIDTH, L.MOUTH_Y + L.MOUTH_UPTURN, L.MOUTH_Z - 0.05), 0.05)  # the corners
+    w += 4.0 * _gauss(m, (L.MOUTH_HALF_WIDTH, L.MOUTH_Y + L.MOUTH_UPTURN, L.MOUTH_Z - 0.05), 0.05)  # the corners
     for c in L.EYE_CENTRES[1:]:
         w += 3.0 * _gauss(m, c, 0.26)
     # the eye openings' rims: coarse triangles there let the lid shells (just under the
@@ -61,17 +61,9 @@ def importance(v: F) -> F:
     near_mouth = _gauss(m, (0.0, L.MOUTH_Y, L.MOUTH_Z), 0.25) > 0.01
     lip_edge = np.zeros(len(v))
     lip_edge[near_mouth] = np.exp(-((S.lips(v[near_mouth]) / 0.015) ** 2))
-    w += 4.0 * lip_edge
-    # the skin's side of the lips' outline, where the lips blend into the muzzle and the chin:
-    # on long triangles there the shading of the blend showed as pale blocks above the upper
-    # lip's corners and below the lower lip
-    fillet = np.zeros(len(v))
-    d_lips = S.lips(v[near_mouth])
-    fillet[near_mouth] = smoothstep(0.004, 0.012, d_lips) * np.exp(-(((d_lips - 0.025) / 0.02) ** 2))
-    w += 3.0 * fillet
+    w += 3.0 * lip_edge
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
-    # the bridge between the eyes: with the lips' outline weighted more, its sides took long
-    # triangles that shaded as dark lines
+    # the bridge between the eyes: long triangles on its sides shaded as dark lines
     w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too

@@ -162,7 +162,7 @@ def bald(p: F) -> F:
     """The skin with no hair and no openings."""
     d = smin(face_mass(p), nose(p), 0.07)
     d = smin(d, ears(p), 0.05)
-    d = smin(d, lips(p), 0.035)
+    d = smin(d, lips(p), 0.05)
     # the mentolabial fold: a soft groove between the lower lip and the chin, seen in profile
     d = smax(d, -ellipsoid(p, (0.0, L.MOUTH_Y - 0.118, 0.872), (0.12, 0.022, 0.04)), 0.03)
     return smin(d, neck_and_shoulders(p), 0.15)
