@@ -35,7 +35,10 @@ def shade_field(v: F) -> F:
     hair's clumps (nothing at the hairline, where the grooves start), (n,)."""
     groove = (1.0 - S.clump_ridge(v)) * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))
     nostrils = np.minimum(1.4 * S.nostrils(v), 1.0)  # dark over most of the underside beside the columella
-    out: F = np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils)
+    # a soft shadow on the forehead under the fringe's edge, which stands off the skin
+    below = S.hair_height(v) - v[:, 1]
+    fringe = 0.8 * S.fringe_front(v) * smoothstep(0.05, 0.0, below) * (below > 0.0)
+    out: F = np.maximum(np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils), fringe)
     return out
 
 
@@ -60,6 +63,8 @@ def importance(v: F) -> F:
     lip_edge[near_mouth] = np.exp(-((S.lips(v[near_mouth]) / 0.015) ** 2))
     w += 3.0 * lip_edge
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
+    # the bridge between the eyes: long triangles on its sides shaded as dark lines
+    w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
     w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
