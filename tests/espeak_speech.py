@@ -18,12 +18,24 @@ def espeak_speech(text: str, language: str, voice: str = "Male1", rate_wpm: int 
     made = call(synth, "To Sound", text, "yes")  # [TextGrid, Sound]
     grid = next(o for o in made if isinstance(o, parselmouth.TextGrid))
     sound = next(o for o in made if isinstance(o, parselmouth.Sound))
-    tier = next(t for t in range(1, int(call(grid, "Get number of tiers")) + 1)
-                if str(call(grid, "Get tier name", t)).lower() == "word")
+    tiers = {str(call(grid, "Get tier name", t)).lower(): t
+             for t in range(1, int(call(grid, "Get number of tiers")) + 1)}
+    starts = [(a, label) for a, _, label in _intervals(grid, tiers["word"]) if label]
+    phones = [(a, b) for a, b, label in _intervals(grid, tiers["phoneme"]) if label]
+    # A word ends with the last phone before the next word: Praat's word tier ends a word
+    # at the first phone eSpeak writes no IPA for (Italian "Prego": p, '', r, ...).
     words = []
-    for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1):
-        label = str(call(grid, "Get label of interval", tier, i)).strip()
-        if label:
-            words.append((float(call(grid, "Get start time of interval", tier, i)),
-                          float(call(grid, "Get end time of interval", tier, i)), label))
+    for k, (start, label) in enumerate(starts):
+        until = starts[k + 1][0] if k + 1 < len(starts) else float("inf")
+        ends = [b for a, b in phones if start - 1e-6 <= a < until - 1e-6]
+        words.append((start, ends[-1] if ends else start, label))
     return sound.values[0].astype(np.float32), int(sound.sampling_frequency), words
+
+
+def _intervals(grid: object, tier: int) -> list[tuple[float, float, str]]:
+    from parselmouth.praat import call
+
+    return [(float(call(grid, "Get start time of interval", tier, i)),
+             float(call(grid, "Get end time of interval", tier, i)),
+             str(call(grid, "Get label of interval", tier, i)).strip())
+            for i in range(1, int(call(grid, "Get number of intervals", tier)) + 1)]

@@ -108,11 +108,20 @@ def praat_words(samples: npt.NDArray[np.float32], rate: int, text: str,
         raise AlignmentError(f"Praat's aligner gave tiers {sorted(tiers)}, not word and phoneme")
     phones = [PraatPhone(label, arpabet(label), start, end)
               for start, end, label in _intervals(aligned, tiers["phoneme"]) if label]
+    starts = [(start, label) for start, _, label in _intervals(aligned, tiers["word"]) if label]
+    return words_of(starts, phones)
+
+
+def words_of(starts: Sequence[tuple[float, str]], phones: Sequence[PraatPhone]) -> list[PraatWord]:
+    """Each phone to the last word that starts at or before it; a word ends with its last
+    phone. Praat's own word tier ends a word at the first phone eSpeak writes no IPA for
+    (Italian's short vowel between 'p' and 'r', "premere": p, '', r, ...), which left
+    such words 0-40 ms long and their other phones outside every word."""
     words = []
-    for start, end, label in _intervals(aligned, tiers["word"]):
-        if label:
-            mine = tuple(p for p in phones if p.start >= start - 1e-6 and p.end <= end + 1e-6)
-            words.append(PraatWord(label, start, end, mine))
+    for k, (start, label) in enumerate(starts):
+        until = starts[k + 1][0] if k + 1 < len(starts) else float("inf")
+        mine = tuple(p for p in phones if start - 1e-6 <= p.start < until - 1e-6)
+        words.append(PraatWord(label, start, mine[-1].end if mine else start, mine))
     return words
 
 

@@ -12,7 +12,8 @@ import pytest
 from ruth_engine.align import AlignmentError
 from ruth_engine.align.aligner import align_checked
 from ruth_engine.align.languages import languages, resolve, stressed_syllable
-from ruth_engine.align.praat import IPA_TO_ARPABET, arpabet, syllable_groups
+from ruth_engine.align.praat import (IPA_TO_ARPABET, PraatPhone, arpabet, syllable_groups,
+                                     words_of)
 from ruth_engine.align.text import text_markup
 from ruth_engine.cli import main
 from ruth_engine.schedule.io import load_schedule
@@ -21,6 +22,9 @@ from espeak_speech import espeak_speech
 
 GERMAN = "Der Nordwind und die Sonne stritten sich, wer von ihnen der Stärkere wäre."
 SPANISH = "El viento del norte y el sol discutían sobre cuál de ellos era el más fuerte."
+# eSpeak writes no IPA for the short vowel it puts between "p" and "r": Praat's own word tier
+# ended "Prego" and "premere" there (0-40 ms words; Asterisk's Italian prompts, docs/alignment.md).
+ITALIAN = "Prego premere il numero della conferenza."
 
 
 def test_every_listed_language_is_one_praat_takes() -> None:
@@ -42,6 +46,15 @@ def test_language_names_resolve_or_are_refused_with_the_choices() -> None:
         == [0, 1, 2]
 
 
+def test_each_phone_belongs_to_the_last_word_started_before_it() -> None:
+    phones = [PraatPhone(label, arpabet(label), a, b)
+              for label, a, b in [("p", 0.0, 0.05), ("r", 0.1, 0.15), ("ɛ", 0.15, 0.3),
+                                  ("i", 0.4, 0.5), ("l", 0.5, 0.55)]]
+    words = words_of([(0.0, "Prego"), (0.4, "il")], phones)
+    assert [(w.text, w.start, w.end, len(w.phones)) for w in words] == \
+        [("Prego", 0.0, 0.3, 3), ("il", 0.4, 0.55, 2)]
+
+
 def test_ipa_maps_to_phones_with_visemes_and_syllables_form_at_vowels() -> None:
     _, phones = viseme_table()
     assert set(IPA_TO_ARPABET.values()) <= set(phones)
@@ -53,7 +66,8 @@ def test_ipa_maps_to_phones_with_visemes_and_syllables_form_at_vowels() -> None:
     assert syllable_groups(["s", "t"]) == [[0, 1]]
 
 
-@pytest.mark.parametrize("text, language", [(GERMAN, "German"), (SPANISH, "Spanish (Spain)")])
+@pytest.mark.parametrize("text, language", [(GERMAN, "German"), (SPANISH, "Spanish (Spain)"),
+                                                   (ITALIAN, "Italian")])
 def test_words_come_back_in_order_covering_the_speech(text: str, language: str) -> None:
     # Another voice and a slower rate than the aligner's own synthesis.
     samples, rate, reference = espeak_speech(text, language, "Female1", 140)
@@ -63,7 +77,7 @@ def test_words_come_back_in_order_covering_the_speech(text: str, language: str) 
     utterance = aligned.utterance
     assert [w.text for w in utterance.words] == [w.strip(",.") for w in text.split()]
     starts = [w.start for w in utterance.words]
-    assert starts == sorted(starts) and all(w.end > w.start for w in utterance.words)
+    assert starts == sorted(starts) and all(w.end - w.start > 0.1 for w in utterance.words)
     errors = [abs(a - b) for w, (s, e, _) in zip(utterance.words, reference)
               for a, b in ((w.start, s), (w.end, e))]
     assert np.median(errors) < 0.05 and max(errors) < 0.25, errors
