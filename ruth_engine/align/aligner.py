@@ -100,7 +100,7 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
             report = fit_report(audio, parts, pronounce, alignment, loop_alignment(audio),
                                 limits)
     if report is not None and not force:
-        check_fit(report, source)
+        check_fit(report, source, rate)
     if boundaries:
         alignment = corrected(alignment, audio, len(audio) / SAMPLE_RATE_HZ)
     duration = round(len(samples) / rate, 6)

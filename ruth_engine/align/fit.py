@@ -211,9 +211,27 @@ def with_edits(report: FitReport, edits: Sequence[tuple[int, str]]) -> FitReport
     return replace(report, words=tuple(words))
 
 
-def check_fit(report: FitReport, source: str) -> None:
-    """Raise AlignmentError, with the numbers, if the transcript does not fit."""
+def check_fit(report: FitReport, source: str, rate_hz: int | None = None) -> None:
+    """Raise AlignmentError, with the numbers, if the transcript does not fit; a recording
+    sampled at ``rate_hz`` below the model's 16 kHz is named as the likely cause."""
     if report.problems:
         raise AlignmentError(f"{source}: the transcript does not fit the recording: "
                              + "; ".join(report.problems)
+                             + (narrow_band_note(rate_hz) if rate_hz is not None else "")
                              + " (--force aligns anyway and marks the words)")
+
+
+NARROW_BAND_HZ = 16000  # pocketsphinx's en-us model: 16 kHz speech, filters up to 6.8 kHz
+
+
+def narrow_band_note(rate_hz: int) -> str:
+    """Why a right transcript of telephone speech may be refused (docs/alignment.md: 28 of
+    40 of Asterisk's 8 kHz prompts; the same 28 recordings that all pass at their own rate
+    refuse 16 once cut to 8 kHz). The check is not loosened for it: its limits were never
+    calibrated on narrow-band speech."""
+    if rate_hz >= NARROW_BAND_HZ:
+        return ""
+    return (f". The recording is sampled at {rate_hz} Hz: it has no sound above "
+            f"{rate_hz // 2} Hz, where the acoustic model (16 kHz speech) expects some, and "
+            f"the fit check refuses most right transcripts of such (telephone) speech; "
+            f"--aligner praat aligns without the check")

@@ -63,6 +63,21 @@ def test_a_wrong_transcript_is_refused_with_numbers(festival: FestivalProcess, w
         align(DATA / wav, wrong.split(), festival)
 
 
+def test_a_refusal_of_telephone_band_speech_names_the_rate(festival: FestivalProcess,
+                                                          tmp_path: Path) -> None:
+    import soxr
+
+    samples, rate = soundfile.read(DATA / "bobby.wav", dtype="float32")
+    soundfile.write(tmp_path / "phone.wav", soxr.resample(samples, rate, 8000), 8000)
+    wrong = "mary rolled the barrel".split()
+    with pytest.raises(AlignmentError, match=r"sampled at 8000 Hz: it has no sound above "
+                       r"4000 Hz.*--aligner praat aligns without the check"):
+        align(tmp_path / "phone.wav", wrong, festival)
+    with pytest.raises(AlignmentError) as at_own_rate:
+        align(DATA / "bobby.wav", wrong, festival)
+    assert "sampled at" not in str(at_own_rate.value)
+
+
 def test_markup_rides_on_words_accent_on_a_later_stressed_syllable(
         festival: FestivalProcess, tmp_path: Path) -> None:
     """Real speech with "discovered" (stressed on its second syllable): Festival's."""
