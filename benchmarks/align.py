@@ -15,6 +15,10 @@ Recordings: tests/fixtures/recordings (praatio's examples, labelled by its autho
 More with ``--recording WAV TEXTGRID TIER "transcript"`` (repeatable), e.g. parselmouth's
 the_north_wind_and_the_sun.wav with its TextGrid's "phonemes" tier.
 
+With ``--band HZ``, every recording is first resampled to HZ (soxr), as telephone speech
+is (Asterisk's prompts: 8000), and aligned from there: what the model's missing band costs
+the boundaries (``--band`` changes the baseline's reading too).
+
 Goal on English (issue 10): median <= 10 ms, >= 95% within 50 ms, >= 20x real time.
 """
 
@@ -39,6 +43,8 @@ from ruth_engine.align.evaluate import boundary_errors, read_reference  # noqa: 
 from ruth_engine.align.loop import forget_loops  # noqa: E402
 from align_refine import refined  # noqa: E402
 from ruth_engine.audio import read_audio  # noqa: E402
+
+_read_audio = read_audio
 from ruth_engine.markup.model import Markup, Word  # noqa: E402
 from ruth_engine.timed import TimedUtterance  # noqa: E402
 
@@ -103,11 +109,27 @@ def summary(errors: list[float]) -> str:
             f"{100 * np.mean(ms <= 50):3.0f}%")
 
 
+def banded(rate_hz: int) -> Callable[[Path], tuple[np.ndarray, int]]:
+    """A reader that resamples every recording to ``rate_hz``."""
+    import soxr
+
+    def read(path: Path) -> tuple[np.ndarray, int]:
+        samples, rate = _read_audio(path)
+        return np.asarray(soxr.resample(samples, rate, rate_hz), dtype=np.float32), rate_hz
+
+    return read
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--recording", nargs=4, action="append", default=[],
                         metavar=("WAV", "TEXTGRID", "TIER", "TRANSCRIPT"))
+    parser.add_argument("--band", type=int, default=None, metavar="HZ",
+                        help="resample every recording to HZ first (8000: telephone band)")
     args = parser.parse_args()
+    global read_audio
+    if args.band is not None:
+        read_audio = banded(args.band)
     cases = CASES + [(Path(w), Path(g), t, text) for w, g, t, text in args.recording]
     first = cases[0]
     started = time.perf_counter()

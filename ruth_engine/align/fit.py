@@ -227,11 +227,12 @@ NARROW_BAND_HZ = 16000  # pocketsphinx's en-us model: 16 kHz speech, filters up 
 def narrow_band_note(rate_hz: int) -> str:
     """Why a right transcript of telephone speech may be refused (docs/alignment.md: 28 of
     40 of Asterisk's 8 kHz prompts; the same 28 recordings that all pass at their own rate
-    refuse 16 once cut to 8 kHz). The check is not loosened for it: its limits were never
-    calibrated on narrow-band speech."""
+    refuse 16 once cut to 8 kHz; the boundaries of praatio's three, cut so, stay within
+    10 ms median). The check is not loosened for it: its limits were never calibrated on
+    narrow-band speech."""
     if rate_hz >= NARROW_BAND_HZ:
         return ""
     return (f". The recording is sampled at {rate_hz} Hz: it has no sound above "
             f"{rate_hz // 2} Hz, where the acoustic model (16 kHz speech) expects some, and "
-            f"the fit check refuses most right transcripts of such (telephone) speech; "
-            f"--aligner praat aligns without the check")
+            f"the fit check refuses most right transcripts of such (telephone) speech, "
+            f"while its boundaries hold up (docs/alignment.md)")

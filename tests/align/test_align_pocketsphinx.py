@@ -71,7 +71,7 @@ def test_a_refusal_of_telephone_band_speech_names_the_rate(festival: FestivalPro
     soundfile.write(tmp_path / "phone.wav", soxr.resample(samples, rate, 8000), 8000)
     wrong = "mary rolled the barrel".split()
     with pytest.raises(AlignmentError, match=r"sampled at 8000 Hz: it has no sound above "
-                       r"4000 Hz.*--aligner praat aligns without the check"):
+                       r"4000 Hz.*--force aligns anyway"):
         align(tmp_path / "phone.wav", wrong, festival)
     with pytest.raises(AlignmentError) as at_own_rate:
         align(DATA / "bobby.wav", wrong, festival)
