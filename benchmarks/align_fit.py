@@ -35,8 +35,11 @@ the folder ``dpkg-deb -x`` unpacked them into). The selection is a rule: every p
 text, that the transcript normaliser takes (``spoken_words``: digits spelt) and that has 5
 to 20 words; sorted by name, every 4th, the first 40.
 
+With ``--band HZ``, the recordings of the first set (the 30) are resampled to HZ (soxr)
+before anything else, as telephone speech is (8000): the diagnosis of fresh3's refusals.
+
     python benchmarks/align_fit.py [--recording WAV TEXT]... [--details] [--fresh]
-                                   [--fresh2 [--sonnet DIR]] [--asterisk ROOT]
+                                   [--fresh2 [--sonnet DIR]] [--asterisk ROOT] [--band HZ]
 """
 
 from __future__ import annotations
@@ -298,6 +301,8 @@ def main() -> None:
     parser.add_argument("--asterisk", type=Path, default=None, metavar="ROOT",
                         help="also the third held-out set (fresh3): Asterisk's English "
                              "prompts under ROOT/usr/share, in a table of its own")
+    parser.add_argument("--band", type=int, default=None, metavar="HZ",
+                        help="resample the first set's recordings to HZ first (8000: telephone)")
     args = parser.parse_args()
     tables: dict[str, dict[str, list[int]]] = {
         h: defaultdict(lambda: [0, 0])
@@ -314,6 +319,11 @@ def main() -> None:
         first3 = len(cases) + len(extra) + len(extra2)
         for n, (wav, text) in enumerate(cases + extra + extra2 + extra3):
             samples, rate = read_audio(wav)
+            if args.band is not None and n < len(cases):
+                import soxr
+
+                samples = np.asarray(soxr.resample(samples, rate, args.band), dtype=np.float32)
+                rate = args.band
             audio = resample(samples, rate)
             timed = n < len(cases)  # the speed is that of the 30 recordings (and of fresh3's)
             audio_s += len(audio) / SAMPLE_RATE_HZ if timed else 0.0
