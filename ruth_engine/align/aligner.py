@@ -187,9 +187,24 @@ def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language
     from ruth_engine.align.praat import praat_utterance, praat_words
 
     texts = [w.text for w in markup.words]
-    aligned = praat_words(samples, rate, " ".join(texts), language)
+    aligned = praat_words(samples, rate, punctuated(markup), language)
     duration = round(len(samples) / rate, 6)
     return with_prosody(markup, praat_utterance(texts, aligned, language, duration, source))
+
+
+_PUNCTUATION = {"L-L%": ".", "H-H%": "?", "L-": ",", "H-": ","}
+
+
+def punctuated(markup: Markup) -> str:
+    """The words for Praat's synthesis, each phrase end given its punctuation back (from
+    the word's tone: "." for L-L%, "?" for H-H%, "," for L- and H-): eSpeak then pauses
+    where the speaker did. Without it the pause between two sentences was missed and the
+    words after it drifted (100-140 ms median on eSpeak's French, docs/alignment.md). The
+    last word gets none: a final "." lengthened the last word on real prompts and once
+    made Praat fail ("The domain of the TextGrid should be equal to one of the domains of
+    the DTW")."""
+    marked = [w.text + _PUNCTUATION.get(w.value("tone") or "", "") for w in markup.words[:-1]]
+    return " ".join(marked + [markup.words[-1].text])
 
 
 def resample(samples: npt.NDArray[np.float32], rate: int) -> npt.NDArray[np.float32]:

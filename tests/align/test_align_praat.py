@@ -25,6 +25,9 @@ SPANISH = "El viento del norte y el sol discutían sobre cuál de ellos era el m
 # eSpeak writes no IPA for the short vowel it puts between "p" and "r": Praat's own word tier
 # ended "Prego" and "premere" there (0-40 ms words; Asterisk's Italian prompts, docs/alignment.md).
 ITALIAN = "Prego premere il numero della conferenza."
+# Two sentences: without the "." between them Praat's synthesis made no pause there and the
+# words after it drifted by 100-280 ms.
+FRENCH = "Votre mot de passe a été changé. Veuillez essayer de nouveau."
 
 
 def test_every_listed_language_is_one_praat_takes() -> None:
@@ -67,7 +70,8 @@ def test_ipa_maps_to_phones_with_visemes_and_syllables_form_at_vowels() -> None:
 
 
 @pytest.mark.parametrize("text, language", [(GERMAN, "German"), (SPANISH, "Spanish (Spain)"),
-                                                   (ITALIAN, "Italian")])
+                                                   (ITALIAN, "Italian"),
+                                                   (FRENCH, "French (France)")])
 def test_words_come_back_in_order_covering_the_speech(text: str, language: str) -> None:
     # Another voice and a slower rate than the aligner's own synthesis.
     samples, rate, reference = espeak_speech(text, language, "Female1", 140)
