@@ -26,6 +26,9 @@ APT_PACKAGES += shared-mime-info desktop-file-utils
 APT_PACKAGES += libportaudio2
 # The fit check's calibration benchmark (benchmarks/align_fit.py) reads its recordings.
 APT_PACKAGES += pocketsphinx-testdata
+# A real Italian speaker for the test of Praat's aligner on real speech
+# (tests/align/test_align_real_italian.py; benchmarks/align_languages.py reads it too).
+APT_PACKAGES += asterisk-core-sounds-it asterisk-core-sounds-it-wav
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
