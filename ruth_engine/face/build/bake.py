@@ -86,6 +86,28 @@ def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
     return normed
 
 
+HAIR_EDGE_BAND = (-0.02, 0.08)  # from just below to above the hairline, where the edge stands off
+
+
+def hair_edge_normals(v: F, t: I, n: F) -> F:
+    """Normals (n, 3) with those on the hair's edge over the forehead and the temples (where it
+    stands off the skin: ``skin.fringe_front``, ``skin.temple_side``) averaged over each vertex's
+    one ring. The edge is a steep ramp a few millimetres high, whose gradient turns faster than
+    the coarse triangles are wide: sampled at the vertices it aliased, and the fringe's edge shaded
+    as a jagged dark rim of small angular facets (front and three-quarter view)."""
+    acc = n.copy()
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        i, j = t[:, a], t[:, b]
+        np.add.at(acc, i, n[j])
+        np.add.at(acc, j, n[i])
+    acc /= np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
+    above = v[:, 1] - S.hair_height(v)
+    edge = np.minimum(S.fringe_front(v) + S.temple_side(v), 1.0)
+    band = (edge > 0.05) & (above > HAIR_EDGE_BAND[0]) & (above < HAIR_EDGE_BAND[1])
+    out: F = np.where(band[:, None], acc, n)
+    return out
+
+
 def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     # Meshed and decimated on the model's left half only (open along x = 0), then closed with
     # its mirror image: decimating the whole head made the two sides differ, and the inner
@@ -99,6 +121,7 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     n = eye_rim_normals(v, t, g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12))
     f = skin_fields(v)
     n = filtered_normals(v, t, n, (f[:, 0] <= 0.0) & (f[:, 1] <= 0.0) & (f[:, 2] <= 0.0))
+    n = hair_edge_normals(v, t, n)
     z = np.zeros(len(v))
     return P.Piece(v, t, n, z, z, z)
 

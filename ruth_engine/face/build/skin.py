@@ -182,6 +182,9 @@ def hair_height(p: F) -> F:
     a = np.abs(ang)
     behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.47, -0.37, -0.3))
     h = h + behind
+    # a short sideburn in front of each ear: the hairline comes down at the temple instead of
+    # leaving the side of the head bare above the ear
+    h = h - SIDEBURN_DROP * np.exp(-(((a - 1.4) / 0.13) ** 2))
     x = p[:, 0]
     # a fringe swept from a parting on the model's left: low over the right brow, with soft
     # broad scallops (low frequency, so the colour edge survives decimation)
@@ -189,7 +192,7 @@ def hair_height(p: F) -> F:
     # the locks' tips: the hairline dips where a clump's crest meets it (low frequency, the
     # same clumps the hair is cut into), so the fringe and the nape end in locks, not a
     # helmet's rim
-    tips = (clump_ridge(p) - 0.6) * (0.07 * smoothstep(0.2, 0.9, front) + 0.045 * smoothstep(0.3, 0.9, back))
+    tips = (clump_ridge(p) - 0.6) * (0.055 * smoothstep(0.2, 0.9, front) + 0.045 * smoothstep(0.3, 0.9, back))
     out: F = h + sweep * front - tips
     return out
 
@@ -214,7 +217,7 @@ TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and th
 
 CROWN = L.HAIR_CROWN
 CLUMPS = 11  # clumps round the head
-CLUMP_DEPTH = 0.034  # how deep the grooves between clumps are cut
+CLUMP_DEPTH = 0.04  # how deep the grooves between clumps are cut
 
 
 LAYER_Y = 0.02  # at the back, where the upper locks end over a lower layer
@@ -251,12 +254,21 @@ def clump_ridge(p: F) -> F:
 
 
 FRINGE_EDGE = 0.045  # how far the fringe's edge stands off the forehead
+TEMPLE_EDGE = 0.022  # and the hair's edge at the temples and the sideburns
+SIDEBURN_DROP = 0.2  # how much lower the hairline runs in front of the ears
 
 
 def fringe_front(p: F) -> F:
     """1 over the forehead, fading out towards the temples: where the fringe's edge stands off."""
     front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1)
     out: F = smoothstep(0.55, 0.85, front) * smoothstep(0.1, 0.3, p[:, 1])
+    return out
+
+
+def temple_side(p: F) -> F:
+    """1 over the temples and the sideburns, 0 at the front and behind the ears."""
+    a = np.abs(np.arctan2(p[:, 0], p[:, 2]))
+    out: F = smoothstep(0.75, 1.05, a) * smoothstep(1.6, 1.45, a)
     return out
 
 
@@ -273,7 +285,8 @@ def hair(p: F) -> F:
     thick = (0.035 + 0.07 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
     # the fringe's edge stands off the forehead: at the front the hair starts a few millimetres
     # thick (a steep ramp, rounded by the union with the skin) instead of from nothing
-    thick = thick + FRINGE_EDGE * fringe_front(p) * smoothstep(0.0, 0.012, p[:, 1] - h)
+    edge = FRINGE_EDGE * fringe_front(p) + TEMPLE_EDGE * temple_side(p)
+    thick = thick + edge * smoothstep(0.0, 0.012, p[:, 1] - h)
     cap = cranium(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
