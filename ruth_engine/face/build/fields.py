@@ -67,10 +67,6 @@ def importance(v: F) -> F:
     w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
-    # the fringe's and the temples' edge, which stands off the skin: coarse triangles on its
-    # steep underside shade as a jagged dark rim
-    edge = np.minimum(S.fringe_front(v) + S.temple_side(v), 1.0)
-    w += 5.0 * edge * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.03) ** 2))
     w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
     w += 1.5 * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))  # the hair's clumps
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
