@@ -95,11 +95,10 @@ def _one_feature_apart(a: str, b: str) -> bool:
 # silence). A diphthong as either of its vowels. A phone the loop heard over the
 # transcript's phone, one of that phone's near phones, is the transcript's phone said so,
 # not the phone of a word added to it (:func:`_accounted`).
+_NEAR_CONSONANTS = {a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b))
+                    for a in _CONSONANTS}
 NEAR_PHONES: dict[str, frozenset[str]] = {
-    **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) for a in _CONSONANTS},
-    "R": frozenset(b for b in _CONSONANTS if _one_feature_apart("R", b)) | VOWELS,
-    **{a: frozenset(b for b in _CONSONANTS if _one_feature_apart(a, b)) | VOWELS
-       for a in ("P", "T", "K")},
+    **_NEAR_CONSONANTS, **{a: _NEAR_CONSONANTS[a] | VOWELS for a in ("R", "P", "T", "K")},
     "PAU": STOPS, **{a: frozenset(parts.split()) for a, parts in _DIPHTHONGS.items()}}
 INSERTABLE = ("the", "a", "an", "and", "of", "to", "in", "on", "is", "he", "she", "it", "or",
               "for", "was", "at")

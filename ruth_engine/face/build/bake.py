@@ -60,6 +60,19 @@ def eye_rim_normals(v: F, t: I, n: F) -> F:
     return normed
 
 
+def ring_average(t: I, n: F, among: NDArray[np.bool_]) -> F:
+    """Each vertex's normal averaged with those of its one ring's neighbours, over the edges
+    both of whose ends are ``among`` (a vertex's own normal always counts), unit length."""
+    acc = n.copy()
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        i, j = t[:, a], t[:, b]
+        both = (among[i] & among[j])[:, None]
+        np.add.at(acc, i, n[j] * both)
+        np.add.at(acc, j, n[i] * both)
+    out: F = acc / np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
+    return out
+
+
 def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
     """Normals (n, 3) with the field's normals on the plain skin of the lower face averaged over
     each vertex's one ring of plain-skin neighbours. The field's gradient, sampled at the
@@ -71,13 +84,7 @@ def filtered_normals(v: F, t: I, n: F, plain: NDArray[np.bool_]) -> F:
     flattened the ears' bowls and the jaw line in profile, and darkened the bridge's sides.
     The lips, the mouth's inside and the hair keep the field's normals (the line between the
     lips and the clumps' grooves live in them) and take no part in the plain skin's average."""
-    acc = n.copy()
-    for a, b in ((0, 1), (1, 2), (2, 0)):
-        i, j = t[:, a], t[:, b]
-        both = (plain[i] & plain[j])[:, None]
-        np.add.at(acc, i, n[j] * both)
-        np.add.at(acc, j, n[i] * both)
-    acc /= np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
+    acc = ring_average(t, n, plain)
     d2 = np.sum(((v - np.asarray(FILTER_CENTRE)) / np.asarray(FILTER_REACH)) ** 2, axis=1)
     # not up the nose's bridge, whose sides it shaded as dark lines between the eyes
     w = np.where(plain, np.exp(-d2) * smoothstep(FILTER_TOP, FILTER_TOP - 0.12, v[:, 1]), 0.0)[:, None]
@@ -95,12 +102,7 @@ def hair_edge_normals(v: F, t: I, n: F) -> F:
     one ring. The edge is a steep ramp a few millimetres high, whose gradient turns faster than
     the coarse triangles are wide: sampled at the vertices it aliased, and the fringe's edge shaded
     as a jagged dark rim of small angular facets (front and three-quarter view)."""
-    acc = n.copy()
-    for a, b in ((0, 1), (1, 2), (2, 0)):
-        i, j = t[:, a], t[:, b]
-        np.add.at(acc, i, n[j])
-        np.add.at(acc, j, n[i])
-    acc /= np.maximum(np.linalg.norm(acc, axis=1, keepdims=True), 1e-12)
+    acc = ring_average(t, n, np.ones(len(n), bool))
     above = v[:, 1] - S.hair_height(v)
     edge = np.minimum(S.fringe_front(v) + S.temple_side(v), 1.0)
     band = (edge > 0.05) & (above > HAIR_EDGE_BAND[0]) & (above < HAIR_EDGE_BAND[1])
@@ -166,7 +168,6 @@ def assemble(skin: P.Piece) -> Assembly:
 
 
 def head_weight(v: F) -> F:
-
     return smoothstep(L.NECK_FADE[0], L.NECK_FADE[1], v[:, 1])
 
 

@@ -38,7 +38,7 @@ def shade_field(v: F) -> F:
     # a soft shadow on the forehead under the fringe's edge, which stands off the skin
     below = S.hair_height(v) - v[:, 1]
     fringe = 0.8 * S.fringe_front(v) * smoothstep(0.05, 0.0, below) * (below > 0.0)
-    out: F = np.maximum(np.maximum(np.maximum(S.ear_cavity(v), groove), nostrils), fringe)
+    out: F = np.maximum.reduce([S.ear_cavity(v), groove, nostrils, fringe])
     return out
 
 

@@ -15,8 +15,10 @@ F = NDArray[np.float64]
 SdfFn = Callable[[F], F]
 
 
-def ellipsoid(p: F, centre: tuple[float, float, float], radii: tuple[float, float, float]) -> F:
-    """Approximate distance to an ellipsoid (Quilez's bound, exact on spheres)."""
+def ellipsoid(p: F, centre: tuple[float, float, float],
+              radii: tuple[float, float, float] | F) -> F:
+    """Approximate distance to an ellipsoid (Quilez's bound, exact on spheres); ``radii`` may
+    also be (n, 3), a radius for each point (an ellipsoid whose depth varies)."""
     q = (p - np.asarray(centre)) / np.asarray(radii)
     k0 = np.linalg.norm(q, axis=1)
     k1 = np.linalg.norm(q / np.asarray(radii), axis=1)

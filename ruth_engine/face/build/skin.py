@@ -30,12 +30,7 @@ def cranium(p: F) -> F:
     # (CRANIUM_FRONT), so the face is not a vertical wall from the hairline to the chin
     front = p[:, 2] > CRANIUM_CENTRE[2]
     rz = np.where(front, CRANIUM_FRONT / (1.0 + FOREHEAD_SLOPE * smoothstep(0.15, 0.8, p[:, 1])), CRANIUM_BACK)
-    r = np.stack([np.full(len(p), 0.76), np.full(len(p), 0.88), rz], axis=1)
-    q = (p - np.asarray(CRANIUM_CENTRE)) / r
-    k0 = np.linalg.norm(q, axis=1)
-    k1 = np.linalg.norm(q / r, axis=1)
-    out: F = k0 * (k0 - 1.0) / np.maximum(k1, 1e-9)
-    return out
+    return ellipsoid(p, CRANIUM_CENTRE, np.stack([np.full(len(p), 0.76), np.full(len(p), 0.88), rz], axis=1))
 
 
 def face_mass(p: F) -> F:
