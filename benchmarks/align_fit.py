@@ -187,21 +187,13 @@ ASTERISK_EVERY, ASTERISK_MOST = 4, 40
 
 def asterisk(root: Path) -> list[tuple[Path, str]]:
     """The third held-out set: Asterisk's English prompts, chosen by the rule above."""
-    import gzip
-
+    from asterisk import listed_prompts
     from ruth_engine.align.text import text_markup
     from ruth_engine.errors import MarkupError
     from ruth_engine.speech.spoken import spoken_words
 
-    share = root / "usr" / "share"
-    listing = share / "doc" / "asterisk-core-sounds-en" / "core-sounds-en.txt.gz"
-    sounds = share / "asterisk" / "sounds" / "en_US_f_Allison"
     chosen = []
-    for line in gzip.open(listing, "rt", encoding="utf-8").read().splitlines():
-        name, colon, text = line.partition(":")
-        wav = sounds / (name.strip() + ".wav")
-        if line.startswith(";") or not colon or not wav.is_file():
-            continue
+    for name, wav, text in listed_prompts([root], "en", "en_US_f_Allison"):
         if re.search(r"[\[\](){}<>#*@/]", text):
             continue
         try:
@@ -209,7 +201,7 @@ def asterisk(root: Path) -> list[tuple[Path, str]]:
         except MarkupError:
             continue
         if 5 <= len(parts) <= 20:
-            chosen.append((name.strip(), wav, " ".join(parts)))
+            chosen.append((name, wav, " ".join(parts)))
     return [(wav, text) for _, wav, text in sorted(chosen)[::ASTERISK_EVERY][:ASTERISK_MOST]]
 
 

@@ -21,7 +21,6 @@ frame, "offset" the last word's end minus its last frame. A word shorter than
 from __future__ import annotations
 
 import argparse
-import gzip
 import re
 import statistics
 import sys
@@ -33,6 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from asterisk import listed_prompts  # noqa: E402
 from ruth_engine.align import AlignmentError  # noqa: E402
 from ruth_engine.align.aligner import align_checked  # noqa: E402
 from ruth_engine.align.text import text_markup  # noqa: E402
@@ -48,24 +48,12 @@ SHORT_S, LONG_S = 0.04, 2.0
 
 def prompts(roots: list[Path], code: str) -> list[tuple[str, Path, str]]:
     """(name, recording, transcript) of the language's selection (the rule above)."""
-    folder, _ = LANGUAGES[code]
-    listing = [r / "usr/share/doc" / f"asterisk-core-sounds-{code}" / f"core-sounds-{code}.txt.gz"
-               for r in roots]
-    sounds = [r / "usr/share/asterisk/sounds" / folder for r in roots]
-    text_file = next((f for f in listing if f.is_file()), None)
-    if text_file is None:
-        return []
     eligible = []
-    for line in gzip.open(text_file, "rt", encoding="utf-8-sig").read().splitlines():
-        name, colon, text = line.partition(":")
-        wav = next((s / (name.strip() + ".wav") for s in sounds
-                    if (s / (name.strip() + ".wav")).is_file()), None)
-        if line.startswith(";") or not colon or wav is None:
-            continue
+    for name, wav, text in listed_prompts(roots, code, LANGUAGES[code][0]):
         if re.search(r"[\[\](){}<>#*/0-9]|\w\?", text):
             continue
         if 5 <= len(text_markup(text).words) <= 20:
-            eligible.append((name.strip(), wav, text.strip()))
+            eligible.append((name, wav, text.strip()))
     eligible.sort()
     n = len(eligible)
     return [eligible[i * n // PER_LANGUAGE] for i in range(min(PER_LANGUAGE, n))]
