@@ -73,21 +73,30 @@ class _NoPath(Exception):
 
 
 _lock = threading.Lock()
-_decoders: dict[bool, Any] = {}
+_decoders: dict[tuple[bool, bool], Any] = {}
+# pocketsphinx's default beams (1e-48; words 7e-29) prune the transcript's only path in fast
+# or unusual speech: damon's sentence at twice its speed, or a falsetto sentence of MFA's
+# test data. Where no path is found with them, the alignment is searched again with these
+# (docs/alignment.md, "Fast speech: wider beams").
+WIDE_BEAMS = {"beam": 1e-100, "wbeam": 1e-80, "pbeam": 1e-100}
+# (fillers, wide beams): the plain attempts first, so every alignment found with the
+# default beams (and the fit check's calibration on them) is as it was.
+_ATTEMPTS = ((True, False), (False, False), (True, True), (False, True))
 
 
-def _decoder(fillers: bool) -> Any:
-    """One decoder per grammar kind per process: loading the model costs 0.3-0.4 s."""
-    if fillers not in _decoders:
+def _decoder(fillers: bool, wide: bool = False) -> Any:
+    """One decoder per grammar kind and beams per process: loading the model costs 0.3-0.4 s."""
+    if (fillers, wide) not in _decoders:
         from pocketsphinx import Decoder
 
         # lm=None: no language model is needed (loading it costs seconds). bestpath off:
         # with it the first pass's segmentation comes from a lattice that can give a phone
         # fewer frames than its HMM has states, and the second pass then fails
         # ("Alignment failed in frame N"; pocketsphinx PR #500) on correct transcripts.
-        _decoders[fillers] = Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL",
-                                     fsgusefiller=fillers, lm=None, bestpath=False)
-    return _decoders[fillers]
+        _decoders[(fillers, wide)] = Decoder(samprate=SAMPLE_RATE_HZ, loglevel="FATAL",
+                                             fsgusefiller=fillers, lm=None, bestpath=False,
+                                             **(WIDE_BEAMS if wide else {}))
+    return _decoders[(fillers, wide)]
 
 
 def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
@@ -99,14 +108,15 @@ def sphinx_align(samples: npt.NDArray[np.float32], words: Sequence[str],
     pcm = pcm_of(samples)
     duration = len(samples) / SAMPLE_RATE_HZ
     with _lock:
-        for fillers in (True, False):  # the state aligner fails now and then with fillers
-            decoder = _decoder(fillers)
+        # The state aligner fails now and then with fillers; the default beams, in fast speech.
+        for fillers, wide in _ATTEMPTS:
+            decoder = _decoder(fillers, wide)
             _add_words(decoder, words, pronounce)
             try:
                 return _parse(_two_passes(decoder, pcm, " ".join(words)), words, duration,
                               fillers, decoder.n_frames())
             except _NoPath:
-                _decoders.pop(fillers, None)  # a failed search can leave state behind
+                _decoders.pop((fillers, wide), None)  # a failed search can leave state behind
     raise AlignmentError(
         f"the transcript does not fit the recording: pocketsphinx found no way to say its "
         f"{len(words)} words in {duration:.2f} s of audio")
@@ -133,7 +143,7 @@ def count_words(samples: npt.NDArray[np.float32], words: Sequence[str],
             run(decoder, pcm)
             hyp = decoder.hyp()
         except RuntimeError:
-            _decoders.pop(True, None)
+            _decoders.pop((True, False), None)
             return 0
     if hyp is None:
         return 0
@@ -169,7 +179,7 @@ def decode_grammar(samples: npt.NDArray[np.float32], final: int,
             segments = [(_VARIANT.sub("", seg.word).lower(), seg.start_frame, seg.end_frame)
                         for seg in decoder.seg()]
         except RuntimeError:
-            _decoders.pop(True, None)
+            _decoders.pop((True, False), None)
             return None
     # "(null)": a null transition of the grammar (a word left out), no word said.
     return [Said(w, _time(a, duration), _time(b + 1, duration)) for w, a, b in segments

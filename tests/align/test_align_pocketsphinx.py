@@ -132,3 +132,37 @@ def test_a_recording_aligns_the_same_whatever_was_aligned_before() -> None:
     again = sphinx_align(bobby, words, known)
     assert again == first
     assert other.frame_scores != first.frame_scores
+
+
+def test_fast_speech_is_aligned_with_wider_beams() -> None:
+    """pocketsphinx's default beams prune the only path of a transcript said fast: damon's
+    sentence at twice its speed (Praat's overlap-add; as fast as MFA's test podcast, 5.4
+    words a second) has no path with them. sphinx_align then searches with WIDE_BEAMS and
+    finds the words where the reference labels, at half their times, put them."""
+    import parselmouth
+    from parselmouth.praat import call
+
+    from ruth_engine.align import sphinx
+    from ruth_engine.align.evaluate import read_reference
+
+    def known(missing: list[str]) -> dict[str, str]:
+        raise AssertionError(f"in pocketsphinx's dictionary: {missing}")
+
+    sound = parselmouth.Sound(str(DATA / "damon_set_test.wav")).resample(sphinx.SAMPLE_RATE_HZ)
+    fast = call(sound, "Lengthen (overlap-add)", 75, 600, 0.5)
+    samples = fast.values[0].astype(np.float32)
+    words = "damon fried the omelet".split()
+
+    plain = sphinx._decoder(True, False)
+    plain.set_align_text(" ".join(words))
+    sphinx.run(plain, sphinx.pcm_of(samples))
+    assert plain.hyp() is None  # the default beams find no path: the retry is what aligns
+
+    aligned = sphinx.sphinx_align(samples, words, known)
+    assert len(aligned.words) == 4
+    said = [(a, b) for a, b, label in read_reference(DATA / "damon_set_test.TextGrid", "phons")
+            if label.strip()]
+    starts = [w.start for w in aligned.words]
+    assert starts == sorted(starts)
+    assert abs(aligned.words[0].start - said[0][0] * 0.5) < 0.05
+    assert abs(aligned.words[-1].end - said[-1][1] * 0.5) < 0.05
