@@ -185,10 +185,27 @@
   (set! ruth_last_target_time -1.0)
   (set! ruth_dropped_targets nil))
 
+;; A word with an apostrophe that the lexicon has no pronunciation for is said without the
+;; apostrophe: a possessive as its plural (cat's -> cats, John's -> johns), o'clock -> oclock
+;; (which the lexicon has), ma'am -> maam. Festival's letter-to-sound rules give such a word
+;; no syllables, and utt.synth then stops ("wrong type of argument to get_c_val"). Words the
+;; lexicon has (didn't, it's, he's, I'm) are said as they are.
+(define (ruth_without_apostrophes name)
+  (if (string-matches name ".*'.*")
+      (ruth_without_apostrophes (string-append (string-before name "'") (string-after name "'")))
+      name))
+
+(define (ruth_say_as name)
+  (if (and (string-matches name ".*'.*")
+           (null (car (cdr (cdr (lex.lookup name nil))))))
+      (ruth_without_apostrophes name)
+      name))
+
 (define (ruth_synth voice topline baseline wavfile words)
   (ruth_reset_targets)
   (ruth_use_voice voice topline baseline)
-  (let ((utt (eval (list 'Utterance 'Words words))))
+  (let ((utt (eval (list 'Utterance 'Words
+                         (mapcar (lambda (w) (cons (ruth_say_as (car w)) (cdr w))) words)))))
     (utt.synth utt)
     ;; The HTS voice re-times every segment as it synthesises, after the F0 targets were
     ;; placed: place them again on the final timing (which Praat then imposes).

@@ -77,6 +77,22 @@ def test_a_word_festival_cannot_say_is_an_error(festival: FestivalProcess) -> No
         synthesize(markup, festival=festival)
 
 
+@pytest.mark.parametrize("word, phones", [
+    ("cat's", ["k", "ae", "t", "s"]), ("John's", ["jh", "aa", "n", "z"]),
+    ("Pam's", ["p", "ae", "m", "z"]), ("o'clock", ["ax", "k", "l", "aa", "k"]),
+    ("ma'am", ["m", "aa", "m"]), ("didn't", ["d", "ih", "d", "n", "t"]),
+    ("he's", ["hh", "iy", "z"])])
+def test_words_with_apostrophes_are_said(festival: FestivalProcess, word: str,
+                                         phones: list[str]) -> None:
+    """A possessive (or o'clock, ma'am) that the lexicon lacks used to stop utt.synth
+    ("wrong type of argument to get_c_val"): it is said without the apostrophe, as the
+    plural; a contraction the lexicon has (didn't, he's) is said as it is."""
+    said = parse_markup(f'((the ()) ("{word}" ((accent "H*") (tone "L-L%"))))')
+    u = synthesize(said, festival=festival).utterance
+    assert [w.text for w in u.words] == ["the", word]
+    assert [p.phone for p in u.phones if p.word == 1] == phones
+
+
 def test_missing_festival_is_a_clear_error() -> None:
     with FestivalProcess(executable="festival-is-not-here") as process:
         with pytest.raises(FestivalError, match="Festival is not installed.*make setup"):
