@@ -43,11 +43,12 @@ def markup_of(text: str, smile: bool) -> str:
         raise SystemExit(f"closure_check: no words in {text!r}")
     items = []
     for i, w in enumerate(words):
-        attrs = ['(accent "H*")'] if i in (0, len(words) - 2) else []
+        last = i == len(words) - 1
+        attrs = ['(accent "H*")'] if i in (0, len(words) - 2) or last else []
         if smile and i == 0:
             attrs.append('(smile "S")')
-        if i == len(words) - 1:
-            attrs += ['(accent "H*")', '(tone "L-L%")'] + (["(smile)"] if smile else [])
+        if last:
+            attrs += ['(tone "L-L%")'] + (["(smile)"] if smile else [])
         items.append(f"({w} ({' '.join(attrs)}))" if attrs else f"({w})")
     return "(" + " ".join(items) + ")"
 
