@@ -39,8 +39,8 @@ SIZE = (320, 240)
 
 def markup_of(text: str, smile: bool) -> str:
     words = re.findall(r"[A-Za-z']+", text)
-    if not words:
-        raise SystemExit(f"closure_check: no words in {text!r}")
+    if not words or (smile and len(words) < 2):
+        raise SystemExit(f"closure_check: {text!r}: give at least {2 if smile else 1} words")
     items = []
     for i, w in enumerate(words):
         last = i == len(words) - 1
@@ -85,9 +85,14 @@ def main() -> int:
     if args.text:
         from ruth_engine.speech.synthesize import synthesize
         from ruth_engine.speech.voices import DEFAULT_VOICE
+        from ruth_engine.errors import RuthError
         for text in args.text:
-            parsed = parse_markup(markup_of(text, args.smile))
-            speech = synthesize(parsed, args.voice or DEFAULT_VOICE)
+            try:
+                parsed = parse_markup(markup_of(text, args.smile))
+                speech = synthesize(parsed, args.voice or DEFAULT_VOICE)
+            except RuthError as exc:
+                print(f"closure_check: {text!r}: {exc}", file=sys.stderr)
+                return 2
             name = f"{text!r}{' smiling' if args.smile else ''} ({speech.voice})"
             schedules.append((name, derive_schedule(parsed, speech.utterance, "speech.wav",
                                                     voice=speech.voice)))
