@@ -29,6 +29,12 @@ SILENCE_DB = -35.0  # Praat's silence threshold, and its shortest silent / sound
 MIN_SILENT_S = 0.1
 MIN_SOUNDING_S = 0.1
 LONGEST_PHONE_S = 1.0
+# A word of at least this many letters that eSpeak reads as fewer than one sound for every
+# LETTERS_PER_SOUND of them: eSpeak cannot read most of its characters (Japanese kanji: eSpeak
+# reads kana; "真っ昼間なのに..." came out as 't', 'aa', aligned to 0.1 ms). Spelling is never
+# that far from sound in eSpeak's alphabets: French "eaux" is 4 letters for 1 sound.
+UNREAD_MIN_LETTERS = 5
+LETTERS_PER_SOUND = 5
 SYNTH_RATE_HZ = 44100  # the SpeechSynthesizer's own
 
 # IPA (eSpeak's, as Praat writes it) -> the nearest ARPAbet phone of Festival's radio set.
@@ -145,6 +151,14 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
     words: list[TimedWord] = []
     phones: list[TimedPhone] = []
     for i, (text, word) in enumerate(zip(texts, aligned)):
+        letters = sum(ch.isalpha() for ch in text)
+        if letters >= UNREAD_MIN_LETTERS and len(word.phones) * LETTERS_PER_SOUND < letters:
+            said = " ".join(p.label for p in word.phones) or "nothing"
+            raise AlignmentError(
+                f"{source}: word {i + 1} {text!r} has {letters} letters, and eSpeak's {language} "
+                f"reads it as {len(word.phones)} sounds ({said}): it cannot read most of its "
+                f"characters (eSpeak's Japanese reads kana, not kanji): write the word as "
+                f"eSpeak reads it, or give a coding with the word's times (--textgrid)")
         if word.end - word.start <= 0.0 or not word.phones:
             raise AlignmentError(f"{source}: word {i + 1} {text!r} got no sound in the alignment")
         for p in word.phones:

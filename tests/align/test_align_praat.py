@@ -92,6 +92,22 @@ def test_words_come_back_in_order_covering_the_speech(text: str, language: str) 
     assert sum(s.stress for s in utterance.syllables) == len(utterance.words)
 
 
+def test_words_espeak_cannot_read_are_refused_by_name() -> None:
+    """eSpeak's Japanese reads kana, not kanji: a transcript in kanji came out as 't', 'a'
+    aligned to 0.1 ms with the speech left outside every word (Common Voice ja 24511055 in
+    MFA's test data). It is refused, naming the word; the same words in kana align."""
+    kana = "まっぴるま なのに キャンプの はずれの でんちゅうに"
+    samples, rate, _ = espeak_speech(kana, "Japanese", "Female1", 140)
+    with pytest.raises(AlignmentError, match=r"word 1 '真っ昼間なのにキャンプの外れの電柱に' has "
+                                             r"\d+ letters, and eSpeak's Japanese reads it as"):
+        align_checked(samples, rate, text_markup("真っ昼間なのにキャンプの外れの電柱に"),
+                      aligner="praat", language="Japanese")
+    utterance = align_checked(samples, rate, text_markup(kana), aligner="praat",
+                              language="Japanese").utterance
+    assert [w.text for w in utterance.words] == kana.split()
+    assert all(w.end - w.start > 0.1 for w in utterance.words)
+
+
 def test_ruth_align_language_and_languages(tmp_path: Path,
                                            capsys: pytest.CaptureFixture[str]) -> None:
     import soundfile
