@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ruth_engine.face.build import layout as L
+from ruth_engine.face.build import locks as K
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import importance, shade_field, skin_fields
@@ -128,8 +129,21 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     return P.Piece(v, t, n, z, z, z)
 
 
-def assemble(skin: P.Piece) -> Assembly:
+def locks_piece() -> P.Piece:
+    v, t, n = K.mesh_locks()
+    z = np.zeros(len(v))
+    return P.Piece(v, t, n, z, z, z)
+
+
+LOCK_FIELDS = (-1.0, -1.0, 1.0, -1.0, 0.0)  # lip, inner, hair, cloth, blush: hair all over
+
+
+def assemble(skin: P.Piece, locks: P.Piece | None = None) -> Assembly:
+    """The skin, the free-standing locks (part of the skin, coloured as hair all over), the
+    eyes, lids, teeth, tongue and brows, in one set of arrays."""
     pieces: list[tuple[P.Piece, Part, int, int, float]] = [(skin, Part.SKIN, -1, 0, 0.0)]
+    if locks is not None:
+        pieces.append((locks, Part.SKIN, -1, 0, 0.0))
     for e, c in enumerate(L.EYE_CENTRES):
         side = -1.0 if c[0] < 0 else 1.0
         pieces.append((P.eyeball(c), Part.EYE, e, 0, side))
@@ -149,12 +163,14 @@ def assemble(skin: P.Piece) -> Assembly:
         ns.append(pc.n)
         parts.append(np.full(k, int(part), np.int8))
         f = np.zeros((k, len(FIELD_NAMES)))
-        if part == Part.SKIN:
+        if pc is locks:
+            f[:, :5] = LOCK_FIELDS
+            f[:, 7] = K.lock_shade(pc.v)
+        elif part == Part.SKIN:
             f[:, :5] = skin_fields(pc.v)
+            f[:, 7] = shade_field(pc.v)
         f[:, 5] = pc.iris
         f[:, 6] = pc.lash
-        if part == Part.SKIN:
-            f[:, 7] = shade_field(pc.v)
         f[:, 4] = np.where(part == Part.SKIN, f[:, 4], 0.0)
         fields.append(f)
         eyes.append(np.full(k, eye, np.int8))
@@ -176,7 +192,7 @@ def build(step: float = GRID_STEP, faces: int = SKIN_FACES, verbose: bool = True
 
     t0 = time.perf_counter()
     sk = skin_piece(step, faces)
-    a = assemble(sk)
+    a = assemble(sk, locks_piece())
     if verbose:
         print(f"geometry: {len(a.v)} vertices, {len(a.t)} triangles ({time.perf_counter() - t0:.1f} s)")
     masks = Masks(a)

@@ -175,7 +175,7 @@ def hair_height(p: F) -> F:
     # (the colour keeps off the ears themselves: fields.skin_fields), so from behind and in
     # profile the hair comes down to the neck instead of stopping at the ears like a cap
     a = np.abs(ang)
-    behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.47, -0.37, -0.3))
+    behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.3, -0.28, -0.3))
     h = h + behind
     # a short sideburn in front of each ear: the hairline comes down at the temple instead of
     # leaving the side of the head bare above the ear
@@ -207,6 +207,9 @@ TUFTS = (  # volume: a rounded crown, fullness over the temples, the back and th
     ((0.0, -0.1, -0.5), (0.56, 0.32, 0.23)),
     ((-0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
     ((0.54, 0.42, -0.12), (0.36, 0.4, 0.54)),
+    # the top's shoulders: without them the top narrowed from the temples like a gable
+    ((-0.36, 0.76, -0.1), (0.36, 0.3, 0.55)),
+    ((0.36, 0.76, -0.1), (0.36, 0.3, 0.55)),
 )
 
 
@@ -253,18 +256,38 @@ TEMPLE_EDGE = 0.022  # and the hair's edge at the temples and the sideburns
 SIDEBURN_DROP = 0.2  # how much lower the hairline runs in front of the ears
 
 
+def off_axis(p: F) -> F:
+    """0 near the head's vertical axis (over the top), 1 from the hairline's distance out: the
+    weight of what is told by the angle round the head (front, temples), which turns fast near
+    the axis. Unweighted, the front's extra thickness ran along the top's middle as a narrow
+    ridge, and the crown rose to a point (front view, and the nod's)."""
+    out: F = smoothstep(0.3, 0.6, np.hypot(p[:, 0], p[:, 2]))
+    return out
+
+
 def fringe_front(p: F) -> F:
     """1 over the forehead, fading out towards the temples: where the fringe's edge stands off."""
     front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1)
-    out: F = smoothstep(0.55, 0.85, front) * smoothstep(0.1, 0.3, p[:, 1])
+    out: F = smoothstep(0.55, 0.85, front) * smoothstep(0.1, 0.3, p[:, 1]) * off_axis(p)
     return out
 
 
 def temple_side(p: F) -> F:
     """1 over the temples and the sideburns, 0 at the front and behind the ears."""
     a = np.abs(np.arctan2(p[:, 0], p[:, 2]))
-    out: F = smoothstep(0.75, 1.05, a) * smoothstep(1.6, 1.45, a)
+    out: F = smoothstep(0.75, 1.05, a) * smoothstep(1.6, 1.45, a) * off_axis(p)
     return out
+
+
+NAPE_RAMP = 0.2  # how much taller the hair's thickness ramp is at the nape than at the sides
+NAPE_NECK = ((0.0, -0.5, -0.14), (0.0, -1.6, -0.2), 0.37)  # the neck's capsule (neck_and_shoulders)
+
+
+def scalp(p: F) -> F:
+    """What the hair lies on: the cranium, joined to the neck's back as the skin is, so that at
+    the nape the hair follows the neck down and thins out on it (on the cranium alone it
+    stopped under the skull in a horizontal cut over a vertical wall, seen in profile)."""
+    return smin(cranium(p), capsule(p, *NAPE_NECK), 0.15)
 
 
 def hair(p: F) -> F:
@@ -273,8 +296,11 @@ def hair(p: F) -> F:
     h = hair_height(p)
     # Thickness grows smoothly from nothing at the hairline, so that the hairline is a
     # clean colour edge rather than a shelf (shelves decimate into a ragged zigzag).
-    front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1) ** 2
-    g = np.clip((p[:, 1] - h) / (0.16 - 0.06 * front), 0.0, 1.0)  # a smoothstep, narrower at the front
+    front = np.clip(np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1) ** 2 * off_axis(p)
+    # a smoothstep, narrower at the front and longer at the nape, where the hair thins out
+    # into the neck instead of ending in a wall
+    back = np.clip(-np.cos(np.arctan2(p[:, 0], p[:, 2])), 0, 1) ** 2
+    g = np.clip((p[:, 1] - h) / (0.16 - 0.06 * front + NAPE_RAMP * back), 0.0, 1.0)
     grow = g * g * (3.0 - 2.0 * g)
     # fuller over the forehead: the fringe stands off the brow in a soft roll
     thick = (0.035 + 0.07 * smoothstep(0.2, 1.0, p[:, 1]) + 0.06 * front * smoothstep(0.3, 0.7, p[:, 1])) * grow
@@ -282,7 +308,7 @@ def hair(p: F) -> F:
     # thick (a steep ramp, rounded by the union with the skin) instead of from nothing
     edge = FRINGE_EDGE * fringe_front(p) + TEMPLE_EDGE * temple_side(p)
     thick = thick + edge * smoothstep(0.0, 0.012, p[:, 1] - h)
-    cap = cranium(p) - thick
+    cap = scalp(p) - thick
     for c, r in TUFTS:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
     lower = _clump_wave(p)[1]
