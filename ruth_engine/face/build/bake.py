@@ -19,7 +19,9 @@ from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 4400
+# 4400 before the free-standing locks (locks.py): the skin gives up the triangles that its hair's
+# clumps had, so that the locks' cost no more to draw; the face keeps as many as before
+SKIN_FACES = 4000
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
@@ -129,8 +131,16 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     return P.Piece(v, t, n, z, z, z)
 
 
+BURIED = -0.003  # a lock's triangle with every corner this deep in the hair's shell is dropped
+
+
 def locks_piece() -> P.Piece:
+    """The free-standing locks, less their triangles buried in the hair's shell (about a tenth:
+    the roots and the undersides near them), which the depth test would only reject."""
     v, t, n = K.mesh_locks()
+    t = t[~(S.solid(v)[t] < BURIED).all(axis=1)]
+    used, t = np.unique(t, return_inverse=True)
+    v, n, t = v[used], n[used], t.reshape(-1, 3)
     z = np.zeros(len(v))
     return P.Piece(v, t, n, z, z, z)
 

@@ -23,11 +23,11 @@ from ruth_engine.face.build.sdf import F, gradient
 
 CENTRE = np.array([0.0, 0.22, -0.01])  # the cranium's centre: directions are taken from here
 FLAT = 2.3  # a lock is this many times wider (along the scalp) than it is thick
-SAMPLES = 11  # points along a lock's path
+SAMPLES = 8  # points along a lock's path
 ROOT_DEPTH = 0.05  # how deep a lock's root lies in the hair's shell
 TIP_RADIUS = 0.006  # what is left of a lock's width at its tip
 TIP_REACH = 0.15  # the tip's point, beyond the last section, as a share of the root's half-width
-RING = 8  # points round a lock's section
+RING = 4  # points round a lock's section
 ARCH = 0.12  # how much lower a lock's edges lie than its middle, as a share of its half-width
 
 
@@ -58,13 +58,9 @@ LOCKS = (
     Lock((170.0, 72.0), (-20.0, 66.0), 0.187, 0.07, 3.0),
     Lock((-160.0, 68.0), (-60.0, 58.0), 0.165, 0.06, 3.0),
     Lock((160.0, 68.0), (60.0, 60.0), 0.165, 0.06, 3.0),
-    # behind the ears, flicking out a little
-    Lock((-120.0, 50.0), (-114.0, 12.0), 0.15, 0.04),
-    Lock((120.0, 50.0), (114.0, 12.0), 0.15, 0.04),
     # at the back, down from the crown to the nape
     Lock((-165.0, 55.0), (-150.0, -20.0), 0.165, 0.09),
     Lock((165.0, 55.0), (150.0, -20.0), 0.165, 0.09),
-    Lock((178.0, 45.0), (176.0, -32.0), 0.13, 0.06),
 )
 
 
