@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ruth_engine.face.build import layout as L
+from ruth_engine.face.build import locks as K
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import importance, shade_field, skin_fields
@@ -18,7 +19,9 @@ from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 4400
+# 4400 before the free-standing locks (locks.py): the skin gives up the triangles that its hair's
+# clumps had, so that the locks' cost no more to draw; the face keeps as many as before
+SKIN_FACES = 4000
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
@@ -128,8 +131,29 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     return P.Piece(v, t, n, z, z, z)
 
 
-def assemble(skin: P.Piece) -> Assembly:
+BURIED = -0.003  # a lock's triangle with every corner this deep in the hair's shell is dropped
+
+
+def locks_piece() -> P.Piece:
+    """The free-standing locks, less their triangles buried in the hair's shell (about a tenth:
+    the roots and the undersides near them), which the depth test would only reject."""
+    v, t, n = K.mesh_locks()
+    t = t[~(S.solid(v)[t] < BURIED).all(axis=1)]
+    used, t = np.unique(t, return_inverse=True)
+    v, n, t = v[used], n[used], t.reshape(-1, 3)
+    z = np.zeros(len(v))
+    return P.Piece(v, t, n, z, z, z)
+
+
+LOCK_FIELDS = (-1.0, -1.0, 1.0, -1.0, 0.0)  # lip, inner, hair, cloth, blush: hair all over
+
+
+def assemble(skin: P.Piece, locks: P.Piece | None = None) -> Assembly:
+    """The skin, the free-standing locks (part of the skin, coloured as hair all over), the
+    eyes, lids, teeth, tongue and brows, in one set of arrays."""
     pieces: list[tuple[P.Piece, Part, int, int, float]] = [(skin, Part.SKIN, -1, 0, 0.0)]
+    if locks is not None:
+        pieces.append((locks, Part.SKIN, -1, 0, 0.0))
     for e, c in enumerate(L.EYE_CENTRES):
         side = -1.0 if c[0] < 0 else 1.0
         pieces.append((P.eyeball(c), Part.EYE, e, 0, side))
@@ -149,12 +173,14 @@ def assemble(skin: P.Piece) -> Assembly:
         ns.append(pc.n)
         parts.append(np.full(k, int(part), np.int8))
         f = np.zeros((k, len(FIELD_NAMES)))
-        if part == Part.SKIN:
+        if pc is locks:
+            f[:, :5] = LOCK_FIELDS
+            f[:, 7] = K.lock_shade(pc.v)
+        elif part == Part.SKIN:
             f[:, :5] = skin_fields(pc.v)
+            f[:, 7] = shade_field(pc.v)
         f[:, 5] = pc.iris
         f[:, 6] = pc.lash
-        if part == Part.SKIN:
-            f[:, 7] = shade_field(pc.v)
         f[:, 4] = np.where(part == Part.SKIN, f[:, 4], 0.0)
         fields.append(f)
         eyes.append(np.full(k, eye, np.int8))
@@ -176,7 +202,7 @@ def build(step: float = GRID_STEP, faces: int = SKIN_FACES, verbose: bool = True
 
     t0 = time.perf_counter()
     sk = skin_piece(step, faces)
-    a = assemble(sk)
+    a = assemble(sk, locks_piece())
     if verbose:
         print(f"geometry: {len(a.v)} vertices, {len(a.t)} triangles ({time.perf_counter() - t0:.1f} s)")
     masks = Masks(a)
