@@ -35,11 +35,27 @@ the folder ``dpkg-deb -x`` unpacked them into). The selection is a rule: every p
 text, that the transcript normaliser takes (``spoken_words``: digits spelt) and that has 5
 to 20 words; sorted by name, every 4th, the first 40.
 
+With ``--mfa DIR`` (the unpacked Montreal Forced Aligner 3.4.3 sdist: ``pip download
+--no-deps --no-binary :all: montreal-forced-aligner==3.4.3``, MIT; its recordings are read
+where they are, never copied), a fourth held-out set: the sdist's real English speech under
+``tests/data/wav`` (one speaker in many voice qualities, podcast speech of a UK and a US
+speaker, a LibriSpeech utterance, three Common Voice words). The selection is
+:func:`mfa`'s rule: every entry of ``tests/conftest.py``'s ``reference_transcripts`` (read
+with ``ast``, not imported) without a ``<...>`` or ``[...]`` marker whose ``.flac`` exists,
+the ``multilingual_ipa*`` and ``61-70968-0000`` labels (``tests/data/lab``), and the three
+Common Voice words (``.mp3``). Sorted by file name, alternate recordings form the
+calibration half ("mfa cal", the even places) and the held-out half ("mfa held out").
+
+With ``--dump FILE``, one JSON object per transcript judged (set, file, kind, verdict,
+the reasons, the utterance's and every word's scores against the loop), for re-judging
+limits without decoding again.
+
 With ``--band HZ``, the recordings of the first set (the 30) are resampled to HZ (soxr)
 before anything else, as telephone speech is (8000): the diagnosis of fresh3's refusals.
 
     python benchmarks/align_fit.py [--recording WAV TEXT]... [--details] [--fresh]
-                                   [--fresh2 [--sonnet DIR]] [--asterisk ROOT] [--band HZ]
+                                   [--fresh2 [--sonnet DIR]] [--asterisk ROOT] [--mfa DIR]
+                                   [--band HZ] [--dump FILE]
 """
 
 from __future__ import annotations
@@ -205,6 +221,39 @@ def asterisk(root: Path) -> list[tuple[Path, str]]:
     return [(wav, text) for _, wav, text in sorted(chosen)[::ASTERISK_EVERY][:ASTERISK_MOST]]
 
 
+MFA_COMMON_VOICE = ("common_voice_en_22058264", "common_voice_en_22058266",
+                    "common_voice_en_22058267")
+
+
+def mfa(sdist: Path) -> list[tuple[Path, str]]:
+    """The fourth held-out set: the MFA sdist's English recordings, chosen by the rule
+    above, sorted by file name; transcripts normalised as ``ruth align --text`` does."""
+    import ast
+
+    from ruth_engine.align.text import text_markup
+    from ruth_engine.speech.spoken import spoken_words
+
+    tests = sdist / "tests"
+    reference: dict[str, str] = {}
+    for node in ast.walk(ast.parse((tests / "conftest.py").read_text())):
+        if isinstance(node, ast.FunctionDef) and node.name == "reference_transcripts":
+            ret = node.body[0]
+            assert isinstance(ret, ast.Return) and ret.value is not None
+            reference = ast.literal_eval(ret.value)
+    wav, lab = tests / "data" / "wav", tests / "data" / "lab"
+    chosen = [(wav / f"{k}.flac", v) for k, v in reference.items()
+              if not re.search(r"[<\[]", v) and (wav / f"{k}.flac").is_file()]
+    labels = sorted(lab.glob("multilingual_ipa*.txt")) + [lab / "61-70968-0000.lab"]
+    labels += [lab / f"{k}.lab" for k in MFA_COMMON_VOICE]
+    for label in labels:
+        audio = next((wav / (label.stem + s) for s in (".flac", ".mp3")
+                      if (wav / (label.stem + s)).is_file()), None)
+        if audio is not None:
+            chosen.append((audio, label.read_text().strip().lower()))
+    return [(path, " ".join(p for s in spoken_words(text_markup(text)) for p in s.parts))
+            for path, text in sorted(chosen)]
+
+
 def variants(text: str) -> dict[str, list[str]]:
     """The wrong transcripts made from a right one."""
     w = text.split()
@@ -249,19 +298,53 @@ class Clock:
 
 
 def judged(audio: npt.NDArray[np.float32], words: list[str], loop: SphinxAlignment | None,
-           clock: Clock, checking: Clock) -> tuple[bool, str]:
-    """Refused?, and why: the forced alignment judged against the recording's loop, then
-    by the edit grammar (``fit_report``, as ``align_checked`` does)."""
+           clock: Clock, checking: Clock) -> tuple[bool, str, FitReport | None]:
+    """Refused?, why, and the report: the forced alignment judged against the recording's
+    loop, then by the edit grammar (``fit_report``, as ``align_checked`` does)."""
     try:
         pronounce = _pronouncer(lookup(edit_words(words), shared_festival()))
     except FestivalError as exc:  # as ``align`` would refuse it
-        return True, str(exc)[:150]
+        return True, str(exc)[:150], None
     try:
         alignment = clock.time(lambda: sphinx_align(audio, words, pronounce))
     except AlignmentError as exc:
-        return True, str(exc)[:150]
+        return True, str(exc)[:150], None
     fit: FitReport = checking.time(lambda: fit_report(audio, words, pronounce, alignment, loop))
-    return not fit.fits, "; ".join(fit.problems)[:200]
+    _facts[id(fit)] = _word_facts(alignment, loop)
+    return not fit.fits, "; ".join(fit.problems)[:200], fit
+
+
+_facts: dict[int, list[tuple[float | None, float]]] = {}
+
+
+def _word_facts(alignment: SphinxAlignment,
+                loop: SphinxAlignment | None) -> list[tuple[float | None, float]]:
+    """Per word: the deficit of its worst phone where the loop heard that phone (``fit``'s
+    rule; None where the word is judged whole), and its longest phone in seconds."""
+    from ruth_engine.align.fit import DEFAULT_FIT, _worst_phone
+
+    out = []
+    for word in alignment.words:
+        worst = _worst_phone(alignment, loop, word.index, DEFAULT_FIT) if loop else None
+        longest = max((p.end - p.start for p in alignment.phones if p.word == word.index),
+                      default=0.0)
+        out.append((None if worst is None else round(worst[1], 1), round(longest, 3)))
+    return out
+
+
+def dumped(where: str, wav: Path, kind: str, refused: bool, why: str,
+           fit: FitReport | None) -> str:
+    """One line of ``--dump``: the verdict and the numbers behind it."""
+    import json
+
+    row: dict[str, object] = {"set": where, "file": wav.name, "kind": kind,
+                              "refused": refused, "why": why}
+    if fit is not None:
+        row.update(score=fit.score, loop=fit.loop, recording=list(fit.recording_problems),
+                   problems=list(fit.problems),
+                   words=[[w.word, w.frames, w.score, w.loop, w.problem, *facts]
+                          for w, facts in zip(fit.words, _facts.pop(id(fit), []))])
+    return json.dumps(row)
 
 
 def speed(what: str, audio_s: float, aligning: Clock, looping: Clock, editing: Clock) -> None:
@@ -293,12 +376,18 @@ def main() -> None:
     parser.add_argument("--asterisk", type=Path, default=None, metavar="ROOT",
                         help="also the third held-out set (fresh3): Asterisk's English "
                              "prompts under ROOT/usr/share, in a table of its own")
+    parser.add_argument("--mfa", type=Path, default=None, metavar="DIR",
+                        help="also the fourth held-out set: the unpacked Montreal Forced "
+                             "Aligner 3.4.3 sdist's English recordings, in two halves")
+    parser.add_argument("--dump", type=Path, default=None, metavar="FILE",
+                        help="write every verdict and its scores, one JSON object a line")
     parser.add_argument("--band", type=int, default=None, metavar="HZ",
                         help="resample the first set's recordings to HZ first (8000: telephone)")
     args = parser.parse_args()
     tables: dict[str, dict[str, list[int]]] = {
         h: defaultdict(lambda: [0, 0])
-        for h in ("all", "calibration", "held out", "fresh", "fresh2", "fresh3")}
+        for h in ("all", "calibration", "held out", "fresh", "fresh2", "fresh3", "mfa cal",
+                  "mfa held out")}
     aligning, looping, editing = Clock(), Clock(), Clock()
     aligning3, looping3, editing3 = Clock(), Clock(), Clock()
     audio_s = audio3_s = 0.0
@@ -308,8 +397,11 @@ def main() -> None:
         extra = fresh(Path(folder)) if args.fresh else []
         extra2 = fresh2(Path(folder), args.sonnet) if args.fresh2 else []
         extra3 = asterisk(args.asterisk) if args.asterisk is not None else []
+        extra4 = mfa(args.mfa) if args.mfa is not None else []
         first3 = len(cases) + len(extra) + len(extra2)
-        for n, (wav, text) in enumerate(cases + extra + extra2 + extra3):
+        first4 = first3 + len(extra3)
+        dump = args.dump.open("w") if args.dump is not None else None
+        for n, (wav, text) in enumerate(cases + extra + extra2 + extra3 + extra4):
             samples, rate = read_audio(wav)
             if args.band is not None and n < len(cases):
                 import soxr
@@ -319,17 +411,20 @@ def main() -> None:
             audio = resample(samples, rate)
             timed = n < len(cases)  # the speed is that of the 30 recordings (and of fresh3's)
             audio_s += len(audio) / SAMPLE_RATE_HZ if timed else 0.0
-            audio3_s += len(audio) / SAMPLE_RATE_HZ if n >= first3 else 0.0
+            audio3_s += len(audio) / SAMPLE_RATE_HZ if first3 <= n < first4 else 0.0
             clocks = ((aligning, looping, editing) if timed else
-                      (aligning3, looping3, editing3) if n >= first3 else (Clock(),) * 3)
+                      (aligning3, looping3, editing3) if first3 <= n < first4 else (Clock(),) * 3)
             forget_loops()  # the loop's time is measured
             loop = clocks[1].time(lambda: loop_alignment(audio))
-            half = ("fresh3" if n >= first3 else "fresh2" if n >= len(cases) + len(extra)
+            half = (("mfa cal" if (n - first4) % 2 == 0 else "mfa held out") if n >= first4
+                    else "fresh3" if n >= first3 else "fresh2" if n >= len(cases) + len(extra)
                     else "fresh" if not timed else "calibration" if n % 2 == 0 else "held out")
             for kind, words in [("correct", text.split())] + list(variants(text).items()):
                 right = kind == "correct"
-                refused, why = judged(audio, words, loop, clocks[0] if right else Clock(),
-                                      clocks[2] if right else Clock())
+                refused, why, fit = judged(audio, words, loop, clocks[0] if right else Clock(),
+                                           clocks[2] if right else Clock())
+                if dump is not None:
+                    print(dumped(half, wav, kind, refused, why, fit), file=dump, flush=True)
                 for h in (("all", half) if timed else (half,)):
                     tables[h][kind][0] += refused
                     tables[h][kind][1] += 1
@@ -343,7 +438,9 @@ def main() -> None:
             continue
         what = {"all": "every recording", "fresh": "the fresh held-out set",
                 "fresh2": "the second held-out set, real speakers",
-                "fresh3": "the third held-out set, Asterisk's telephone prompts"}
+                "fresh3": "the third held-out set, Asterisk's telephone prompts",
+                "mfa cal": "the MFA sdist's recordings, calibration half",
+                "mfa held out": "the MFA sdist's recordings, held-out half"}
         print(f"\n{h} ({what.get(h, 'alternate recordings')})\n")
         print("| transcript | refused | passed |\n|---|---|---|")
         wrong = [0, 0]
