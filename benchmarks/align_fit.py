@@ -8,7 +8,8 @@ slt, made here), and any ``--recording WAV "transcript"`` (repeatable; e.g. pars
 the_north_wind_and_the_sun.wav, a British speaker). Each wrong transcript is made from
 the right one by a fixed rule (below), so the table is the same on every run.
 
-The table is printed for every recording and for two halves (alternate recordings in the
+"flagged": aligned, but with a doubt (``FitReport.doubts``: a warning, and the word's
+``fit`` in the schedule). The table is printed for every recording and for two halves (alternate recordings in the
 order above: the calibration half and the held-out half), so that limits fitted to one
 half can be judged on the other. The phone loop does not depend on the transcript, so it
 is decoded once per recording here (``align()`` decodes it on every call); the verdicts are
@@ -342,6 +343,7 @@ def dumped(where: str, wav: Path, kind: str, refused: bool, why: str,
     if fit is not None:
         row.update(score=fit.score, loop=fit.loop, recording=list(fit.recording_problems),
                    problems=list(fit.problems),
+                   doubts=list(fit.doubts),
                    words=[[w.word, w.frames, w.score, w.loop, w.problem, *facts]
                           for w, facts in zip(fit.words, _facts.pop(id(fit), []))])
     return json.dumps(row)
@@ -385,7 +387,7 @@ def main() -> None:
                         help="resample the first set's recordings to HZ first (8000: telephone)")
     args = parser.parse_args()
     tables: dict[str, dict[str, list[int]]] = {
-        h: defaultdict(lambda: [0, 0])
+        h: defaultdict(lambda: [0, 0, 0])
         for h in ("all", "calibration", "held out", "fresh", "fresh2", "fresh3", "mfa cal",
                   "mfa held out")}
     aligning, looping, editing = Clock(), Clock(), Clock()
@@ -425,11 +427,15 @@ def main() -> None:
                                            clocks[2] if right else Clock())
                 if dump is not None:
                     print(dumped(half, wav, kind, refused, why, fit), file=dump, flush=True)
+                doubted = not refused and fit is not None and bool(fit.doubts)
                 for h in (("all", half) if timed else (half,)):
                     tables[h][kind][0] += refused
                     tables[h][kind][1] += 1
-                if args.details or refused == (kind == "correct"):  # the table's errors
-                    print(f"{wav.name:48s} {kind:16s} {'REFUSED' if refused else 'passed '} {why}")
+                    tables[h][kind][2] += doubted
+                if args.details or refused == (kind == "correct") or doubted:  # the errors
+                    verdict = "REFUSED" if refused else "flagged" if doubted else "passed "
+                    print(f"{wav.name:48s} {kind:16s} {verdict} "
+                          f"{why if refused else '; '.join(fit.doubts)[:200] if fit else ''}")
     speed(f"{len(cases)} recordings", audio_s, aligning, looping, editing)
     if extra3:
         speed(f"fresh3, {len(extra3)} recordings", audio3_s, aligning3, looping3, editing3)
@@ -442,16 +448,15 @@ def main() -> None:
                 "mfa cal": "the MFA sdist's recordings, calibration half",
                 "mfa held out": "the MFA sdist's recordings, held-out half"}
         print(f"\n{h} ({what.get(h, 'alternate recordings')})\n")
-        print("| transcript | refused | passed |\n|---|---|---|")
-        wrong = [0, 0]
+        print("| transcript | refused | flagged | passed |\n|---|---|---|---|")
+        wrong = [0, 0, 0]
         for kind in KINDS:
-            caught, total = table[kind]
-            print(f"| {kind} | {caught} | {total - caught} |")
+            caught, total, doubted = table[kind]
+            print(f"| {kind} | {caught} | {doubted} | {total - caught - doubted} |")
             if kind != "correct":
-                wrong[0] += caught
-                wrong[1] += total
+                wrong = [wrong[0] + caught, wrong[1] + total, wrong[2] + doubted]
         print(f"| **all wrong ones** | **{wrong[0]} ({100 * wrong[0] / max(wrong[1], 1):.0f}%)** | "
-              f"{wrong[1] - wrong[0]} |")
+              f"{wrong[2]} | {wrong[1] - wrong[0] - wrong[2]} |")
 
 
 if __name__ == "__main__":

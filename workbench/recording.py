@@ -164,7 +164,8 @@ class RecordingSource:
         if plain:
             markup = with_pause_tones(markup, aligned)
         marked = markup
-        if report is not None and report.problems:  # the coder chose to go on with them
+        # The coder chose to go on with words that did not fit, or some may not (doubts).
+        if report is not None and (report.problems or report.doubts):
             marked, _ = marked_misfits(markup, Aligned(aligned, report), self.path.name)
         schedule = derive_schedule(marked, with_prosody(markup, aligned), self.path.name)
         return Loaded(schedule, audio.samples, audio.rate_hz, audio.pitch, markup)

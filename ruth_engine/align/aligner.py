@@ -119,8 +119,14 @@ def fit_report(audio: npt.NDArray[np.float32], words: Sequence[str],
     if limits.edit_penalty is None:
         return report
     edits = transcript_edits(audio, words, pronounce, limits.edit_penalty, loop,
-                             limits.edit_heard_penalty, alignment)
-    return with_edits(report, [(e.index, e.message) for e in edits])
+                             limits.edit_heard_penalty, alignment, limits.filler_penalty)
+    # A word the edit brings in, held longer than such words are said, is a drawn-out sound
+    # or a hesitation as likely as a word the transcript lacks: a doubt, not a refusal.
+    held = [e for e in edits if e.longest_s > limits.edit_longest_word_s]
+    return with_edits(report, [(e.index, e.message) for e in edits if e not in held],
+                      [(e.index, f"{e.message}, though it lasts {e.longest_s:.2f} s, longer "
+                                 f"than such a word is said (a drawn-out sound or a "
+                                 f"hesitation?)") for e in held])
 
 
 def _pronouncer(lexicon: dict[str, Pronunciation]) -> Callable[[list[str]], dict[str, str]]:

@@ -90,7 +90,7 @@ def aligned_files(audio: Path, markup: Markup, plain: bool, rules: Rules,
         raise AlignmentError(f"{audio}: {exc}" + (f" ({note})" if note else "")) from exc
     utterance = aligned.utterance
     warnings: list[str] = []
-    if aligned.fit is not None and aligned.fit.problems:
+    if aligned.fit is not None and (aligned.fit.problems or aligned.fit.doubts):
         markup, warnings = marked_misfits(markup, aligned, str(audio))
     if plain:
         markup = with_pause_tones(markup, utterance)
@@ -107,16 +107,21 @@ FIT_ATTRIBUTE = "fit"
 
 
 def marked_misfits(markup: Markup, aligned: Aligned, source: str) -> tuple[Markup, list[str]]:
-    """``markup`` with a ``fit`` attribute on each word that did not fit, and the warnings."""
+    """``markup`` with a ``fit`` attribute on each word that did not fit (with ``--force``)
+    or may not fit (a doubt, :attr:`.fit.FitReport.doubts`: aligned all the same), and the
+    warnings."""
     report: FitReport | None = aligned.fit
     if report is None:
         return markup, []
     words = list(markup.words)
     warnings = [f"{source}: aligned with --force although {p}" for p in report.recording_problems]
+    warnings += [f"{source}: the transcript may not fit: {p}" for p in report.recording_doubts]
     spoken = _spoken_owner(markup)
-    for fit in report.misfits:
+    for fit in report.misfits + report.doubtful:
         owner = spoken[fit.index] if fit.index < len(spoken) else fit.index
-        note = f"does not fit at {fit.start:.2f}-{fit.end:.2f} s: {fit.problem}"
+        note = (f"does not fit at {fit.start:.2f}-{fit.end:.2f} s: {fit.problem}"
+                if fit.problem is not None else
+                f"may not fit at {fit.start:.2f}-{fit.end:.2f} s: {fit.doubt}")
         kept = tuple(a for a in words[owner].attributes if a.name != FIT_ATTRIBUTE)
         words[owner] = replace(words[owner], attributes=kept + (Attribute(FIT_ATTRIBUTE, note),))
         warnings.append(f"{source}: word {owner + 1} {words[owner].text!r} {note}")

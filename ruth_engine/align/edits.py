@@ -50,6 +50,21 @@ from ruth_engine.align.sphinx import (SAMPLE_RATE_HZ, Said, SphinxAlignment, Sph
 
 DEFAULT_PENALTY = 1e-25
 HEARD_PENALTY = 1e-12  # an edit at this cost stands where the phone loop heard it
+# Hesitations and breaths that speakers add and transcripts leave out: the grammar may say
+# one anywhere at this probability, and that is no edit of the transcript. Without them a
+# hesitation, a breath or a lengthened sound was explained by a short function word ("an",
+# "of", "a") that one loop phone corroborated, and right transcripts of real speakers were
+# refused (the MFA set, docs/alignment.md).
+FILLER_PENALTY = 1e-8
+FILLER_PREFIX = "ruthfiller"  # a grammar word spelt so is a filler; no English word is
+# Five phones each, so at least 150 ms (three 10 ms states a phone): a hesitation is held
+# longer than a reduced "a" or "an" is said (30-100 ms where the calibration's transcripts
+# left one out), so the filler explains a hesitation and not a word the transcript lacks.
+# With one-phone fillers ("uh" AH, "um" AH M) two "a"s dropped from the 30 recordings
+# passed as hesitations (docs/alignment.md).
+FILLERS = {"uh": "AH AH AH AH AH", "um": "AH AH AH M M", "hm": "HH M M M M"}
+# A transcript's own word of these is a hesitation, not a word of the language.
+HESITATIONS = frozenset({"uh", "um", "hm", "hmm", "er", "erm", "ah", "mm", "uhm", "eh"})
 HEARD_MARGIN_S = 0.02  # the loop's phones this close to an added word's span count
 REDUCED = "AH"  # the reduced vowel: any vowel of the loop corroborates it
 VOWELS = frozenset("AA AE AH AO AW AY EH ER EY IH IY OW OY UH UW".split())
@@ -129,21 +144,30 @@ class Edit:
     heard: tuple[Said, ...] = ()  # the words the edit brings in (none for a word left out)
     added: bool = False  # the words are added (else they replace the transcript's)
 
+    @property
+    def longest_s(self) -> float:
+        """How long the longest word it brings in lasts (0 for a word left out)."""
+        return max((s.end - s.start for s in self.heard), default=0.0)
+
 
 def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
                      pronounce: Callable[[list[str]], dict[str, str]],
                      penalty: float = DEFAULT_PENALTY, loop: SphinxAlignment | None = None,
                      heard_penalty: float | None = HEARD_PENALTY,
-                     alignment: SphinxAlignment | None = None) -> list[Edit]:
+                     alignment: SphinxAlignment | None = None,
+                     filler_penalty: float | None = FILLER_PENALTY) -> list[Edit]:
     """The edits of ``words`` that the recording (16 kHz) supports; [] where none (or where
     the grammar found no path: then the phone loop's check stands alone). ``loop``: the
     phone loop's alignment of the same audio, which corroborates the edits taken at
     ``heard_penalty`` (None: only the edits taken at ``penalty``). ``alignment``: the
     transcript's own, which accounts for some of what the loop heard (:func:`_accounted`):
-    a phone of the transcript said with an accent is no word added to it."""
+    a phone of the transcript said with an accent is no word added to it. ``filler_penalty``:
+    the probability of a filler (:data:`FILLERS`) anywhere (None: none)."""
     duration = len(samples) / SAMPLE_RATE_HZ
+    pronounce = _with_fillers(pronounce)
     if heard_penalty is not None and loop is not None:
-        said = decode_grammar(samples, len(words), _grammar(words, heard_penalty), pronounce)
+        said = _spoken(decode_grammar(samples, len(words),
+                                      _grammar(words, heard_penalty, filler_penalty), pronounce))
         if said is not None:
             found = _differences(list(words), said)
             if not found:
@@ -155,7 +179,8 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
                      if (why := _corroborated(e, loop, spoken, duration, alignment)) is not None]
             if heard:
                 return heard
-    said = decode_grammar(samples, len(words), _grammar(words, penalty), pronounce)
+    said = _spoken(decode_grammar(samples, len(words), _grammar(words, penalty, filler_penalty),
+                                  pronounce))
     found = [] if not said else _differences(list(words), said)
     if not found or loop is None or alignment is None:
         return found
@@ -163,8 +188,23 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
     return [e for e in found if not _accent_only(e, loop, spoken, alignment)]
 
 
-def _grammar(words: Sequence[str],
-             penalty: float) -> list[tuple[int, int, float] | tuple[int, int, float, str]]:
+def _with_fillers(pronounce: Callable[[list[str]], dict[str, str]]
+                  ) -> Callable[[list[str]], dict[str, str]]:
+    def said(missing: list[str]) -> dict[str, str]:
+        fillers = {w: FILLERS[w[len(FILLER_PREFIX):]] for w in missing
+                   if w.startswith(FILLER_PREFIX)}
+        rest = [w for w in missing if w not in fillers]
+        return {**fillers, **(pronounce(rest) if rest else {})}
+    return said
+
+
+def _spoken(said: list[Said] | None) -> list[Said] | None:
+    """The words said, without the grammar's fillers (no edit of the transcript)."""
+    return None if said is None else [s for s in said if not s.word.startswith(FILLER_PREFIX)]
+
+
+def _grammar(words: Sequence[str], penalty: float, filler_penalty: float | None = None
+             ) -> list[tuple[int, int, float] | tuple[int, int, float, str]]:
     n = len(words)
     keep = 1.0 - penalty
     transitions: list[tuple[int, int, float] | tuple[int, int, float, str]] = []
@@ -174,6 +214,8 @@ def _grammar(words: Sequence[str],
         transitions += [(i, i + 1, penalty, a) for a in alternatives(w)]
     for i in range(n + 1):
         transitions += [(i, i, penalty, f) for f in INSERTABLE]
+        if filler_penalty is not None:
+            transitions += [(i, i, filler_penalty, FILLER_PREFIX + f) for f in FILLERS]
     return transitions
 
 

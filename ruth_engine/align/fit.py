@@ -39,6 +39,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+from ruth_engine.align.edits import HESITATIONS
 from ruth_engine.align.errors import AlignmentError
 from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
 
@@ -47,20 +48,33 @@ from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
 class FitThresholds:
     utterance: float = -3.0  # least score per frame over the recording, against the loop
     word: float = -55.0  # least score per frame of a word, against the loop
-    word_total: float = -500.0  # least score of a word's frames together, against the loop
+    word_total: float = -600.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
     # A word of this many phones or more is judged on its frames together without its worst
     # phone where the loop heard that phone there too (one triphone the voice does not match
     # cannot refuse a right word).
     spread_min_phones: int = 3
     squeezed_word: float = -30.0  # least score per frame of a word at its fewest frames
-    longest_phone_s: float = 1.0  # no spoken phone lasts longer
+    longest_phone_s: float = 3.5  # no spoken phone lasts longer
     fallback_utterance: float = -18.0  # absolute, where no loop could be decoded
     fallback_word: float = -60.0
     # The probability of one edit in the grammar of :mod:`.edits` (None: no such check),
     # and the milder one at which an edit stands where the phone loop heard it (None: none).
     edit_penalty: float | None = 1e-25
     edit_heard_penalty: float | None = 1e-12
+    # The probability of a hesitation or breath anywhere in that grammar, no edit (None: none).
+    filler_penalty: float | None = 1e-8
+    # A transcript's hesitations ("uh", "um") are judged by none of the word limits and may
+    # last any time: a hesitation is as long and as unlike a word as the speaker makes it.
+    judge_hesitations: bool = False
+    # Doubts: a word past these limits (but within those above) is aligned all the same and
+    # marked as perhaps not fitting (a warning, and the word's ``fit`` in the schedule): the
+    # evidence that refused right transcripts of real speakers (a word 500-600 worse in all,
+    # a phone held 1-3.5 s, an edit bringing in a word held longer than a function word is
+    # said) and caught few wrong ones (docs/alignment.md, the MFA set).
+    doubt_word_total: float = -500.0
+    doubt_longest_phone_s: float = 1.0
+    edit_longest_word_s: float = 0.6  # an edit bringing in a word held longer is a doubt
 
 
 DEFAULT_FIT = FitThresholds()
@@ -76,6 +90,7 @@ class WordFit:
     score: float  # the transcript's score per frame over the word's frames
     loop: float | None  # the phone loop's score per frame over the same frames
     problem: str | None  # why the word does not fit; None where it does
+    doubt: str | None = None  # why it may not fit (aligned all the same); None where none
 
     @property
     def relative(self) -> float | None:
@@ -89,6 +104,7 @@ class FitReport:
     words: tuple[WordFit, ...]
     recording_problems: tuple[str, ...]  # reasons to refuse that are not one word's
     labels: tuple[str, ...] = ()  # "word 3 'the' at 0.63-0.72 s", one per word
+    recording_doubts: tuple[str, ...] = ()  # reasons to doubt that are not one word's
 
     @property
     def problems(self) -> tuple[str, ...]:
@@ -98,8 +114,19 @@ class FitReport:
             if w.problem is not None)
 
     @property
+    def doubts(self) -> tuple[str, ...]:
+        """Every reason to doubt (not to refuse): the recording's, then each word's."""
+        return self.recording_doubts + tuple(
+            f"{label} {w.doubt}" for label, w in zip(self.labels, self.words)
+            if w.doubt is not None)
+
+    @property
     def fits(self) -> bool:
         return not self.problems
+
+    @property
+    def doubtful(self) -> tuple[WordFit, ...]:
+        return tuple(w for w in self.words if w.doubt is not None and w.problem is None)
 
     @property
     def misfits(self) -> tuple[WordFit, ...]:
@@ -131,18 +158,33 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
         own = sum(scores[a:b]) / max(word.frames, 1)
         other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
         worst = _worst_phone(alignment, loop, word.index, limits) if loop is not None else None
-        problem = _word_problem(word, own, other, limits, worst)
+        hesitation = words[word.index] in HESITATIONS and not limits.judge_hesitations
+        problem = None if hesitation else _word_problem(word, own, other, limits, worst)
+        doubt = (None if hesitation or problem is not None else
+                 _word_problem(word, own, other, _doubting(limits), worst))
         labels.append(f"word {word.index + 1} {words[word.index]!r} at "
                       f"{word.start:.2f}-{word.end:.2f} s")
         fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
-                            round(own, 2), None if other is None else round(other, 2), problem))
+                            round(own, 2), None if other is None else round(other, 2), problem,
+                            doubt))
+    doubts: list[str] = []
     for phone in alignment.phones:
-        if phone.word is not None and phone.end - phone.start > limits.longest_phone_s:
-            problems.append(f"phone {phone.phone!r} of {words[phone.word]!r} would last "
-                            f"{phone.end - phone.start:.2f} s (at most "
-                            f"{limits.longest_phone_s:.1f} s is plausible)")
+        held = phone.end - phone.start
+        if (phone.word is None or held <= limits.doubt_longest_phone_s
+                or (words[phone.word] in HESITATIONS and not limits.judge_hesitations)):
+            continue
+        limit = max(limits.longest_phone_s, limits.doubt_longest_phone_s)
+        (problems if held > limit else doubts).append(
+            f"phone {phone.phone!r} of {words[phone.word]!r} would last {held:.2f} s (at most "
+            f"{limit if held > limit else limits.doubt_longest_phone_s:.1f} s is plausible)")
     return FitReport(round(total, 2), None if loop_total is None else round(loop_total, 2),
-                     tuple(fits), tuple(problems), tuple(labels))
+                     tuple(fits), tuple(problems), tuple(labels), tuple(doubts))
+
+
+def _doubting(limits: FitThresholds) -> FitThresholds:
+    """The limits past which a word is doubted (not refused): the word's frames together
+    at ``doubt_word_total``, every other limit as for a refusal."""
+    return replace(limits, word_total=max(limits.word_total, limits.doubt_word_total))
 
 
 def _worst_phone(alignment: SphinxAlignment, loop: SphinxAlignment, index: int,
@@ -198,9 +240,11 @@ def _word_problem(word: SphinxWord, own: float, loop: float | None,
     return None
 
 
-def with_edits(report: FitReport, edits: Sequence[tuple[int, str]]) -> FitReport:
-    """``report`` with each edit (word index, why) of :mod:`.edits` named on its word."""
-    if not edits:
+def with_edits(report: FitReport, edits: Sequence[tuple[int, str]],
+               doubts: Sequence[tuple[int, str]] = ()) -> FitReport:
+    """``report`` with each edit (word index, why) of :mod:`.edits` named on its word as a
+    problem, and each of ``doubts`` as a doubt."""
+    if not edits and not doubts:
         return report
     words = list(report.words)
     for index, why in edits:
@@ -208,6 +252,10 @@ def with_edits(report: FitReport, edits: Sequence[tuple[int, str]]) -> FitReport
             if w.index == index:
                 problem = why if w.problem is None else f"{w.problem}; {why}"
                 words[k] = replace(w, problem=problem)
+    for index, why in doubts:
+        for k, w in enumerate(words):
+            if w.index == index:
+                words[k] = replace(w, doubt=why if w.doubt is None else f"{w.doubt}; {why}")
     return replace(report, words=tuple(words))
 
 

@@ -350,3 +350,98 @@ def test_a_word_with_an_apostrophe_festival_cannot_say_is_its_stem_or_its_letter
     assert sphinx_phones(said["feed'st"]) == "F IY D S T"
     with pytest.raises(Exception, match="no pronunciation for \\[\"o'zzz\"\\]"):
         lookup(["o'zzz"], Festival())  # type: ignore[arg-type]
+
+
+def test_a_hesitation_the_edit_grammar_hears_is_no_edit_of_the_transcript() -> None:
+    from ruth_engine.align.edits import (FILLER_PREFIX, FILLERS, _differences, _grammar,
+                                         _spoken, _with_fillers)
+    from ruth_engine.align.sphinx import Said
+
+    words = ["montreal", "forced", "aligner"]
+    fillers = [t for t in _grammar(words, 1e-12, 1e-8) if len(t) == 4 and t[3].startswith(FILLER_PREFIX)]
+    # Every filler, at every state (before, between and after the words), at its own cost.
+    assert sorted((t[0], t[3]) for t in fillers) == sorted(
+        (i, FILLER_PREFIX + f) for i in range(len(words) + 1) for f in FILLERS)
+    assert {t[2] for t in fillers} == {1e-8}
+    assert not [t for t in _grammar(words, 1e-12) if len(t) == 4 and t[3].startswith(FILLER_PREFIX)]
+    # An "um" between two words is no word added; an "a" there is.
+    heard = [Said("montreal", 0.1, 0.6), Said(FILLER_PREFIX + "um", 0.6, 1.1),
+             Said("forced", 1.1, 1.5), Said("aligner", 1.5, 2.0)]
+    assert _differences(words, _spoken(heard) or []) == []
+    added = _differences(words, _spoken(heard[:1] + [Said("a", 0.6, 1.1)] + heard[2:]) or [])
+    assert [e.index for e in added] == [1] and "preceded by 'a'" in added[0].message
+    assert _spoken(None) is None
+    # The fillers are said by their own phones; other words are asked of the lexicon.
+    asked: list[list[str]] = []
+    said = _with_fillers(lambda missing: asked.append(missing) or {w: "L EH JH ER" for w in missing})
+    assert said([FILLER_PREFIX + "um", "ledger"]) == {FILLER_PREFIX + "um": "AH AH AH M M",
+                                                       "ledger": "L EH JH ER"}
+    # At least 150 ms each (five phones of three 10 ms states): longer than a reduced "a".
+    assert all(len(phones.split()) == 5 for phones in FILLERS.values())
+    assert asked == [["ledger"]]
+
+
+def test_a_hesitation_of_the_transcript_may_last_any_time_and_is_not_judged_as_a_word() -> None:
+    # "uh" held for 1.5 s and scoring far below the loop: a hesitation lasts as long and is
+    # as unlike the model's vowel as the speaker makes it (MFA's mfa_uh.flac: 1.24 s).
+    phones = _phones([("pau", 0.0, 0.1, None), ("dh", 0.1, 0.2, 0), ("ey", 0.2, 0.3, 0),
+                      ("ah", 0.3, 1.8, 1), ("ih", 1.8, 1.9, 2), ("t", 1.9, 2.0, 2)])
+    phones = tuple(replace(p, first_frame=int(round(p.start * 100)),
+                           frames=int(round((p.end - p.start) * 100))) for p in phones)
+    words = (SphinxWord(0, 0.1, 0.3, 0, 20, 10), SphinxWord(1, 0.3, 1.8, 0, 150, 30),
+             SphinxWord(2, 1.8, 2.0, 0, 20, 180))
+    scores = [-20.0] * 30 + [-40.0] * 150 + [-20.0] * 20
+    alignment = SphinxAlignment(words, phones, -30.0, True, tuple(scores))
+    loop = SphinxAlignment((), (), -20.0, True, tuple([-20.0] * 200))
+    held = assess_fit(alignment, loop, ["they", "uh", "it"])
+    assert held.words[1].problem is None and held.words[1].doubt is None
+    assert not [p for p in held.recording_problems + held.doubts if "would last" in p]
+    # The same phone as a word of the language: far below the loop, and held long enough to
+    # doubt (1-3.5 s: a drawn-out sound, MFA's mfa_long.flac, or a word the transcript lacks).
+    word = assess_fit(alignment, loop, ["they", "a", "it"])
+    assert word.words[1].problem is not None and "3000 worse in all" in word.words[1].problem
+    assert word.recording_doubts == ("phone 'ah' of 'a' would last 1.50 s (at most 1.0 s is "
+                                     "plausible)",)
+    assert not [p for p in word.recording_problems if "would last" in p]
+    strict = assess_fit(alignment, loop, ["they", "a", "it"], FitThresholds(longest_phone_s=1.2))
+    assert [p for p in strict.recording_problems if "'a' would last 1.50 s (at most 1.2 s" in p]
+    judged = assess_fit(alignment, loop, ["they", "uh", "it"], FitThresholds(judge_hesitations=True))
+    assert judged.words[1].problem is not None
+
+
+def test_a_word_a_little_past_the_limit_in_all_is_doubted_not_refused() -> None:
+    loop = _with_scores(ALIGNMENT, [-20.0] * 160)
+
+    def worse_in_all(total: float) -> SphinxAlignment:  # "discovered": 60 frames
+        return _with_scores(ALIGNMENT, [-20.0] * 30 + [-20.0 + total / 60] * 60 + [-20.0] * 70)
+
+    words = ["they", "discovered", "it"]
+    limits = FitThresholds(utterance=-10.0)  # 160 frames: the recording 3.4 worse per frame
+    doubted = assess_fit(worse_in_all(-550.0), loop, words, limits)  # 500-600 worse: a doubt
+    assert doubted.fits and [w.index for w in doubted.doubtful] == [1]
+    assert doubted.doubts == ("word 2 'discovered' at 0.30-0.90 s scores -29.2 per frame, the "
+                              "free phone loop -20.0 over the same 0.60 s: 550 worse in all "
+                              "(limit 500)",)
+    refused = assess_fit(worse_in_all(-650.0), loop, words, limits)
+    assert not refused.fits and not refused.doubts and "(limit 600)" in refused.problems[0]
+    assert not assess_fit(worse_in_all(-450.0), loop, words, limits).doubts
+
+
+def test_a_doubted_word_is_marked_and_warned_of_though_the_transcript_is_aligned() -> None:
+    from typing import Any, cast
+
+    from ruth_engine.align.aligner import Aligned
+    from ruth_engine.align.command import FIT_ATTRIBUTE, marked_misfits
+    from ruth_engine.align.fit import with_edits
+
+    loop = _with_scores(ALIGNMENT, [-20.0] * 160)
+    report = assess_fit(_with_scores(ALIGNMENT, [-21.0] * 160), loop, ["they", "discovered", "it"])
+    report = with_edits(report, [], [(2, "is followed by 'a' at 1.50-2.30 s, though it lasts "
+                                        "0.80 s")])
+    assert report.fits and report.doubts and not report.problems
+    markup = Markup((Word("they"), Word("discovered"), Word("it")))
+    marked, warnings = marked_misfits(markup, Aligned(cast(Any, None), report), "x.wav")
+    assert warnings == ["x.wav: word 3 'it' may not fit at 1.30-1.50 s: is followed by 'a' at "
+                        "1.50-2.30 s, though it lasts 0.80 s"]
+    fits = [w.value(FIT_ATTRIBUTE) for w in marked.words]
+    assert fits[:2] == [None, None] and (fits[2] or "").startswith("may not fit at 1.30-1.50 s")
