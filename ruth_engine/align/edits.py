@@ -11,7 +11,10 @@ also decoded through a grammar that allows, at every place, small edits of it:
   pronouns, prepositions, conjunctions, auxiliaries).
 
 Every edit costs a probability in the grammar (against 1 for the transcript's own word), so
-the decoder takes one only where the audio is explained far better by it. Two strengths:
+the decoder takes one only where the audio is explained far better by it. A hesitation
+(:data:`FILLERS`: "uh", "um", "hm", held 150 ms at least) may come anywhere at
+:data:`FILLER_PENALTY`, and is no edit: speakers hesitate where no transcript writes it.
+Two strengths:
 
 - **heard** (``heard_penalty``, 1e-12): an edit the grammar takes at this milder cost stands
   only where the free phone loop (:mod:`.loop`, the same audio with no transcript)

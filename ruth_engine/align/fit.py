@@ -30,7 +30,13 @@ A transcript is refused when, against the loop,
   words, which the loop's scores cannot judge;
 
 the limits were calibrated on real and synthetic speech, right and wrong transcripts
-(docs/alignment.md, ``benchmarks/align_fit.py``). Where the loop could not be decoded at
+(docs/alignment.md, ``benchmarks/align_fit.py``). Weaker evidence, which refused right
+transcripts of real speakers and caught few wrong ones, is a *doubt* (:attr:`FitReport.doubts`):
+the transcript is aligned, and the word marked as perhaps not fitting (a word past
+``doubt_word_total`` but within ``word_total``, a phone held past ``doubt_longest_phone_s``
+but within ``longest_phone_s``, an edit bringing in a word held past
+``edit_longest_word_s``). A transcript's own hesitations (:data:`.edits.HESITATIONS`) are
+judged by no word limit. Where the loop could not be decoded at
 all, absolute limits (``fallback_*``, scores against the best senone of each frame) stand in.
 """
 
@@ -263,8 +269,11 @@ def check_fit(report: FitReport, source: str, rate_hz: int | None = None) -> Non
     """Raise AlignmentError, with the numbers, if the transcript does not fit; a recording
     sampled at ``rate_hz`` below the model's 16 kHz is named as the likely cause."""
     if report.problems:
+        doubts = report.doubts  # a word with a problem has no doubt
         raise AlignmentError(f"{source}: the transcript does not fit the recording: "
                              + "; ".join(report.problems)
+                             + (f"; and doubted (evidence too weak alone to refuse on): "
+                                + "; ".join(doubts) if doubts else "")
                              + (narrow_band_note(rate_hz) if rate_hz is not None else "")
                              + " (--force aligns anyway and marks the words)")
 

@@ -178,3 +178,20 @@ def test_a_phone_said_as_its_near_phone_is_not_a_word_added(festival: FestivalPr
     for wrong in ("near door", "near the the door"):
         with pytest.raises(AlignmentError, match="does not fit"):
             align(wav, text.replace("near the door", wrong).split(), festival)
+
+
+def test_a_sound_after_the_last_word_is_a_hesitation_not_a_function_word(
+        festival: FestivalProcess) -> None:
+    """Common Voice clip common_voice_en_22058266 (Mozilla Common Voice, CC0 1.0; as shipped
+    in the Montreal Forced Aligner 3.4.3 sdist's tests/data/wav): "fire fox", one speaker,
+    with a vowel-like sound after the last word. Without the grammar's hesitations the edit
+    grammar heard "fox and" (the loop's 'ah' there) and refused this right transcript."""
+    from ruth_engine.align.fit import FitThresholds
+
+    wav = DATA / "common_voice_en_22058266.mp3"
+    assert [w.text for w in align(wav, ["fire", "fox"], festival).words] == ["fire", "fox"]
+    with pytest.raises(AlignmentError, match=r"word 2 'fox' at .* is followed by 'and'"):
+        align(wav, ["fire", "fox"], festival, FitThresholds(filler_penalty=None))
+    for wrong in (["fire", "the", "fox"], ["fire", "table"]):
+        with pytest.raises(AlignmentError, match="does not fit"):
+            align(wav, wrong, festival)
