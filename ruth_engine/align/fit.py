@@ -33,9 +33,8 @@ the limits were calibrated on real and synthetic speech, right and wrong transcr
 (docs/alignment.md, ``benchmarks/align_fit.py``). Weaker evidence, which refused right
 transcripts of real speakers and caught few wrong ones, is a *doubt* (:attr:`FitReport.doubts`):
 the transcript is aligned, and the word marked as perhaps not fitting (a word past
-``doubt_word_total`` but within ``word_total``, a phone held past ``doubt_longest_phone_s``
-but within ``longest_phone_s``, an edit bringing in a word held past
-``edit_longest_word_s``). A transcript's own hesitations (:data:`.edits.HESITATIONS`) are
+``doubt_word_total`` but within ``word_total`` and so on for each ``doubt_*`` limit, an
+edit bringing in a word held past ``edit_longest_word_s``). A transcript's own hesitations (:data:`.edits.HESITATIONS`) are
 judged by no word limit. Where the loop could not be decoded at
 all, absolute limits (``fallback_*``, scores against the best senone of each frame) stand in.
 """
@@ -52,8 +51,8 @@ from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
 
 @dataclass(frozen=True)
 class FitThresholds:
-    utterance: float = -3.0  # least score per frame over the recording, against the loop
-    word: float = -55.0  # least score per frame of a word, against the loop
+    utterance: float = -5.0  # least score per frame over the recording, against the loop
+    word: float = -65.0  # least score per frame of a word, against the loop
     word_total: float = -600.0  # least score of a word's frames together, against the loop
     word_min_frames: int = 3  # shorter words are too few frames to judge per frame
     # A word of this many phones or more is judged on its frames together without its worst
@@ -73,11 +72,14 @@ class FitThresholds:
     # A transcript's hesitations ("uh", "um") are judged by none of the word limits and may
     # last any time: a hesitation is as long and as unlike a word as the speaker makes it.
     judge_hesitations: bool = False
-    # Doubts: a word past these limits (but within those above) is aligned all the same and
-    # marked as perhaps not fitting (a warning, and the word's ``fit`` in the schedule): the
-    # evidence that refused right transcripts of real speakers (a word 500-600 worse in all,
-    # a phone held 1-3.5 s, an edit bringing in a word held longer than a function word is
-    # said) and caught few wrong ones (docs/alignment.md, the MFA set).
+    # Doubts: a recording or word past these limits (but within those above) is aligned all
+    # the same and marked as perhaps not fitting (a warning, and the word's ``fit`` in the
+    # schedule): the evidence that refused right transcripts of real speakers and caught few
+    # wrong ones (docs/alignment.md, the MFA set): the recording 3-5 worse per frame, a word
+    # 55-65 worse per frame or 500-600 in all, a phone held 1-3.5 s, an edit bringing in a
+    # word held longer than a function word is said.
+    doubt_utterance: float = -3.0
+    doubt_word: float = -55.0
     doubt_word_total: float = -500.0
     doubt_longest_phone_s: float = 1.0
     edit_longest_word_s: float = 0.6  # an edit bringing in a word held longer is a doubt
@@ -148,11 +150,15 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
     total = sum(scores[:n]) / n if n else alignment.score_per_frame
     loop_total = sum(looped[:n]) / max(n, 1) if loop is not None else None
     problems: list[str] = []
-    if loop_total is not None and total - loop_total < limits.utterance:
-        problems.append(f"the recording scores {total:.1f} per frame with the transcript, "
-                        f"{loop_total:.1f} with the free phone loop: "
-                        f"{loop_total - total:.1f} worse (a transcript that fits is at most "
-                        f"{-limits.utterance:.0f} worse)")
+    doubts: list[str] = []
+    if loop_total is not None and total - loop_total < max(limits.utterance,
+                                                           limits.doubt_utterance):
+        refused = total - loop_total < limits.utterance
+        limit = limits.utterance if refused else limits.doubt_utterance
+        (problems if refused else doubts).append(
+            f"the recording scores {total:.1f} per frame with the transcript, "
+            f"{loop_total:.1f} with the free phone loop: {loop_total - total:.1f} worse (a "
+            f"transcript that fits is at most {-limit:.0f} worse)")
     elif loop_total is None and total < limits.fallback_utterance:
         problems.append(f"the recording scores {total:.1f} per frame "
                         f"(no phone loop could be decoded; a transcript that fits scores "
@@ -173,7 +179,6 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
         fits.append(WordFit(word.index, words[word.index], word.start, word.end, word.frames,
                             round(own, 2), None if other is None else round(other, 2), problem,
                             doubt))
-    doubts: list[str] = []
     for phone in alignment.phones:
         held = phone.end - phone.start
         if (phone.word is None or held <= limits.doubt_longest_phone_s
@@ -188,9 +193,10 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
 
 
 def _doubting(limits: FitThresholds) -> FitThresholds:
-    """The limits past which a word is doubted (not refused): the word's frames together
-    at ``doubt_word_total``, every other limit as for a refusal."""
-    return replace(limits, word_total=max(limits.word_total, limits.doubt_word_total))
+    """The limits past which a word is doubted (not refused): ``doubt_word`` per frame and
+    ``doubt_word_total`` in all, every other limit as for a refusal."""
+    return replace(limits, word=max(limits.word, limits.doubt_word),
+                   word_total=max(limits.word_total, limits.doubt_word_total))
 
 
 def _worst_phone(alignment: SphinxAlignment, loop: SphinxAlignment, index: int,

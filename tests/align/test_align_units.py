@@ -145,7 +145,7 @@ def test_fit_is_judged_against_the_phone_loop_per_word_and_utterance() -> None:
                        r"recording: the recording scores -46\.9 per frame with the transcript, "
                        r"-20\.0 with the free phone loop: 26\.9 worse .*; word 2 'discovered' "
                        r"at 0\.30-0\.90 s scores -90\.0 per frame, the free phone loop -20\.0 "
-                       r"over the same 0\.60 s: 70\.0 worse \(limit 55\)"):
+                       r"over the same 0\.60 s: 70\.0 worse \(limit 65\)"):
         check_fit(report, "x.wav")
 
 
@@ -397,34 +397,41 @@ def test_a_hesitation_of_the_transcript_may_last_any_time_and_is_not_judged_as_a
     assert held.words[1].problem is None and held.words[1].doubt is None
     assert not [p for p in held.recording_problems + held.doubts if "would last" in p]
     # The same phone as a word of the language: far below the loop, and held long enough to
-    # doubt (1-3.5 s: a drawn-out sound, MFA's mfa_long.flac, or a word the transcript lacks).
+    # doubt (1-3.5 s: a drawn-out sound, MFA's mfa_creaky.flac, or a word the transcript
+    # lacks); past 3.5 s (here 1.2 s), refused.
     word = assess_fit(alignment, loop, ["they", "a", "it"])
     assert word.words[1].problem is not None and "3000 worse in all" in word.words[1].problem
     assert word.recording_doubts == ("phone 'ah' of 'a' would last 1.50 s (at most 1.0 s is "
                                      "plausible)",)
     assert not [p for p in word.recording_problems if "would last" in p]
     strict = assess_fit(alignment, loop, ["they", "a", "it"], FitThresholds(longest_phone_s=1.2))
-    assert [p for p in strict.recording_problems if "'a' would last 1.50 s (at most 1.2 s" in p]
+    assert [p for p in strict.recording_problems
+            if p == "phone 'ah' of 'a' would last 1.50 s (at most 1.2 s is plausible)"]
     judged = assess_fit(alignment, loop, ["they", "uh", "it"], FitThresholds(judge_hesitations=True))
     assert judged.words[1].problem is not None
 
 
-def test_a_word_a_little_past_the_limit_in_all_is_doubted_not_refused() -> None:
+def test_a_word_or_recording_a_little_past_a_limit_is_doubted_not_refused() -> None:
     loop = _with_scores(ALIGNMENT, [-20.0] * 160)
 
     def worse_in_all(total: float) -> SphinxAlignment:  # "discovered": 60 frames
         return _with_scores(ALIGNMENT, [-20.0] * 30 + [-20.0 + total / 60] * 60 + [-20.0] * 70)
 
     words = ["they", "discovered", "it"]
-    limits = FitThresholds(utterance=-10.0)  # 160 frames: the recording 3.4 worse per frame
-    doubted = assess_fit(worse_in_all(-550.0), loop, words, limits)  # 500-600 worse: a doubt
+    # 550 worse in all: 500-600, a doubt; the recording (160 frames) 3.4 worse per frame:
+    # 3-5, a doubt too.
+    doubted = assess_fit(worse_in_all(-550.0), loop, words)
     assert doubted.fits and [w.index for w in doubted.doubtful] == [1]
-    assert doubted.doubts == ("word 2 'discovered' at 0.30-0.90 s scores -29.2 per frame, the "
-                              "free phone loop -20.0 over the same 0.60 s: 550 worse in all "
-                              "(limit 500)",)
-    refused = assess_fit(worse_in_all(-650.0), loop, words, limits)
-    assert not refused.fits and not refused.doubts and "(limit 600)" in refused.problems[0]
-    assert not assess_fit(worse_in_all(-450.0), loop, words, limits).doubts
+    assert doubted.doubts == (
+        "the recording scores -23.4 per frame with the transcript, -20.0 with the free phone "
+        "loop: 3.4 worse (a transcript that fits is at most 3 worse)",
+        "word 2 'discovered' at 0.30-0.90 s scores -29.2 per frame, the free phone loop -20.0 "
+        "over the same 0.60 s: 550 worse in all (limit 500)")
+    # 850 worse in all: refused, and the recording (5.3 worse) too.
+    refused = assess_fit(worse_in_all(-850.0), loop, words)
+    assert not refused.fits and not refused.doubts
+    assert "at most 5 worse" in refused.problems[0] and "(limit 600)" in refused.problems[1]
+    assert not assess_fit(worse_in_all(-450.0), loop, words, FitThresholds(doubt_utterance=-4)).doubts
 
 
 def test_a_doubted_word_is_marked_and_warned_of_though_the_transcript_is_aligned() -> None:
