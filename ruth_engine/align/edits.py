@@ -53,8 +53,8 @@ from ruth_engine.align.sphinx import (SAMPLE_RATE_HZ, Said, SphinxAlignment, Sph
 
 DEFAULT_PENALTY = 1e-25
 HEARD_PENALTY = 1e-12  # an edit at this cost stands where the phone loop heard it
-# Hesitations and breaths that speakers add and transcripts leave out: the grammar may say
-# one anywhere at this probability, and that is no edit of the transcript. Without them a
+# Hesitations that speakers add and transcripts leave out: the grammar may say one
+# anywhere at this probability, and that is no edit of the transcript. Without them a
 # hesitation, a breath or a lengthened sound was explained by a short function word ("an",
 # "of", "a") that one loop phone corroborated, and right transcripts of real speakers were
 # refused (the MFA set, docs/alignment.md).
@@ -63,8 +63,8 @@ FILLER_PREFIX = "ruthfiller"  # a grammar word spelt so is a filler; no English 
 # Five phones each, so at least 150 ms (three 10 ms states a phone): a hesitation is held
 # longer than a reduced "a" or "an" is said (30-100 ms where the calibration's transcripts
 # left one out), so the filler explains a hesitation and not a word the transcript lacks.
-# With one-phone fillers ("uh" AH, "um" AH M) two "a"s dropped from the 30 recordings
-# passed as hesitations (docs/alignment.md).
+# With one-phone fillers ("uh" AH, "um" AH M) two function words dropped from the 30
+# recordings' transcripts passed as hesitations (docs/alignment.md).
 FILLERS = {"uh": "AH AH AH AH AH", "um": "AH AH AH M M", "hm": "HH M M M M"}
 # A transcript's own word of these is a hesitation, not a word of the language.
 HESITATIONS = frozenset({"uh", "um", "hm", "hmm", "er", "erm", "ah", "mm", "uhm", "eh"})

@@ -31,12 +31,13 @@ A transcript is refused when, against the loop,
 
 the limits were calibrated on real and synthetic speech, right and wrong transcripts
 (docs/alignment.md, ``benchmarks/align_fit.py``). Weaker evidence, which refused right
-transcripts of real speakers and caught few wrong ones, is a *doubt* (:attr:`FitReport.doubts`):
-the transcript is aligned, and the word marked as perhaps not fitting (a word past
-``doubt_word_total`` but within ``word_total`` and so on for each ``doubt_*`` limit, an
-edit bringing in a word held past ``edit_longest_word_s``). A transcript's own hesitations (:data:`.edits.HESITATIONS`) are
-judged by no word limit. Where the loop could not be decoded at
-all, absolute limits (``fallback_*``, scores against the best senone of each frame) stand in.
+transcripts of real speakers and caught few wrong ones, is a *doubt*
+(:attr:`FitReport.doubts`): the transcript is aligned, and the word marked as perhaps not
+fitting (a word past ``doubt_word_total`` but within ``word_total``, and so on for each
+``doubt_*`` limit; an edit bringing in a word held past ``edit_longest_word_s``). A
+transcript's own hesitations (:data:`.edits.HESITATIONS`) are judged by no word limit.
+Where the loop could not be decoded at all, absolute limits (``fallback_*``, scores against
+the best senone of each frame) stand in.
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ class FitThresholds:
     # and the milder one at which an edit stands where the phone loop heard it (None: none).
     edit_penalty: float | None = 1e-25
     edit_heard_penalty: float | None = 1e-12
-    # The probability of a hesitation or breath anywhere in that grammar, no edit (None: none).
+    # The probability of a hesitation anywhere in that grammar, no edit (None: none).
     filler_penalty: float | None = 1e-8
     # A transcript's hesitations ("uh", "um") are judged by none of the word limits and may
     # last any time: a hesitation is as long and as unlike a word as the speaker makes it.
@@ -275,7 +276,7 @@ def check_fit(report: FitReport, source: str, rate_hz: int | None = None) -> Non
     """Raise AlignmentError, with the numbers, if the transcript does not fit; a recording
     sampled at ``rate_hz`` below the model's 16 kHz is named as the likely cause."""
     if report.problems:
-        doubts = report.doubts  # a word with a problem has no doubt
+        doubts = report.doubts
         raise AlignmentError(f"{source}: the transcript does not fit the recording: "
                              + "; ".join(report.problems)
                              + (f"; and doubted (evidence too weak alone to refuse on): "

@@ -358,7 +358,8 @@ def test_a_hesitation_the_edit_grammar_hears_is_no_edit_of_the_transcript() -> N
     from ruth_engine.align.sphinx import Said
 
     words = ["montreal", "forced", "aligner"]
-    fillers = [t for t in _grammar(words, 1e-12, 1e-8) if len(t) == 4 and t[3].startswith(FILLER_PREFIX)]
+    fillers = [t for t in _grammar(words, 1e-12, 1e-8)
+               if len(t) == 4 and t[3].startswith(FILLER_PREFIX)]
     # Every filler, at every state (before, between and after the words), at its own cost.
     assert sorted((t[0], t[3]) for t in fillers) == sorted(
         (i, FILLER_PREFIX + f) for i in range(len(words) + 1) for f in FILLERS)
@@ -373,7 +374,8 @@ def test_a_hesitation_the_edit_grammar_hears_is_no_edit_of_the_transcript() -> N
     assert _spoken(None) is None
     # The fillers are said by their own phones; other words are asked of the lexicon.
     asked: list[list[str]] = []
-    said = _with_fillers(lambda missing: asked.append(missing) or {w: "L EH JH ER" for w in missing})
+    said = _with_fillers(lambda missing: asked.append(missing)
+                         or {w: "L EH JH ER" for w in missing})
     assert said([FILLER_PREFIX + "um", "ledger"]) == {FILLER_PREFIX + "um": "AH AH AH M M",
                                                        "ledger": "L EH JH ER"}
     # At least 150 ms each (five phones of three 10 ms states): longer than a reduced "a".
@@ -407,7 +409,8 @@ def test_a_hesitation_of_the_transcript_may_last_any_time_and_is_not_judged_as_a
     strict = assess_fit(alignment, loop, ["they", "a", "it"], FitThresholds(longest_phone_s=1.2))
     assert [p for p in strict.recording_problems
             if p == "phone 'ah' of 'a' would last 1.50 s (at most 1.2 s is plausible)"]
-    judged = assess_fit(alignment, loop, ["they", "uh", "it"], FitThresholds(judge_hesitations=True))
+    judged = assess_fit(alignment, loop, ["they", "uh", "it"],
+                        FitThresholds(judge_hesitations=True))
     assert judged.words[1].problem is not None
 
 
@@ -431,7 +434,8 @@ def test_a_word_or_recording_a_little_past_a_limit_is_doubted_not_refused() -> N
     refused = assess_fit(worse_in_all(-850.0), loop, words)
     assert not refused.fits and not refused.doubts
     assert "at most 5 worse" in refused.problems[0] and "(limit 600)" in refused.problems[1]
-    assert not assess_fit(worse_in_all(-450.0), loop, words, FitThresholds(doubt_utterance=-4)).doubts
+    below = assess_fit(worse_in_all(-450.0), loop, words, FitThresholds(doubt_utterance=-4))
+    assert not below.doubts
 
 
 def test_a_doubted_word_is_marked_and_warned_of_though_the_transcript_is_aligned() -> None:
