@@ -12,13 +12,22 @@ from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import importance, shade_field, skin_fields
-from ruth_engine.face.build.mesh import I, decimate, marching, mirror_weld, refine, vertex_normals
+from ruth_engine.face.build.mesh import I, decimate, in_ellipsoid, marching, mirror_weld, refine, vertex_normals
 from ruth_engine.face.build.sdf import F, gradient, smax, smoothstep
 from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 4400
+SKIN_FACES = 4800
+# Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
+# faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
+# outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that
+# the other two do not take its triangles (``mesh.decimate``).
+REGIONS = (  # (centre, radii, faces)
+    ((0.05, -0.22, 0.93), (0.11, 0.11, 0.14), 150),
+    ((0.52, -0.24, 0.62), (0.2, 0.15, 0.25), 100),
+    ((0.0, L.MOUTH_Y, L.MOUTH_Z), (0.24, 0.1, 0.12), 100),
+)
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
@@ -110,13 +119,28 @@ def hair_edge_normals(v: F, t: I, n: F) -> F:
     return out
 
 
+COLLAR_BAND = 0.03  # either side of the neckline, where the shirt's edge stands off
+
+
+def collar_normals(v: F, t: I, n: F) -> F:
+    """Normals (n, 3) with those along the shirt's neckline (``skin.shirt``) averaged over each
+    vertex's one ring: the edge is a step of a few millimetres whose gradient, sampled at the
+    coarse mesh's vertices, aliased into a wavy rim (as the fringe's edge did)."""
+    acc = ring_average(t, n, np.ones(len(n), bool))
+    band = np.abs(v[:, 1] - S.collar_height(v)) < COLLAR_BAND
+    out: F = np.where(band[:, None], acc, n)
+    return out
+
+
 def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     # Meshed and decimated on the model's left half only (open along x = 0), then closed with
     # its mirror image: decimating the whole head made the two sides differ, and the inner
     # corner of one eye took a dark wedge the other did not. Re-projection onto the field puts
     # the mirrored half on the right side's own surface (the hair's parting is not symmetric).
     v, t = marching(closed_skin, (0.0, LO[1], LO[2]), HI, step)
-    v, t = decimate(v, t, faces // 2, importance(v), boundary_weight=BOUNDARY_WEIGHT)
+    centres = v[t].mean(axis=1)
+    regions = tuple((in_ellipsoid(centres, c, r), n * faces // SKIN_FACES) for c, r, n in REGIONS)
+    v, t = decimate(v, t, faces // 2, importance(v), boundary_weight=BOUNDARY_WEIGHT, regions=regions)
     v, t = mirror_weld(v, t)
     v = refine(closed_skin, v)
     g = gradient(closed_skin, v)
@@ -124,6 +148,7 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     f = skin_fields(v)
     n = filtered_normals(v, t, n, (f[:, 0] <= 0.0) & (f[:, 1] <= 0.0) & (f[:, 2] <= 0.0))
     n = hair_edge_normals(v, t, n)
+    n = collar_normals(v, t, n)
     z = np.zeros(len(v))
     return P.Piece(v, t, n, z, z, z)
 

@@ -21,8 +21,7 @@ def skin_fields(v: F) -> F:
     inner = np.minimum(-S.solid(v) - 0.035, 0.03 - S.mouth_opening(v))
     # no hair on the ears, however low the hairline runs behind them
     hair = np.where(S.mouth_opening(v) > 0.05, np.minimum(v[:, 1] - S.hair_height(v), S.ears(v) - 0.02), -1.0)
-    collar = -1.17 - 0.15 * np.exp(-((v[:, 0] / 0.3) ** 2)) * smoothstep(-0.3, 0.2, v[:, 2])
-    cloth = collar - v[:, 1]
+    cloth = S.collar_height(v) - v[:, 1]
     m = v.copy()
     m[:, 0] = np.abs(m[:, 0])
     blush = _gauss(m, (0.37, -0.3, 0.6), 0.16)
@@ -31,15 +30,20 @@ def skin_fields(v: F) -> F:
 
 def shade_field(v: F) -> F:
     """The spare field: 0 to 1, how much the shader darkens a point for a hollow that the coarse
-    mesh cannot shade by itself: the ears' bowls, the nostrils, and the grooves between the
-    hair's clumps (nothing at the hairline, where the grooves start), (n,)."""
+    mesh cannot shade by itself: the ears' bowls, the nostrils, the creases behind the nose's
+    wings, and the grooves between the hair's clumps (nothing at the hairline, where the grooves
+    start), (n,)."""
     groove = (1.0 - S.clump_ridge(v)) * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))
     nostrils = np.minimum(1.4 * S.nostrils(v), 1.0)  # dark over most of the underside beside the columella
     # a soft shadow on the forehead under the fringe's edge, which stands off the skin
     below = S.hair_height(v) - v[:, 1]
     fringe = 0.8 * S.fringe_front(v) * smoothstep(0.05, 0.0, below) * (below > 0.0)
-    out: F = np.maximum.reduce([S.ear_cavity(v), groove, nostrils, fringe])
+    crease = 0.85 * S.ala_crease(v)
+    out: F = np.maximum.reduce([S.ear_cavity(v), groove, nostrils, fringe, crease])
     return out
+
+
+WING_WEIGHT = 4.0
 
 
 def importance(v: F) -> F:
@@ -63,6 +67,8 @@ def importance(v: F) -> F:
     lip_edge[near_mouth] = np.exp(-((S.lips(v[near_mouth]) / 0.015) ** 2))
     w += 3.0 * lip_edge
     w += 2.0 * _gauss(m, (0.0, -0.2, 0.9), 0.18)  # nose
+    w += WING_WEIGHT * _gauss(m, S.ALA_CENTRE, 0.055)  # the wings and their crease into the cheek
+    w += 2.0 * _gauss(m, (0.0, -0.22, 0.99), 0.07)  # the lobule's dome, round in profile
     # the bridge between the eyes: long triangles on its sides shaded as dark lines
     w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
@@ -70,5 +76,8 @@ def importance(v: F) -> F:
     w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
     w += 1.5 * smoothstep(0.0, 0.1, v[:, 1] - S.hair_height(v))  # the hair's clumps
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
+    # the neckline, where the shirt's edge stands off the skin: coarse triangles across it
+    # made a ragged colour edge and a polygonal rim
+    w += 4.0 * np.exp(-(((v[:, 1] - S.collar_height(v)) / 0.025) ** 2))
     w *= np.where(v[:, 1] < -1.5, 0.3, 1.0)
     return w

@@ -41,20 +41,53 @@ def orient(v: F, t: I) -> tuple[F, I]:
     return v, t
 
 
-def decimate(v: F, t: I, faces: int, importance: F, boundary_weight: float = 1.0) -> tuple[F, I]:
+Region = tuple[NDArray[np.bool_], int]  # which faces (m,) of the full mesh, and their budget of faces
+PRE_FACTOR = 4  # with regions, the whole mesh is first decimated to this many times ``faces``
+
+
+def decimate(v: F, t: I, faces: int, importance: F, boundary_weight: float = 1.0,
+             regions: tuple[Region, ...] = ()) -> tuple[F, I]:
     """Quality-weighted quadric decimation: high ``importance`` keeps detail; a high
-    ``boundary_weight`` keeps an open mesh's boundary where it is (it may still lose vertices)."""
+    ``boundary_weight`` keeps an open mesh's boundary where it is (it may still lose vertices).
+
+    With ``regions``, each region is decimated by itself to its own budget of faces and the
+    rest of the mesh to what is left (``faces`` in all): the quality weights scale the quadric
+    error, which is next to nothing on a gently curved surface (a cheek), so weights alone
+    cannot buy a region triangles without taking them from the sharp places (the mouth).
+    Meshlab does not move the vertices of unselected faces, so a region's border keeps the
+    density of the mesh it was cut from: the whole is first decimated to ``PRE_FACTOR`` times
+    ``faces``, where the borders are a little finer than the final mesh and each region still
+    has more faces than its budget."""
     import pymeshlab
 
+    region_id = np.zeros(len(t))
+    for k, (mask, _) in enumerate(regions, start=1):
+        region_id[mask & (region_id == 0)] = k
     ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=t, v_scalar_array=importance))
-    ms.meshing_decimation_quadric_edge_collapse(
-        targetfacenum=faces, qualitythr=0.5, preservenormal=True, preservetopology=True,
-        optimalplacement=True, planarquadric=True, qualityweight=True, autoclean=True,
-        boundaryweight=boundary_weight)
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=t, v_scalar_array=importance,
+                               f_scalar_array=region_id))
+    opts = dict(qualitythr=0.5, preservenormal=True, preservetopology=True, optimalplacement=True,
+                planarquadric=True, qualityweight=True, autoclean=True, boundaryweight=boundary_weight)
+    if not regions:
+        ms.meshing_decimation_quadric_edge_collapse(targetfacenum=faces, **opts)
+    else:
+        ms.meshing_decimation_quadric_edge_collapse(targetfacenum=PRE_FACTOR * faces, **opts)
+        budgets = [b for _, b in regions]
+        budgets.insert(0, faces - sum(budgets))
+        for k, budget in enumerate(budgets):
+            # with ``selected``, meshlab's target counts the selected faces
+            ms.compute_selection_by_condition_per_face(condselect=f"(fq > {k - 0.5}) && (fq < {k + 0.5})")
+            ms.meshing_decimation_quadric_edge_collapse(targetfacenum=budget, selected=True, **opts)
+        ms.set_selection_none()
     ms.apply_coord_taubin_smoothing(stepsmoothnum=4)
     m = ms.current_mesh()
     return orient(np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64))
+
+
+def in_ellipsoid(p: F, centre: tuple[float, float, float], radii: tuple[float, float, float]) -> NDArray[np.bool_]:
+    """Which points (n, 3) lie inside the ellipsoid, (n,)."""
+    inside: NDArray[np.bool_] = np.sum(((p - np.asarray(centre)) / np.asarray(radii)) ** 2, axis=1) < 1.0
+    return inside
 
 
 def boundary_vertices(t: I, n: int) -> NDArray[np.bool_]:

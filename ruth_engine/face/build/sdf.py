@@ -34,8 +34,8 @@ def capsule(p: F, a: tuple[float, float, float], b: tuple[float, float, float], 
     return out
 
 
-def smin(a: F, b: F, k: float) -> F:
-    """Polynomial smooth minimum (union) with blend radius ``k``."""
+def smin(a: F, b: F, k: float | F) -> F:
+    """Polynomial smooth minimum (union) with blend radius ``k`` (one, or one per point)."""
     h = np.clip(0.5 + 0.5 * (b - a) / k, 0.0, 1.0)
     out: F = b + (a - b) * h - k * h * (1.0 - h)
     return out

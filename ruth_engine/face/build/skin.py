@@ -54,18 +54,40 @@ def face_mass(p: F) -> F:
 
 
 def nose(p: F) -> F:
-    m = _mirror(p)
     # a bridge that springs from the brow and stands clear of the face in profile, narrower
-    # between the eyes than at the tip
-    d = cone(p, (0.0, 0.1, 0.775), (0.0, -0.19, 1.0), 0.032, 0.043)
-    d = smin(d, ellipsoid(p, (0.0, -0.222, 1.0), (0.066, 0.06, 0.064)), 0.05)  # the tip
+    # between the eyes than at the tip, ending a little behind the lobule's dome
+    d = cone(p, (0.0, 0.1, 0.775), (0.0, -0.185, 0.972), 0.03, 0.045)
+    # the lobule: a round tip, taller and fuller than the bridge (not a beak's point)
+    d = smin(d, ellipsoid(p, (0.0, -0.22, 0.982), (0.068, 0.064, 0.068)), 0.05)
     # the columella, from the tip's underside back to the lip: a defined tip in profile
-    d = smin(d, capsule(p, (0.0, -0.255, 0.99), (0.0, -0.29, 0.875), 0.022), 0.03)
-    # the wings: flat shells swept back from the tip to the cheek along the nostril's rim
-    # (not balls beside the tip), joined to the tip by the alar rim
-    d = smin(d, ellipsoid(m, (0.07, -0.245, 0.875), (0.05, 0.045, 0.07)), 0.05)
-    d = smin(d, capsule(m, (0.03, -0.25, 0.97), (0.075, -0.26, 0.865), 0.03), 0.04)
+    d = smin(d, capsule(p, (0.0, -0.258, 0.975), (0.0, -0.29, 0.875), 0.022), 0.03)
     return d
+
+
+ALA_CENTRE = (0.08, -0.262, 0.885)  # the middle of a wing (mirrored)
+
+
+def alae(p: F) -> F:
+    """The nose's wings: a rounded lobe each side of the tip's base, swept back to the cheek,
+    joined to the tip by the alar rim; blended into the face over a short radius (``bald``),
+    so a crease runs round each wing where it meets the cheek, in profile and three-quarter."""
+    m = _mirror(p)
+    d = ellipsoid(m, ALA_CENTRE, (0.054, 0.04, 0.07))
+    return smin(d, capsule(m, (0.03, -0.265, 0.96), (0.08, -0.27, 0.87), 0.024), 0.03)
+
+
+def ala_crease(p: F) -> F:
+    """0 away from the crease, up to 1 in it: where a wing meets the cheek behind and below it
+    (the alar-facial groove), both the wing's and the face's surfaces pass through the point
+    (each about a quarter of the blend radius off it). The shade field darkens it, so the
+    crease reads in profile and three-quarter view although the normals there are low-passed."""
+    lift = 0.25 * ALA_BLEND
+    a, f = alae(p) - lift, face_mass(p) - lift
+    near = np.exp(-((a / 0.012) ** 2) - (f / 0.012) ** 2)
+    # behind and below the wing, not on its top, where it blends into the nose's side
+    m = _mirror(p)
+    out: F = near * smoothstep(-0.22, -0.25, p[:, 1]) * smoothstep(0.93, 0.88, m[:, 2])
+    return out
 
 
 NOSTRIL = (0.042, -0.292, 0.93)  # the middle of a nostril, on the nose's underside (mirrored)
@@ -138,29 +160,67 @@ def _curved(p: F) -> F:
 
 def neck_and_shoulders(p: F) -> F:
     m = _mirror(p)
-    # A neck that leans forward a little from the shoulders and sits under the back of the
-    # skull, with the nape set in below it; the throat meets the jaw's underside in a fold.
-    d = capsule(p, (0.0, -0.5, -0.14), (0.0, -1.6, -0.2), 0.37)
-    d = smin(d, ellipsoid(p, (0.0, -1.0, 0.02), (0.28, 0.36, 0.3)), 0.14)  # throat
+    # A neck that leans forward from the shoulders (the column's top further forward than its
+    # foot) and sits under the back of the skull, with the nape set in below it
+    d = capsule(p, (0.0, -0.5, -0.15), (0.0, -1.6, -0.3), NECK_RADIUS)
+    # the throat, from well under the jaw down to the breastbone: it meets the jaw's underside
+    # at an angle (``bald``), not in a long curve
+    d = smin(d, ellipsoid(p, (0.0, -1.1, -0.03), (0.25, 0.32, 0.27)), 0.15)
     # the trapezius: a slope from the nape out to the shoulders, seen from the front
-    d = smin(d, capsule(m, (0.12, -0.98, -0.34), (0.85, -1.52, -0.3), 0.17), 0.3)
-    # the neck's long muscles, from behind the ears to the top of the breastbone: a V
-    # seen from the front that joins the neck to the head
-    d = smin(d, capsule(m, (0.5, -0.42, -0.16), (0.07, -1.38, 0.22), 0.085), 0.16)
-    d = smin(d, capsule(m, (0.25, -1.68, -0.22), (1.3, -1.9, -0.28), 0.38), 0.4)  # shoulders
+    d = smin(d, capsule(m, (0.12, -0.98, -0.36), (0.85, -1.52, -0.32), 0.17), 0.3)
+    # the neck's long muscles (sternocleidomastoid), from behind the ears to the top of the
+    # breastbone: a V seen from the front, a band down the side of the neck in profile
+    d = smin(d, capsule(m, (0.5, -0.45, -0.2), (0.065, -1.36, 0.17), 0.065), 0.1)
+    d = smin(d, capsule(m, (0.25, -1.68, -0.24), (1.3, -1.9, -0.3), 0.38), 0.4)  # shoulders
     d = smin(d, ellipsoid(p, (0.0, -2.05, -0.12), (0.98, 0.5, 0.57)), 0.3)  # chest
     d = smin(d, capsule(m, (1.22, -1.95, -0.26), (1.36, -2.9, -0.24), 0.36), 0.25)  # upper arms
     return d
 
 
+NECK_RADIUS = 0.33
+COLLAR_Y = -1.17  # the shirt's neckline at the sides and the back
+COLLAR_DROP = 0.14  # and how much lower it runs at the front
+SHIRT_THICKNESS = 0.018  # how far the shirt stands off the skin below the neckline
+COLLAR_ROLL = 0.01  # the neckband's roll just below the neckline, over that
+COLLAR_RAMP = 0.008  # how far below the neckline the shirt reaches its thickness
+
+
+def collar_height(p: F) -> F:
+    """Height of the shirt's neckline: a crew neck, round and low at the front (flat at the
+    bottom, steep at the sides), level at the sides and the back."""
+    front = smoothstep(-0.3, 0.2, p[:, 2])
+    out: F = COLLAR_Y - COLLAR_DROP * np.exp(-((p[:, 0] / 0.4) ** 4)) * front
+    return out
+
+
+def shirt(p: F) -> F:
+    """How far the skin's surface stands out below the neckline: the shirt's cloth and, just
+    below the edge, a rolled neckband, so the collar reads as an edge in profile and
+    three-quarter view, not only as a change of colour."""
+    below = collar_height(p) - p[:, 1]
+    roll = COLLAR_ROLL * np.exp(-(((below - 0.02) / 0.014) ** 2))
+    out: F = smoothstep(0.0, COLLAR_RAMP, below) * (SHIRT_THICKNESS + roll)
+    return out
+NECK_BLEND = (0.15, 0.07)  # the neck's blend into the head behind and under the chin
+
+
+ALA_BLEND = 0.02  # the wings' blend into the face and the tip: short, so a crease shows
+
+
 def bald(p: F) -> F:
     """The skin with no hair and no openings."""
     d = smin(face_mass(p), nose(p), 0.07)
+    # the wings' crease is sharpest behind and below them (the alar-facial groove); above,
+    # they blend into the nose's side
+    d = smin(d, alae(p), ALA_BLEND + 0.03 * smoothstep(-0.26, -0.2, p[:, 1]))
     d = smin(d, ears(p), 0.05)
     d = smin(d, lips(p), 0.05)
     # the mentolabial fold: a soft groove between the lower lip and the chin, seen in profile
     d = smax(d, -ellipsoid(p, (0.0, L.MOUTH_Y - 0.118, 0.872), (0.12, 0.022, 0.04)), 0.03)
-    return smin(d, neck_and_shoulders(p), 0.15)
+    # the throat meets the jaw's underside at an angle under the chin; behind, the nape and the
+    # sides blend in softly
+    k = NECK_BLEND[0] + (NECK_BLEND[1] - NECK_BLEND[0]) * smoothstep(0.0, 0.25, p[:, 2])
+    return smin(d, neck_and_shoulders(p) - shirt(p), k)
 
 
 def hair_height(p: F) -> F:
