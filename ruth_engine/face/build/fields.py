@@ -44,6 +44,7 @@ def shade_field(v: F) -> F:
 
 
 WING_WEIGHT = 4.0
+TORSO_WEIGHT = 0.15  # under the shirt, below the shoulders' top: plain cloth, few triangles
 
 
 def importance(v: F) -> F:
@@ -79,5 +80,5 @@ def importance(v: F) -> F:
     # the neckline, where the shirt's edge stands off the skin: coarse triangles across it
     # made a ragged colour edge and a polygonal rim
     w += 4.0 * np.exp(-(((v[:, 1] - S.collar_height(v)) / 0.025) ** 2))
-    w *= np.where(v[:, 1] < -1.5, 0.3, 1.0)
+    w *= np.where(v[:, 1] < -1.5, TORSO_WEIGHT, 1.0)
     return w

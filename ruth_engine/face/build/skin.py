@@ -72,7 +72,7 @@ def alae(p: F) -> F:
     joined to the tip by the alar rim; blended into the face over a short radius (``bald``),
     so a crease runs round each wing where it meets the cheek, in profile and three-quarter."""
     m = _mirror(p)
-    d = ellipsoid(m, ALA_CENTRE, (0.054, 0.04, 0.07))
+    d = ellipsoid(m, ALA_CENTRE, (0.056, 0.042, 0.074))
     return smin(d, capsule(m, (0.03, -0.265, 0.96), (0.08, -0.27, 0.87), 0.024), 0.03)
 
 
@@ -84,9 +84,10 @@ def ala_crease(p: F) -> F:
     lift = 0.25 * ALA_BLEND
     a, f = alae(p) - lift, face_mass(p) - lift
     near = np.exp(-((a / 0.012) ** 2) - (f / 0.012) ** 2)
-    # behind and below the wing, not on its top, where it blends into the nose's side
+    # strongest behind and below the wing, fainter over its top (the alar groove), where it
+    # blends into the nose's side
     m = _mirror(p)
-    out: F = near * smoothstep(-0.22, -0.25, p[:, 1]) * smoothstep(0.93, 0.88, m[:, 2])
+    out: F = near * (0.5 + 0.5 * smoothstep(-0.22, -0.25, p[:, 1])) * smoothstep(0.95, 0.9, m[:, 2])
     return out
 
 
@@ -212,7 +213,7 @@ def bald(p: F) -> F:
     d = smin(face_mass(p), nose(p), 0.07)
     # the wings' crease is sharpest behind and below them (the alar-facial groove); above,
     # they blend into the nose's side
-    d = smin(d, alae(p), ALA_BLEND + 0.03 * smoothstep(-0.26, -0.2, p[:, 1]))
+    d = smin(d, alae(p), ALA_BLEND + 0.015 * smoothstep(-0.26, -0.2, p[:, 1]))
     d = smin(d, ears(p), 0.05)
     d = smin(d, lips(p), 0.05)
     # the mentolabial fold: a soft groove between the lower lip and the chin, seen in profile
