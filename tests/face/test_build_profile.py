@@ -1,0 +1,84 @@
+"""The seventh round's build (docs/face.md, "Round 7: profile"): the shirt's geometry and its
+colour share one neckline, the crease's shade stays on the nose's wings, and a decimation
+region keeps its own budget of faces. The field tests are pure numpy; the decimation test
+needs pymeshlab (the bake's extra) and is skipped without it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ruth_engine.face.build import skin as S
+from ruth_engine.face.build.fields import skin_fields
+from ruth_engine.face.build.mesh import in_ellipsoid
+
+CLOTH = 3  # skin_fields' column for the clothes
+
+
+def neck_points(n: int = 4000) -> np.ndarray:
+    """Random points round the neck from above the collar to the shoulders' top, (n, 3)."""
+    rng = np.random.default_rng(7)
+    return np.column_stack([rng.uniform(-0.6, 0.6, n), rng.uniform(-1.45, -1.0, n), rng.uniform(-0.6, 0.5, n)])
+
+
+def test_the_shirt_stands_off_exactly_where_its_colour_is() -> None:
+    p = neck_points()
+    cloth = skin_fields(p)[:, CLOTH]
+    lift = S.shirt(p)
+    assert np.all(lift[cloth <= 0.0] == 0.0)  # no bump of skin above the neckline
+    assert np.all(lift[cloth > S.COLLAR_RAMP] >= S.SHIRT_THICKNESS)
+
+
+def test_the_neckline_is_low_and_round_at_the_front_and_level_behind() -> None:
+    x = np.linspace(0.0, 0.6, 13)
+    front = S.collar_height(np.column_stack([x, np.zeros_like(x), np.full_like(x, 0.3)]))
+    back = S.collar_height(np.column_stack([x, np.zeros_like(x), np.full_like(x, -0.5)]))
+    assert front[0] == pytest.approx(S.COLLAR_Y - S.COLLAR_DROP)
+    assert np.all(np.diff(front) >= 0.0)  # rising towards the sides
+    assert front[1] - front[0] < 0.002  # a flat bottom, not a V's point
+    assert np.allclose(back, S.COLLAR_Y)
+
+
+def test_the_crease_shade_lies_on_the_wings_and_nowhere_else() -> None:
+    rng = np.random.default_rng(3)
+    near = np.asarray(S.ALA_CENTRE) + rng.uniform(-0.08, 0.08, (20000, 3))
+    assert S.ala_crease(near).max() > 0.5
+    far = rng.uniform(-1.0, 1.0, (5000, 3))
+    far = far[np.linalg.norm(np.abs(far) - np.asarray(S.ALA_CENTRE), axis=1) > 0.2]
+    assert S.ala_crease(far).max() < 1e-3
+
+
+def sphere(rings: int = 60, segments: int = 120) -> tuple[np.ndarray, np.ndarray]:
+    """A closed latitude-longitude unit sphere, outward wound: vertices (n, 3), triangles (m, 3)."""
+    theta = np.linspace(0.0, np.pi, rings + 1)[1:-1]
+    phi = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
+    tt, pp = np.meshgrid(theta, phi, indexing="ij")
+    v = np.column_stack([np.sin(tt).ravel() * np.cos(pp).ravel(), np.sin(tt).ravel() * np.sin(pp).ravel(),
+                         np.cos(tt).ravel()])
+    v = np.vstack([v, [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]])
+    top, bottom = len(v) - 2, len(v) - 1
+    idx = np.arange((rings - 1) * segments).reshape(rings - 1, segments)
+    nxt = np.roll(idx, -1, axis=1)
+    quads = [np.column_stack([idx[:-1].ravel(), idx[1:].ravel(), nxt[1:].ravel()]),
+             np.column_stack([idx[:-1].ravel(), nxt[1:].ravel(), nxt[:-1].ravel()])]
+    caps = [np.column_stack([np.full(segments, top), idx[0], nxt[0]]),
+            np.column_stack([np.full(segments, bottom), nxt[-1], idx[-1]])]
+    return v, np.vstack(quads + caps).astype(np.int64)
+
+
+def test_a_region_keeps_its_own_budget() -> None:
+    pytest.importorskip("pymeshlab")
+    from ruth_engine.face.build.mesh import decimate
+
+    v, t = sphere()
+    cap = ((0.0, 0.0, 1.0), (0.5, 0.5, 0.5))
+
+    def in_cap(w: np.ndarray, tt: np.ndarray) -> int:
+        return int(in_ellipsoid(w[tt].mean(axis=1), *cap).sum())
+
+    ones = np.ones(len(v))
+    w, tt = decimate(v, t, 1000, ones)
+    plain = in_cap(w, tt)  # a cap of about 6% of the area gets about 6% of the faces
+    w, tt = decimate(v, t, 1000, ones, regions=((in_ellipsoid(v[t].mean(axis=1), *cap), 300),))
+    assert abs(len(tt) - 1000) <= 20
+    assert plain < 150 and abs(in_cap(w, tt) - 300) <= 45
