@@ -18,13 +18,13 @@ from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 4500
+SKIN_FACES = 4580
 # Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
 # faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
 # outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that
 # the other two do not take its triangles (``mesh.decimate``).
 REGIONS = (  # (centre, radii, faces)
-    ((0.05, -0.22, 0.93), (0.11, 0.11, 0.14), 150),
+    ((0.06, -0.25, 0.9), (0.12, 0.14, 0.16), 190),
     ((0.52, -0.24, 0.62), (0.2, 0.15, 0.25), 100),
     ((0.0, L.MOUTH_Y, L.MOUTH_Z), (0.24, 0.1, 0.12), 100),
 )

@@ -55,12 +55,14 @@ def face_mass(p: F) -> F:
 
 def nose(p: F) -> F:
     # a bridge that springs from the brow and stands clear of the face in profile, narrower
-    # between the eyes than at the tip, ending a little behind the lobule's dome
-    d = cone(p, (0.0, 0.1, 0.775), (0.0, -0.185, 0.972), 0.03, 0.045)
+    # between the eyes than at the tip: steeper below the brow, then sloping out to the tip,
+    # so the dorsum is a gentle scoop rather than a beak's straight line
+    d = cone(p, (0.0, 0.1, 0.775), (0.0, -0.08, 0.86), 0.03, 0.036)
+    d = smin(d, cone(p, (0.0, -0.08, 0.86), (0.0, -0.18, 0.948), 0.036, 0.045), 0.02)
     # the lobule: a round tip, taller and fuller than the bridge (not a beak's point)
-    d = smin(d, ellipsoid(p, (0.0, -0.22, 0.982), (0.068, 0.064, 0.068)), 0.05)
+    d = smin(d, ellipsoid(p, (0.0, -0.215, 0.963), (0.068, 0.064, 0.068)), 0.05)
     # the columella, from the tip's underside back to the lip: a defined tip in profile
-    d = smin(d, capsule(p, (0.0, -0.258, 0.975), (0.0, -0.29, 0.875), 0.022), 0.03)
+    d = smin(d, capsule(p, (0.0, -0.255, 0.955), (0.0, -0.29, 0.875), 0.022), 0.03)
     return d
 
 
@@ -73,7 +75,7 @@ def alae(p: F) -> F:
     so a crease runs round each wing where it meets the cheek, in profile and three-quarter."""
     m = _mirror(p)
     d = ellipsoid(m, ALA_CENTRE, (0.056, 0.042, 0.074))
-    return smin(d, capsule(m, (0.03, -0.265, 0.96), (0.08, -0.27, 0.87), 0.024), 0.03)
+    return smin(d, capsule(m, (0.03, -0.263, 0.945), (0.08, -0.27, 0.87), 0.024), 0.03)
 
 
 def ala_crease(p: F) -> F:
