@@ -18,7 +18,7 @@ from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
 import os
 
-SKIN_FACES = 4580
+SKIN_FACES = 4460
 # Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
 # faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
 # outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that

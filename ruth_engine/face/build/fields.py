@@ -43,7 +43,7 @@ def shade_field(v: F) -> F:
     return out
 
 
-WING_WEIGHT = 4.0
+WING_WEIGHT = 4.0  # within the nose's own budget (bake.REGIONS), more of it on the wings
 TORSO_WEIGHT = 0.15  # under the shirt, below the shoulders' top: plain cloth, few triangles
 
 

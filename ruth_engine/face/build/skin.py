@@ -181,6 +181,7 @@ def neck_and_shoulders(p: F) -> F:
 
 
 NECK_RADIUS = 0.33
+NECK_BLEND = (0.15, 0.07)  # the neck's blend into the head behind and under the chin
 COLLAR_Y = -1.17  # the shirt's neckline at the sides and the back
 COLLAR_DROP = 0.14  # and how much lower it runs at the front
 SHIRT_THICKNESS = 0.018  # how far the shirt stands off the skin below the neckline
@@ -204,7 +205,6 @@ def shirt(p: F) -> F:
     roll = COLLAR_ROLL * np.exp(-(((below - 0.02) / 0.014) ** 2))
     out: F = smoothstep(0.0, COLLAR_RAMP, below) * (SHIRT_THICKNESS + roll)
     return out
-NECK_BLEND = (0.15, 0.07)  # the neck's blend into the head behind and under the chin
 
 
 ALA_BLEND = 0.02  # the wings' blend into the face and the tip: short, so a crease shows
