@@ -79,7 +79,9 @@ def test_brows_change_the_brow_region_and_not_the_mouth(off: Offscreen, name: st
     a, b = off.image(), off.image(FaceParams(**{name: 1.0}))
     assert changed(a, b) > 0.0
     rows = np.nonzero(np.abs(a.astype(int) - b.astype(int)).max(axis=(1, 2)) > 24)[0]
-    top, bottom = pixel((0.0, 0.5, 0.8))[0], pixel((0.0, -0.05, 0.8))[0]
+    # The forehead's skin moves up to the fringe's edge (y 0.56): a raised brow may show a
+    # pixel or two more of it under the fringe there
+    top, bottom = pixel((0.0, 0.56, 0.8))[0], pixel((0.0, -0.05, 0.8))[0]
     assert rows.min() >= top - 2 and rows.max() <= bottom + 2
     assert changed(region(a, MOUTH), region(b, MOUTH)) == 0.0
 
