@@ -69,6 +69,33 @@ def open_path(session: Session, path: Path) -> int | None:
     return None
 
 
+def open_recorded_schedule(session: Session, path: Path) -> int | None:
+    """A schedule of recorded speech (``ruth align`` writes one: no Festival voice) beside
+    the recording it names: opened in recording mode on that recording, its words, syllables,
+    phones and annotations as the coding, their times kept (not aligned again). None where
+    the schedule is not one (Festival's speech, its recording missing, unreadable): the
+    caller opens it as a saved schedule of Festival's speech."""
+    from ruth_engine.schedule.io import load_schedule
+    from ruth_engine.tiers.convert import schedule_to_tiers, tiers_to_markup
+    from workbench.validation import FIT_ATTRIBUTE
+
+    try:
+        schedule = load_schedule(path)
+    except (OSError, RuthError):
+        return None
+    audio = path.parent / schedule.audio if schedule.audio else None
+    if schedule.voice is not None or audio is None or not audio.is_file() or not is_recording(audio):
+        return None
+    tiers = schedule_to_tiers(schedule)
+    markup = tiers_to_markup(tiers)
+    # the fit check's marks (`ruth align --force`, or a doubt) stay on their words
+    words = tuple(replace(w, attributes=w.attributes + (Attribute(FIT_ATTRIBUTE, note),))
+                  if (note := s.attr(FIT_ATTRIBUTE)) and w.get(FIT_ATTRIBUTE) is None else w
+                  for w, s in zip(markup.words, schedule.words))
+    session.settings = {}  # a new document: none of the last one's settings
+    return open_recording(session, audio, replace(markup, words=words), False, path, coded=tiers)
+
+
 def _untitled_recovery(audio: Path) -> WorkbenchFile | None:
     """The autosaved coding of a recording that has no transcript beside it (its
     annotation was typed), if one can be read (one that cannot is reported on opening)."""

@@ -47,6 +47,12 @@ class Session:
 
         if path.suffix.lower() not in (".json", ".ruth"):
             return open_path(self, path)
+        if path.suffix.lower() == ".json":
+            from workbench.files import open_recorded_schedule
+
+            opened = open_recorded_schedule(self, path)
+            if opened is not None:
+                return opened
         self.set_media(Media(voice=self.media.voice), None)
         doc = self.document
         if path.suffix.lower() == ".json":

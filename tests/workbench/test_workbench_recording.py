@@ -191,6 +191,36 @@ def test_a_coding_with_timed_words_and_phones_opens_without_the_aligner(tmp_path
         [(w.start, w.end) for w in words.items]
 
 
+@pytest.mark.festival
+def test_a_schedule_of_ruth_align_opens_on_its_recording_at_its_times(tmp_path: Path) -> None:
+    """`ruth align`'s schedule.json (recorded speech: no voice) beside the recording it names
+    opens in recording mode with its times kept, not as Festival's speech (it did: the
+    status said "times of Festival's synthesised speech", and an edit re-synthesised it)."""
+    from ruth_engine.cli import main
+    from ruth_engine.schedule.io import load_schedule
+
+    out = tmp_path / "aligned"
+    # a wrong word, aligned with --force: its fit mark must come along too
+    assert main(["align", str(RECORDINGS / "bobby.wav"), "--text", "bobby rolled the ledger",
+                 "--force", "-o", str(out)]) == 0
+    aligned = load_schedule(out / "schedule.json")
+    assert aligned.voice is None
+    marked = [w.text for w in aligned.words if w.attr("fit")]
+    assert marked
+
+    def no_aligner(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the aligner ran, but the schedule had every time")
+    session, doc, replies = sync_session()
+    session.aligner = no_aligner  # type: ignore[assignment]
+    session.open(out / "schedule.json")
+    assert replies[-1].error is None and doc.loaded is not None
+    assert session.recording is not None and session.recording.path == (out / "bobby.wav").resolve()
+    assert doc.keep_times and "Festival" not in doc.times
+    assert [(w.text, w.start, w.end) for w in doc.loaded.schedule.words] == \
+        [(w.text, w.start, w.end) for w in aligned.words]
+    assert [w.text for w in doc.loaded.schedule.words if w.attr("fit")] == marked
+
+
 def test_a_coding_imported_in_recording_mode_is_timed_as_opened(tmp_path: Path) -> None:
     """File ▸ Import of a coding whose words are all timed (but not those the recording was
     opened with, nor ones the fake aligner's fit check takes): its words are the coder's,
