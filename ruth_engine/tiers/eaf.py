@@ -277,8 +277,17 @@ def _relative(media: Path, eaf_path: str | Path) -> str:
     return relative if relative.startswith(".") else "./" + relative
 
 
+INTERVAL_SUFFIX = "-intervals"  # an interval tier whose own name ends in POINT_SUFFIX
+
+
 def type_id(tier: Tier) -> str:
-    return tier.name + (POINT_SUFFIX if isinstance(tier, PointTier) else "")
+    """The tier's linguistic type: a point tier's ends in POINT_SUFFIX, which is how it is
+    read back; an interval tier's is its name, or, where that name itself ends in
+    POINT_SUFFIX ("gesture-points"), its name and INTERVAL_SUFFIX, so that it is not read
+    back as points (found by the round-trip property test)."""
+    if isinstance(tier, PointTier):
+        return tier.name + POINT_SUFFIX
+    return tier.name + (INTERVAL_SUFFIX if tier.name.endswith(POINT_SUFFIX) else "")
 
 
 def _spans(tier: Tier) -> Iterator[tuple[int, int, str]]:

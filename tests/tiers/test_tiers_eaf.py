@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pympi
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from tiers_strategies import tiersets
 
 from ruth_engine.tiers.eaf import Node, eaf_text, load_eaf, parse_eaf, parse_xml, save_eaf
@@ -103,6 +103,7 @@ def need(problems: list[str], node: Node, *names: str) -> None:
 
 @settings(max_examples=150, deadline=None)  # timing varies on a loaded machine
 @given(tiersets(ms_grid=True))
+@example(TierSet(0.0, 0.001, (IntervalTier("-points", ()),)))  # read back as points once
 def test_round_trip_to_the_millisecond(tierset: TierSet) -> None:
     data = eaf_text(tierset).encode("utf-8")
     assert parse_eaf(data) == tierset
