@@ -16,7 +16,6 @@ the worst share per schedule and rate; exit 1 when any exceeds 3% (or no bilabia
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import re
 import sys
 from pathlib import Path
@@ -30,6 +29,7 @@ from ruth_engine.render.mouth import dark_area  # noqa: E402
 from ruth_engine.schedule.derive import derive_schedule  # noqa: E402
 from ruth_engine.schedule.io import load_schedule  # noqa: E402
 from ruth_engine.schedule.model import Schedule  # noqa: E402
+from ruth_engine.schedule.rate import at_rate  # noqa: E402
 
 MAX_SHARE = 0.03
 BILABIALS = frozenset({"p", "b", "m"})
@@ -51,17 +51,6 @@ def markup_of(text: str, smile: bool) -> str:
             attrs += ['(tone "L-L%")'] + (["(smile)"] if smile else [])
         items.append(f"({w} ({' '.join(attrs)}))" if attrs else f"({w})")
     return "(" + " ".join(items) + ")"
-
-
-def faster(schedule: Schedule, factor: float) -> Schedule:
-    def scale(item: object) -> object:
-        changes = {f.name: getattr(item, f.name) / factor for f in dataclasses.fields(item)  # type: ignore[arg-type]
-                   if f.name in ("start", "end", "peak_start", "peak_end")}
-        return dataclasses.replace(item, **changes)  # type: ignore[type-var]
-    return dataclasses.replace(
-        schedule, duration=schedule.duration / factor,
-        visemes=tuple(scale(v) for v in schedule.visemes),  # type: ignore[misc]
-        actions=tuple(scale(a) for a in schedule.actions))  # type: ignore[misc]
 
 
 def main() -> int:
@@ -103,7 +92,7 @@ def main() -> int:
     worst_all = 0.0
     for name, base in schedules:
         for rate in args.rate or [1.0]:
-            schedule = faster(base, rate)
+            schedule = at_rate(base, rate)
             bilabials = [v for v in schedule.visemes if v.phone in BILABIALS]
             if not bilabials:
                 print(f"{name} x{rate:g}: no p, b or m")

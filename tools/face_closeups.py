@@ -34,6 +34,16 @@ CROPS = (
 )
 
 
+Crop = tuple[str, FaceParams, str, tuple[int, int, int, int], int]
+
+
+def write_closeups(off: Offscreen, crops: tuple[Crop, ...], out: Path) -> None:
+    """Each crop (name, pose, view, (row0, row1, col0, col1), enlargement) of ``off``'s picture,
+    enlarged by repeating its pixels, as ``out``/name.png."""
+    for name, params, view, (r0, r1, c0, c1), k in crops:
+        crop = off.image(params, view)[r0:r1, c0:c1]
+        write_png(np.ascontiguousarray(crop.repeat(k, axis=0).repeat(k, axis=1)), out / f"{name}.png")
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--model", type=Path, help="render this head .npz instead of the engine's")
@@ -42,9 +52,7 @@ def main() -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     renderer = HeadRenderer(standalone_context(), load_head_file(args.model)) if args.model else None
     off = Offscreen((480, 480), supersample=2, renderer=renderer)
-    for name, params, view, (r0, r1, c0, c1), k in CROPS:
-        crop = off.image(params, view)[r0:r1, c0:c1]
-        write_png(np.ascontiguousarray(crop.repeat(k, axis=0).repeat(k, axis=1)), args.out / f"{name}.png")
+    write_closeups(off, CROPS, args.out)
     print(f"wrote {len(CROPS)} close-ups to {args.out}")
     return 0
 

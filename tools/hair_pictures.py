@@ -14,13 +14,13 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
 import face_turnaround  # noqa: E402
+from face_closeups import write_closeups  # noqa: E402
 
 from ruth_engine.face.model import load_head_file  # noqa: E402
 from ruth_engine.face.params import FaceParams  # noqa: E402
@@ -50,9 +50,7 @@ def main() -> int:
     off = Offscreen((480, 480), supersample=2, renderer=HeadRenderer(standalone_context(), model))
     for name, params, view in VIEWS:
         write_png(off.image(params, view), args.out / f"{name}.png")
-    for name, params, view, (r0, r1, c0, c1), k in CROPS:
-        crop = off.image(params, view)[r0:r1, c0:c1]
-        write_png(np.ascontiguousarray(crop.repeat(k, axis=0).repeat(k, axis=1)), args.out / f"{name}.png")
+    write_closeups(off, CROPS, args.out)
     print(f"wrote {len(VIEWS) + len(CROPS)} pictures to {args.out}")
     return 0
 

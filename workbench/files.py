@@ -90,8 +90,8 @@ def open_recorded_schedule(session: Session, path: Path) -> int | None:
     markup = tiers_to_markup(tiers)
     # the fit check's marks (`ruth align --force`, or a doubt) stay on their words
     words = tuple(replace(w, attributes=w.attributes + (Attribute(FIT_ATTRIBUTE, note),))
-                  if (note := s.attr(FIT_ATTRIBUTE)) and w.get(FIT_ATTRIBUTE) is None else w
-                  for w, s in zip(markup.words, schedule.words))
+                  if (note := timed.attr(FIT_ATTRIBUTE)) and w.get(FIT_ATTRIBUTE) is None else w
+                  for w, timed in zip(markup.words, schedule.words))
     session.settings = {}  # a new document: none of the last one's settings
     return open_recording(session, audio, replace(markup, words=words), False, path, coded=tiers)
 

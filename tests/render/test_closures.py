@@ -9,7 +9,6 @@ missing.
 
 from __future__ import annotations
 
-import dataclasses
 import shutil
 from functools import lru_cache
 
@@ -24,6 +23,7 @@ from ruth_engine.face.build.layout import MOUTH_HALF_WIDTH
 from ruth_engine.render.mouth import BOX, dark_area, dark_mask
 from ruth_engine.schedule.derive import derive_schedule
 from ruth_engine.schedule.model import Schedule
+from ruth_engine.schedule.rate import at_rate
 from ruth_engine.speech.synthesize import synthesize
 
 try:
@@ -81,18 +81,6 @@ def speak(name: str, smile: bool) -> Schedule:
     return derive_schedule(parsed, speech.utterance, "speech.wav", voice=speech.voice)
 
 
-def faster(schedule: Schedule, factor: float) -> Schedule:
-    """The schedule at ``factor`` times the rate: every time divided by it."""
-    def scale(item: object) -> object:
-        changes = {f.name: getattr(item, f.name) / factor for f in dataclasses.fields(item)  # type: ignore[arg-type]
-                   if f.name in ("start", "end", "peak_start", "peak_end")}
-        return dataclasses.replace(item, **changes)  # type: ignore[type-var]
-    return dataclasses.replace(
-        schedule, duration=schedule.duration / factor,
-        visemes=tuple(scale(v) for v in schedule.visemes),  # type: ignore[misc]
-        actions=tuple(scale(a) for a in schedule.actions))  # type: ignore[misc]
-
-
 @pytest.mark.festival
 @pytest.mark.parametrize("rate", [1.0, 1.6])
 @pytest.mark.parametrize("smile", [False, True], ids=["plain", "smiling"])
@@ -100,7 +88,7 @@ def faster(schedule: Schedule, factor: float) -> Schedule:
 def test_lips_are_sealed_at_the_middle_of_every_bilabial(off: Offscreen, open_area: int,
                                                         name: str, smile: bool, rate: float
                                                         ) -> None:
-    schedule = faster(speak(name, smile), rate)
+    schedule = at_rate(speak(name, smile), rate)
     bilabials = [v for v in schedule.visemes if v.phone in BILABIALS]
     assert len(bilabials) >= 3
     if smile:

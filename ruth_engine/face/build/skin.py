@@ -344,14 +344,13 @@ def temple_side(p: F) -> F:
 
 
 NAPE_RAMP = 0.2  # how much taller the hair's thickness ramp is at the nape than at the sides
-NAPE_NECK = (*NECK_AXIS, NECK_RADIUS)  # the neck's column, as neck_and_shoulders has it
 
 
 def scalp(p: F) -> F:
     """What the hair lies on: the cranium, joined to the neck's back as the skin is, so that at
     the nape the hair follows the neck down and thins out on it (on the cranium alone it
     stopped under the skull in a horizontal cut over a vertical wall, seen in profile)."""
-    return smin(cranium(p), capsule(p, *NAPE_NECK), 0.15)
+    return smin(cranium(p), capsule(p, *NECK_AXIS, NECK_RADIUS), 0.15)  # the neck's column
 
 
 def hair(p: F) -> F:
