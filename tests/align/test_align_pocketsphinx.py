@@ -137,10 +137,15 @@ def test_a_recording_aligns_the_same_whatever_was_aligned_before() -> None:
 def test_fast_speech_is_aligned_with_wider_beams() -> None:
     """pocketsphinx's default beams prune the only path of a transcript said fast: damon's
     sentence at twice its speed (Praat's overlap-add; as fast as MFA's test podcast, 5.4
-    words a second) has no path with them. sphinx_align then searches with WIDE_BEAMS and
-    finds the words where the reference labels, at half their times, put them."""
+    words a second) mostly has no path with them. sphinx_align then searches with WIDE_BEAMS
+    and finds the words where the reference labels, at half their times, put them.
+
+    Praat's overlap-add puts random pulses in unvoiced stretches, so each speeded-up copy
+    differs: its random numbers are seeded, one copy a seed. Of seeds 0-19 the default beams
+    found a path in 2 (8 and 11); the test asks for most of six, not all, so that a copy
+    near the beams' edge on another CPU does not decide it."""
     import parselmouth
-    from parselmouth.praat import call
+    from parselmouth.praat import call, run
 
     from ruth_engine.align import sphinx
     from ruth_engine.align.evaluate import read_reference
@@ -149,20 +154,28 @@ def test_fast_speech_is_aligned_with_wider_beams() -> None:
         raise AssertionError(f"in pocketsphinx's dictionary: {missing}")
 
     sound = parselmouth.Sound(str(DATA / "damon_set_test.wav")).resample(sphinx.SAMPLE_RATE_HZ)
-    fast = call(sound, "Lengthen (overlap-add)", 75, 600, 0.5)
-    samples = fast.values[0].astype(np.float32)
     words = "damon fried the omelet".split()
-
-    plain = sphinx._decoder(True, False)
-    plain.set_align_text(" ".join(words))
-    sphinx.run(plain, sphinx.pcm_of(samples))
-    assert plain.hyp() is None  # the default beams find no path: the retry is what aligns
-
-    aligned = sphinx.sphinx_align(samples, words, known)
-    assert len(aligned.words) == 4
     said = [(a, b) for a, b, label in read_reference(DATA / "damon_set_test.TextGrid", "phons")
             if label.strip()]
-    starts = [w.start for w in aligned.words]
-    assert starts == sorted(starts)
-    assert abs(aligned.words[0].start - said[0][0] * 0.5) < 0.05
-    assert abs(aligned.words[-1].end - said[-1][1] * 0.5) < 0.05
+    pruned = 0
+    for seed in range(6):
+        try:
+            run(f"random_initializeWithSeedUnsafelyButPredictably ({seed})")
+            fast = call(sound, "Lengthen (overlap-add)", 75, 600, 0.5)
+        finally:
+            run("random_initializeSafelyAndUnpredictably ()")
+        samples = fast.values[0].astype(np.float32)
+
+        plain = sphinx._decoder(True, False)
+        plain.set_align_text(" ".join(words))
+        sphinx.run(plain, sphinx.pcm_of(samples))
+        pruned += plain.hyp() is None
+        sphinx._decoders.clear()  # as sphinx_align does after a failed search
+
+        aligned = sphinx.sphinx_align(samples, words, known)
+        assert len(aligned.words) == 4, seed
+        starts = [w.start for w in aligned.words]
+        assert starts == sorted(starts), seed
+        assert abs(aligned.words[0].start - said[0][0] * 0.5) < 0.05, seed
+        assert abs(aligned.words[-1].end - said[-1][1] * 0.5) < 0.05, seed
+    assert pruned >= 4  # the default beams alone would leave most copies unaligned
