@@ -3,14 +3,23 @@ skipped, with the reason printed, only where Festival is not installed."""
 
 from __future__ import annotations
 
+import os
 import shutil
 from collections.abc import Iterator
 
 import pytest
+from hypothesis import settings
 
 from ruth_engine.speech.festival import FestivalProcess
 
 FESTIVAL_MISSING = shutil.which("festival") is None
+
+# In CI (CI=true) Hypothesis draws the same examples every run, so that a submission's CI
+# result does not hang on a lucky draw; at a developer's desk it draws afresh each run
+# and so goes on looking for new failing cases (found so: the EAF '-points' tier bug).
+settings.register_profile("ci", derandomize=True)
+if os.environ.get("CI") == "true":
+    settings.load_profile("ci")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
