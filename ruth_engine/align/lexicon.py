@@ -1,5 +1,13 @@
 """Syllables with lexical stress from Festival's CMU lexicon (and its letter-to-sound
-rules for words the lexicon lacks), through ``lex.lookup``."""
+rules for words the lexicon lacks), through ``lex.lookup``.
+
+A word the lexicon lacks that is a lexicon word with a regular ending ("aligner": "align"
++ "er") or two lexicon words run together ("overwatch") is said as its parts are
+(:func:`derived`): the letter-to-sound rules read the letters as they are spelt ("aligner"
+as "ax l ay g n er", with the 'g' of the spelling), and the fit check then found a right
+transcript's word far worse than the free phone loop (the MFA test speaker's "montreal
+forced aligner", 689-3228 worse; docs/alignment.md).
+"""
 
 from __future__ import annotations
 
@@ -41,15 +49,9 @@ def lookup(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunc
     known = _known(festival)
     asked = [w for w in distinct if w not in known]
     if asked:
-        call = "\n".join(
-            f'(format t "RUTH\\t%s\\tLEX\\t%s\\t%l\\n" ruth_id {scheme_string(w)} '
-            f"(lex.lookup {scheme_string(w)} nil))" for w in asked)
-        found: dict[str, Pronunciation] = {}
-        for fields in festival.request(call, timeout_s=10 + 0.05 * len(asked)):
-            if len(fields) == 3 and fields[0] == "LEX":
-                found[fields[1]] = parse_entry(fields[2])
+        found = _ask(asked, festival)
         known = _known(festival)  # (of the child that answered, if it was started anew)
-        known.update((w, p) for w, p in found.items() if p)
+        known.update(found)
     missing = [w for w in distinct if not known.get(w)]
     if any("'" in w for w in missing):
         known.update(_apostrophes(missing, festival))
@@ -59,6 +61,114 @@ def lookup(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunc
     return {w: known[w] for w in distinct}
 
 
+def _ask(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunciation]:
+    """Festival's entry for each of ``words`` (none where it has none); a word its lexicon
+    lacks is said as its parts where it is made of lexicon words (:func:`derived`), else as
+    the letter-to-sound rules read it."""
+    call = "\n".join(
+        f'(format t "RUTH\\t%s\\tLEX\\t%s\\t%l\\t%s\\n" ruth_id {scheme_string(w)} '
+        f'(lex.lookup {scheme_string(w)} nil) '
+        f'(if (lex.lookup_all {scheme_string(w)}) "lexicon" "rules"))' for w in words)
+    found: dict[str, Pronunciation] = {}
+    guessed: list[str] = []
+    for fields in festival.request(call, timeout_s=10 + 0.05 * len(words)):
+        if len(fields) in (3, 4) and fields[0] == "LEX":
+            found[fields[1]] = parse_entry(fields[2])
+            if fields[3:] == ["rules"]:
+                guessed.append(fields[1])
+    found = {w: p for w, p in found.items() if p}
+    if guessed:
+        parts = {w: _parts(w) for w in guessed}
+        stems = sorted({q for options in parts.values() for option in options
+                        for q, _ in option if q not in found} - set(guessed))
+        entries = _lexicon_entries(stems, festival) if stems else {}
+        entries.update((w, p) for w, p in found.items() if w not in guessed)
+        for word, options in parts.items():
+            said = derived(options, entries)
+            if said:
+                found[word] = said
+    return found
+
+
+def _lexicon_entries(words: Sequence[str], festival: FestivalProcess) -> dict[str, Pronunciation]:
+    """Festival's lexicon's own entry for each of ``words`` that it has (no rules)."""
+    call = "\n".join(
+        f'(format t "RUTH\\t%s\\tLEX\\t%s\\t%l\\n" ruth_id {scheme_string(w)} '
+        f"(car (lex.lookup_all {scheme_string(w)})))" for w in words)
+    out: dict[str, Pronunciation] = {}
+    for fields in festival.request(call, timeout_s=10 + 0.05 * len(words)):
+        if len(fields) == 3 and fields[0] == "LEX" and (said := parse_entry(fields[2])):
+            out[fields[1]] = said
+    return out
+
+
+# Regular endings: (spelling, what follows the stem). "ED" and "S" are said as the stem's
+# end asks ("t"/"d"/"ih d"; "s"/"z"/"ih z"), the others as written.
+_ENDINGS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = (
+    ("ers", (("er", "z"),)), ("er", (("er",),)), ("ings", (("ih", "ng", "z"),)),
+    ("ing", (("ih", "ng"),)), ("ed", (("ED",),)), ("es", (("S",),)), ("s", (("S",),)),
+    ("ly", (("l", "iy"),)), ("ness", (("n", "ax", "s"),)), ("ment", (("m", "ax", "n", "t"),)),
+    ("ments", (("m", "ax", "n", "t", "s"),)), ("less", (("l", "ax", "s"),)),
+    ("ful", (("f", "ax", "l"),)), ("able", (("ax", "b", "ax", "l"),)))
+MIN_STEM = 3  # letters of a stem
+MIN_WORD = 4  # letters of each word of a compound ("over" + "watch"; not "more" + "no")
+# A stem whose last vowel letter is single and followed by one consonant letter doubles
+# it before a vowel ending ("run", "runner"), so such a spelling before one lost an 'e'
+# ("baker" from "bake").
+_SINGLE_CLOSED = re.compile(r"(^|[^aeiou])[aeiou][^aeiouwxy]$")
+
+
+def _parts(word: str) -> list[list[tuple[str, tuple[str, ...] | None]]]:
+    """The ways ``word`` may be made of parts, most likely first: [(stem, ending phones)]
+    for a stem and an ending (its spelling undone: "timer" from "time", "runner" from
+    "run", "happier" from "happy"), [(first, None), (second, None)] for a compound."""
+    options: list[list[tuple[str, tuple[str, ...] | None]]] = []
+    if not word.isalpha():
+        return options
+    for ending, phones in _ENDINGS:
+        base = word[:-len(ending)]
+        if not word.endswith(ending) or len(base) < MIN_STEM:
+            continue
+        stems = [base]
+        if ending[0] in "aeiou":
+            stems.insert(0 if _SINGLE_CLOSED.search(base) else 1, base + "e")
+            if len(base) > MIN_STEM and base[-1] == base[-2] and base[-1] not in "aeiouls":
+                stems.append(base[:-1])
+        if base.endswith("i"):
+            stems.append(base[:-1] + "y")
+        options += [[(stem, phones[0])] for stem in stems]
+    options += [[(word[:k], None), (word[k:], None)]
+                for k in range(len(word) - MIN_WORD, MIN_WORD - 1, -1)]
+    return options
+
+
+def derived(options: Sequence[Sequence[tuple[str, tuple[str, ...] | None]]],
+            entries: dict[str, Pronunciation]) -> Pronunciation | None:
+    """The first of ``options`` (:func:`_parts`) whose parts all have ``entries``, said as
+    its parts: a stem's syllables and its ending (a syllable of its own where the ending
+    has a vowel, else added to the stem's last), a compound's words one after the other."""
+    for option in options:
+        if not all(stem in entries for stem, _ in option):
+            continue
+        if option[0][1] is None:
+            return tuple(s for stem, _ in option for s in entries[stem])
+        stem, ending = option[0]
+        said = entries[stem]
+        assert ending is not None
+        *first, last = said
+        end = last.phones[-1] if last.phones else ""
+        if ending == ("ED",):
+            ending = ("ih", "d") if end in ("t", "d") else ("t",) if end in _VOICELESS | {
+                "s", "sh", "ch"} else ("d",)
+        elif ending == ("S",):
+            ending = ("ih", "z") if end in _SIBILANTS else ("s",) if end in _VOICELESS else ("z",)
+        if any(p in _VOWELS for p in ending):
+            return tuple(said) + (LexSyllable(ending, 0),)
+        return tuple(first) + (LexSyllable(last.phones + ending, last.stress),)
+    return None
+
+
+_VOWELS = frozenset("aa ae ah ao aw ax axr ay eh er ey ih iy ow oy uh uw".split())
 _SIBILANTS = frozenset("s z sh zh ch jh".split())
 _VOICELESS = frozenset("p t k f th".split())
 

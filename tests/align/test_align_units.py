@@ -17,6 +17,7 @@ from ruth_engine.align.syllables import syllable_of_phones
 from ruth_engine.align.text import text_markup, with_pause_tones
 from ruth_engine.markup.model import Markup, Word
 from ruth_engine.markup.reader import parse_markup
+from ruth_engine.speech.festival import FestivalProcess
 
 DISCOVERED = parse_entry('("discovered" nil (((d ih) 0) ((s k ah) 1) ((v er d) 0)))')
 
@@ -456,3 +457,54 @@ def test_a_doubted_word_is_marked_and_warned_of_though_the_transcript_is_aligned
                         "1.50-2.30 s, though it lasts 0.80 s"]
     fits = [w.value(FIT_ATTRIBUTE) for w in marked.words]
     assert fits[:2] == [None, None] and (fits[2] or "").startswith("may not fit at 1.30-1.50 s")
+
+
+def test_a_word_the_lexicon_lacks_is_said_as_its_parts_where_they_are_lexicon_words() -> None:
+    """Festival's letter-to-sound rules read "aligner" with the 'g' of its spelling; a word
+    the lexicon lacks that is a lexicon word with an ending, or two run together, is said
+    as its parts. A word with no such parts keeps the rules' reading."""
+    import re
+
+    from ruth_engine.align.lexicon import lookup
+
+    lexicon = {"align": "(((ax) 0) ((l ay n) 1))", "bake": "(((b ey k) 1))",
+               "run": "(((r ah n) 1))", "over": "(((ow) 1) ((v er) 0))",
+               "watch": "(((w aa ch) 1))", "kiss": "(((k ih s) 1))",
+               "pat": "(((p ae t) 1))", "more": "(((m ao r) 1))", "no": "(((n ow) 1))"}
+    rules = {"aligner": "(((ax) 0) ((l ay g) 1) ((n er) 0))", "baker": "(((b ae) 1) ((k er) 0))",
+             "runner": "(((r ah) 1) ((n er) 0))", "overwatch": "(((ow v er w aa ch) 1))",
+             "kisses": "(((k ih) 1) ((s ax s) 0))", "patted": "(((p ae) 1) ((t d) 0))",
+             "moreno": "(((m ax) 0) ((r ey) 1) ((n ow) 0))", "zorbs": "(((z ao r b z) 1))"}
+
+    class Festival:
+        started = 1
+
+        def request(self, call: str, timeout_s: float = 30.0) -> list[list[str]]:
+            out = []
+            for w in re.findall(r'\(lex\.lookup "([^"]+)" nil\)', call):  # rules if need be
+                out.append(["LEX", w, f'("{w}" nil {lexicon.get(w) or rules.get(w, "nil")})',
+                            "lexicon" if w in lexicon else "rules"])
+            for w in re.findall(r'\(car \(lex\.lookup_all "([^"]+)"\)\)', call):  # lexicon only
+                out.append(["LEX", w, f'("{w}" nil {lexicon[w]})' if w in lexicon else "nil"])
+            return out
+
+    said = lookup(list(rules), Festival())  # type: ignore[arg-type]
+    assert sphinx_phones(said["aligner"]) == "AH L AY N ER"
+    assert [s.stress for s in said["aligner"]] == [0, 1, 0]
+    assert sphinx_phones(said["baker"]) == "B EY K ER"  # a lost 'e' (not "bak")
+    assert sphinx_phones(said["runner"]) == "R AH N ER"  # a doubled consonant
+    assert sphinx_phones(said["overwatch"]) == "OW V ER W AA CH"
+    assert sphinx_phones(said["kisses"]) == "K IH S IH Z" and len(said["kisses"]) == 2
+    assert sphinx_phones(said["patted"]) == "P AE T IH D"
+    assert sphinx_phones(said["moreno"]) == "M AH R EY N OW"  # "no" is too short a word
+    assert sphinx_phones(said["zorbs"]) == "Z AO R B Z"  # "zorb" is no lexicon word
+
+
+@pytest.mark.festival
+def test_festival_says_aligner_as_align_and_er(festival: FestivalProcess) -> None:
+    from ruth_engine.align.lexicon import lookup
+
+    said = lookup(["aligner", "the", "overwatch"], festival)
+    assert sphinx_phones(said["aligner"]) == "AH L AY N ER"
+    assert sphinx_phones(said["overwatch"]) == "OW V ER W AA CH"
+    assert sphinx_phones(said["the"]) == "DH AH"
