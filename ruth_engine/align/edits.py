@@ -27,6 +27,10 @@ Two strengths:
   heard over the transcript's own phone, or over a phone whose near phone it is
   (:data:`NEAR_PHONES`: 'v' for 'dh', a vowel for a post-vocalic 'r' or a stop's
   aspiration), is that phone of the transcript, and corroborates no word added there.
+  A word put in place of the transcript's is corroborated by what tells the two apart: a
+  phone the transcript's word lacks, or, where the loop heard none of the transcript's
+  word's own phones there, a phone they share ("she" -> "he": 'iy' and no 'sh'; but not
+  "was" -> "is" where the loop heard 'w' as well as the 'z' both have).
 - **taken** (``penalty``, 1e-25): where the milder grammar's edits were not corroborated
   (or the loop could not be decoded), the grammar is decoded again at this cost, and any
   edit it takes stands, except one whose words the loop heard only as the transcript's
@@ -146,6 +150,7 @@ class Edit:
     message: str
     heard: tuple[Said, ...] = ()  # the words the edit brings in (none for a word left out)
     added: bool = False  # the words are added (else they replace the transcript's)
+    replaced: tuple[str, ...] = ()  # the transcript's words they replace (a change)
 
     @property
     def longest_s(self) -> float:
@@ -175,7 +180,8 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
             found = _differences(list(words), said)
             if not found:
                 return []
-            spoken = pronunciations(sorted({w.word for e in found for w in e.heard}), pronounce)
+            spoken = pronunciations(sorted({w.word for e in found for w in e.heard}
+                                           | {w for e in found for w in e.replaced}), pronounce)
             heard = [replace(e, message=f"{e.message}; the free phone loop heard {why} there")
                      if why else e
                      for e in found
@@ -229,15 +235,36 @@ def _corroborated(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]]
     nothing ("" for a word left out, which needs no corroboration)."""
     if not edit.heard:
         return ""
+    replaced = set().union(*(spoken.get(w, set()) for w in edit.replaced))
     for said in edit.heard:
         if said.start <= 0.0 or said.end >= duration:  # begins or ends in the padding
             continue
-        exact, vowels = _heard(said, loop, spoken.get(said.word, set()))
+        phones = spoken.get(said.word, set())
+        exact, vowels = _heard(said, loop, phones)
         match = ([p for p in exact if _accounted(p, alignment, edit.added) is None]
                  or [p for p in vowels if _accounted(p, alignment, edit.added) is None])
+        if replaced:
+            match = _telling(said, loop, phones, replaced, match)
         if match:
             return " ".join(repr(p) for p in dict.fromkeys(q.phone.lower() for q in match))
     return None
+
+
+def _telling(said: Said, loop: SphinxAlignment, phones: set[str], replaced: set[str],
+             match: list[SphinxPhone]) -> list[SphinxPhone]:
+    """Of the loop's phones that corroborate a word put in place of the transcript's
+    (``match``), those that tell the two apart: the phones the transcript's word lacks;
+    else, where the loop heard none of the transcript's word's own phones there either,
+    the phones they share ("she" -> "he": the loop's 'iy', and no 'sh'); else none ("was"
+    -> "is": 'z' is in both, and the loop heard the 'w' of "was")."""
+    own = [p for p in match if p.phone.upper() not in replaced]
+    if own:
+        return own
+    theirs = replaced - phones
+    if any(p.phone.upper() in theirs for p in loop.phones if p.word is not None
+           and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S):
+        return []
+    return match
 
 
 def _heard(said: Said, loop: SphinxAlignment,
@@ -303,7 +330,7 @@ def _differences(words: list[str], said: list[Said]) -> list[Edit]:
             where = f"{said[b0].start:.2f}-{said[b1 - 1].end:.2f} s"
             out.append(Edit(a0, f"sounds like {ours} at {where}, not {theirs} (the grammar "
                                 f"that allows one edit of the transcript took that one)",
-                            tuple(said[b0:b1])))
+                            tuple(said[b0:b1]), replaced=tuple(words[a0:a1])))
         elif op == "delete":
             out += [Edit(k, "is not heard (the grammar that allows one edit of the "
                             "transcript left it out)") for k in range(a0, a1)]

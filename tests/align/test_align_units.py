@@ -326,7 +326,41 @@ def test_a_phone_the_loop_heard_as_a_near_phone_of_the_transcripts_corroborates_
     changed = _differences(words, [Said("near", 0.0, 0.21), Said("to", 0.21, 0.34),
                                    Said("door", 0.34, 0.69)])
     assert [e.added for e in changed] == [False]
+    assert changed[0].replaced == ("the",)
     assert _corroborated(changed[0], loop, spoken, 0.8, transcript) == "'ah'"
+    # So it is judged where the transcript's word's phones are not known (above); where
+    # they are, a phone both words have corroborates the change only where the loop heard
+    # none of the transcript's word's own phones there: 'ah' of "the" and "to", with the
+    # loop's 'v' (no 'dh') still does; with a 'dh' heard there, it does not.
+    spoken_the = {**spoken, "the": {"DH", "AH"}}
+    assert _corroborated(changed[0], loop, spoken_the, 0.8, transcript) == "'ah'"
+    heard_dh = SphinxAlignment((), _phones([("dh", 0.21, 0.27, 0), ("ah", 0.27, 0.34, 1)]),
+                               -9.0, True)
+    assert _corroborated(changed[0], heard_dh, spoken_the, 0.8, transcript) is None
+
+
+def test_a_changed_word_is_corroborated_by_what_tells_it_from_the_transcripts() -> None:
+    """multilingual_ipa_us_5 of MFA's test set, a right transcript: "was" said as the
+    grammar's "is", the loop heard its 'z', which both words have, and its 'w'; the change
+    was corroborated by the 'z' and the transcript refused. Now: a phone only the new word
+    has ("is": 'ih') corroborates it; a shared phone only where the loop heard none of the
+    transcript's word's own ("was": 'w', 'aa', 'ah')."""
+    from ruth_engine.align.edits import _corroborated, _differences
+    from ruth_engine.align.sphinx import Said
+
+    words = ["it", "was", "here"]
+    changed = _differences(words, [Said("it", 0.0, 0.1), Said("is", 0.1, 0.3),
+                                   Said("here", 0.3, 0.6)])
+    spoken = {"is": {"IH", "Z"}, "was": {"W", "AA", "AH", "Z"}}
+
+    def loop(*heard: tuple[str, float, float]) -> SphinxAlignment:
+        return SphinxAlignment((), _phones([(p, a, b, k) for k, (p, a, b) in enumerate(heard)]),
+                               -9.0, True)
+
+    assert _corroborated(changed[0], loop(("w", 0.1, 0.16), ("z", 0.2, 0.3)), spoken, 0.8) is None
+    assert _corroborated(changed[0], loop(("z", 0.2, 0.3)), spoken, 0.8) == "'z'"
+    assert _corroborated(changed[0], loop(("w", 0.1, 0.16), ("ih", 0.16, 0.2),
+                                          ("z", 0.2, 0.3)), spoken, 0.8) == "'ih'"
 
 
 def test_a_word_with_an_apostrophe_festival_cannot_say_is_its_stem_or_its_letters() -> None:
