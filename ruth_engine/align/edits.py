@@ -185,7 +185,8 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
             heard = [replace(e, message=f"{e.message}; the free phone loop heard {why} there")
                      if why else e
                      for e in found
-                     if (why := _corroborated(e, loop, spoken, duration, alignment)) is not None]
+                     if (why := _corroborated(e, loop, spoken, duration, alignment,
+                                              _hesitant(words))) is not None]
             if heard:
                 return heard
     said = _spoken(decode_grammar(samples, len(words), _grammar(words, penalty, filler_penalty),
@@ -194,7 +195,8 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
     if not found or loop is None or alignment is None:
         return found
     spoken = pronunciations(sorted({w.word for e in found for w in e.heard}), pronounce)
-    return [e for e in found if not _accent_only(e, loop, spoken, alignment)]
+    return [e for e in found
+            if not _accent_only(e, loop, spoken, alignment, _hesitant(words))]
 
 
 def _with_fillers(pronounce: Callable[[list[str]], dict[str, str]]
@@ -228,11 +230,18 @@ def _grammar(words: Sequence[str], penalty: float, filler_penalty: float | None 
     return transitions
 
 
+def _hesitant(words: Sequence[str]) -> frozenset[int]:
+    """The places of the transcript's own hesitations ("um", "uh", ...)."""
+    return frozenset(i for i, w in enumerate(words) if w in HESITATIONS)
+
+
 def _corroborated(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],
-                  duration: float, alignment: SphinxAlignment | None = None) -> str | None:
+                  duration: float, alignment: SphinxAlignment | None = None,
+                  hesitant: frozenset[int] = frozenset()) -> str | None:
     """What the phone loop heard of a word the edit brings in ("'dh'"), and the transcript
-    does not account for (:func:`_accounted`, where ``alignment`` is given); None where
-    nothing ("" for a word left out, which needs no corroboration)."""
+    does not account for (:func:`_accounted`, where ``alignment`` is given; ``hesitant``:
+    the transcript's hesitations, :func:`_hesitant`); None where nothing ("" for a word
+    left out, which needs no corroboration)."""
     if not edit.heard:
         return ""
     replaced = set().union(*(spoken.get(w, set()) for w in edit.replaced))
@@ -241,8 +250,9 @@ def _corroborated(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]]
             continue
         phones = spoken.get(said.word, set())
         exact, vowels = _heard(said, loop, phones)
-        match = ([p for p in exact if _accounted(p, alignment, edit.added) is None]
-                 or [p for p in vowels if _accounted(p, alignment, edit.added) is None])
+        match = ([p for p in exact if _accounted(p, alignment, edit.added, hesitant) is None]
+                 or [p for p in vowels
+                     if _accounted(p, alignment, edit.added, hesitant) is None])
         if replaced:
             match = _telling(said, loop, phones, replaced, match)
         if match:
@@ -279,19 +289,24 @@ def _heard(said: Said, loop: SphinxAlignment,
 
 
 def _accounted(heard: SphinxPhone, alignment: SphinxAlignment | None,
-               added: bool) -> str | None:
+               added: bool, hesitant: frozenset[int] = frozenset()) -> str | None:
     """How the transcript's own alignment accounts for a phone the loop heard: "near" (the
     transcript has a near phone of it over most of its span, :data:`NEAR_PHONES`: ked's
-    'dh' heard as 'v'), "own" (the same phone, where the edit adds a word: the loop heard
+    'dh' heard as 'v'; or any vowel over a vowel of one of the transcript's hesitations,
+    ``hesitant``, whose quality varies: MFA's crossword reader's drawn-out "um" heard as
+    'ao' 'iy'), "own" (the same phone, where the edit adds a word: the loop heard
     the transcript's phone, which a word changed may share with its replacement: 'iy' of
     "she" and "he"); None where it does not, or ``alignment`` is None."""
     if alignment is None:
         return None
-    overlap, ours = max(((min(heard.end, p.end) - max(heard.start, p.start), p.phone.upper())
-                         for p in alignment.phones), default=(0.0, ""))
+    overlap, ours, word = max(((min(heard.end, p.end) - max(heard.start, p.start),
+                                p.phone.upper(), p.word) for p in alignment.phones),
+                              default=(0.0, "", None), key=lambda o: o[0])
     theirs = heard.phone.upper()
     if 2 * overlap <= heard.end - heard.start:
         return None
+    if word in hesitant and ours in VOWELS and theirs in VOWELS and ours != theirs:
+        return "near"
     if ours == theirs:
         return "own" if added else None
     if theirs in NEAR_PHONES.get(ours, ()):
@@ -300,7 +315,8 @@ def _accounted(heard: SphinxPhone, alignment: SphinxAlignment | None,
 
 
 def _accent_only(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],
-                 alignment: SphinxAlignment) -> bool:
+                 alignment: SphinxAlignment,
+                 hesitant: frozenset[int] = frozenset()) -> bool:
     """True where each word the edit brings in was heard by the loop only as the
     transcript's own phones and, one at least, as a near phone of the transcript's phone
     there: the grammar's word explains an accent (ked's "near the door", whose 'dh' the
@@ -311,7 +327,7 @@ def _accent_only(edit: Edit, loop: SphinxAlignment, spoken: dict[str, set[str]],
         return False
     for said in edit.heard:
         exact, vowels = _heard(said, loop, spoken.get(said.word, set()))
-        how = [_accounted(p, alignment, edit.added) for p in (exact or vowels)]
+        how = [_accounted(p, alignment, edit.added, hesitant) for p in (exact or vowels)]
         if not how or None in how or "near" not in how:
             return False
     return True

@@ -542,3 +542,31 @@ def test_festival_says_aligner_as_align_and_er(festival: FestivalProcess) -> Non
     assert sphinx_phones(said["aligner"]) == "AH L AY N ER"
     assert sphinx_phones(said["overwatch"]) == "OW V ER W AA CH"
     assert sphinx_phones(said["the"]) == "DH AH"
+
+
+def test_a_vowel_heard_over_the_transcripts_own_hesitation_corroborates_no_word() -> None:
+    """MFA's crossword reader, a right transcript "... but um but ...": a drawn-out "um"
+    (the transcript's 'ah' 0.7 s) heard by the loop as 'ao' 'iy'; the grammar put "on" in
+    its first half, the loop's 'ao' corroborated it and the transcript was refused. A
+    hesitation's vowel varies: a vowel heard over it is the hesitation's, so it
+    corroborates no added word and the strict grammar's "on" is an accent, not a word."""
+    from ruth_engine.align.edits import _accent_only, _corroborated, _differences, _hesitant
+    from ruth_engine.align.sphinx import Said
+
+    words = ["but", "um", "but"]
+    assert _hesitant(words) == frozenset({1})
+    transcript = SphinxAlignment((), _phones([
+        ("b", 0.0, 0.05, 0), ("ah", 0.05, 0.1, 0), ("t", 0.1, 0.2, 0), ("ah", 0.2, 0.9, 1),
+        ("m", 0.9, 1.0, 1), ("b", 1.0, 1.05, 2), ("ah", 1.05, 1.1, 2), ("t", 1.1, 1.2, 2)]),
+        -10.0, True)
+    loop = SphinxAlignment((), _phones([("ao", 0.21, 0.6, 0), ("iy", 0.6, 0.98, 1)]), -9.0, True)
+    on = _differences(words, [Said("but", 0.0, 0.2), Said("on", 0.21, 0.6),
+                              Said("um", 0.6, 1.0), Said("but", 1.0, 1.2)])
+    spoken = {"on": {"AA", "AO", "N"}}
+    assert _corroborated(on[0], loop, spoken, 1.3, transcript) == "'ao'"  # as before
+    assert _corroborated(on[0], loop, spoken, 1.3, transcript, _hesitant(words)) is None
+    assert _accent_only(on[0], loop, spoken, transcript, _hesitant(words))
+    # Over a word that is no hesitation the same 'ao' still corroborates "on".
+    plain = ["but", "mum", "but"]
+    assert _corroborated(on[0], loop, spoken, 1.3, transcript, _hesitant(plain)) == "'ao'"
+    assert not _accent_only(on[0], loop, spoken, transcript, _hesitant(plain))
