@@ -84,7 +84,7 @@ def shifted(alignment: SphinxAlignment, seconds: float, first_word: int,
         return round(x + seconds, 6)
 
     words = tuple(SphinxWord(w.index + first_word, t(w.start), t(w.end), w.score, w.frames,
-                             w.first_frame + first_frame, w.min_frames)
+                             w.first_frame + first_frame, w.min_frames, w.outside_frames)
                   for w in alignment.words)
     phones = tuple(SphinxPhone(p.phone, t(p.start), t(p.end),
                                None if p.word is None else p.word + first_word,

@@ -47,7 +47,7 @@ from dataclasses import dataclass, replace
 
 from ruth_engine.align.edits import HESITATIONS
 from ruth_engine.align.errors import AlignmentError
-from ruth_engine.align.sphinx import FRAME_S, SphinxAlignment, SphinxWord
+from ruth_engine.align.sphinx import FRAME_S, PAD_S, SphinxAlignment, SphinxWord
 
 
 @dataclass(frozen=True)
@@ -172,7 +172,8 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
         other = sum(looped[a:b]) / max(word.frames, 1) if loop is not None else None
         worst = _worst_phone(alignment, loop, word.index, limits) if loop is not None else None
         hesitation = words[word.index] in HESITATIONS and not limits.judge_hesitations
-        problem = None if hesitation else _word_problem(word, own, other, limits, worst)
+        problem = _joined(_outside_problem(word),
+                          None if hesitation else _word_problem(word, own, other, limits, worst))
         doubt = (None if hesitation or problem is not None else
                  _word_problem(word, own, other, _doubting(limits), worst))
         labels.append(f"word {word.index + 1} {words[word.index]!r} at "
@@ -191,6 +192,27 @@ def assess_fit(alignment: SphinxAlignment, loop: SphinxAlignment | None,
             f"{limit if held > limit else limits.doubt_longest_phone_s:.1f} s is plausible)")
     return FitReport(round(total, 2), None if loop_total is None else round(loop_total, 2),
                      tuple(fits), tuple(problems), tuple(labels), tuple(doubts))
+
+
+def _outside_problem(word: SphinxWord) -> str | None:
+    """Why a word that pocketsphinx put mostly in the padding around the recording
+    (:data:`.sphinx.PAD_S` of silence at each end) does not fit: it was said before the
+    recording started or after it ended (a recording cut mid-speech), whatever its score
+    (the phone loop hears the padding as silence, so the word's score says little)."""
+    if 2 * word.outside_frames <= word.frames:
+        return None
+    before = word.first_frame < round(PAD_S / FRAME_S)
+    edge = "before the recording's start" if before else "after the recording's end"
+    said = "before the recording began" if before else "after the recording ended"
+    return (f"lies outside the recording: the aligner put {word.outside_frames * FRAME_S:.2f} s "
+            f"of its {word.frames * FRAME_S:.2f} s in the {PAD_S:.1f} s of silence it adds "
+            f"{edge}, so it seems to have been said {said} (a recording cut mid-speech?); "
+            f"kept at the recording's edge, as short as its phones allow")
+
+
+def _joined(*reasons: str | None) -> str | None:
+    kept = [r for r in reasons if r is not None]
+    return "; ".join(kept) if kept else None
 
 
 def _doubting(limits: FitThresholds) -> FitThresholds:

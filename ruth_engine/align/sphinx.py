@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 import threading
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -27,6 +27,11 @@ FRAME_S = 0.01
 # first phone back to time 0.
 PAD_S = 0.2
 PAD_LEVEL = 1e-3
+# The shortest span given to a spoken phone that pocketsphinx put wholly in that padding
+# (a recording cut mid-speech, its first or last word said before or after it): such a
+# word is kept, at the recording's edge, its phones this long each (or shorter where the
+# recording is too short for them all), and the fit check names it (:mod:`.fit`).
+EDGE_PHONE_S = 0.01
 _VARIANT = re.compile(r"\(\d+\)$")
 
 
@@ -51,6 +56,9 @@ class SphinxWord:
     # The fewest frames its phones' HMM states allow (one frame each); 0 where unknown.
     # A word aligned in no more is squeezed: the transcript may say more than was spoken.
     min_frames: int = 0
+    # Its frames in the padding (:data:`PAD_S`) before or after the recording: a word
+    # mostly there was not in the recording (one cut mid-speech), whatever its score.
+    outside_frames: int = 0
 
     @property
     def score_per_frame(self) -> float:
@@ -268,7 +276,8 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
             out_words.append(SphinxWord(len(out_words), _time(entry.start, duration),
                                         _time(entry.start + entry.duration, duration),
                                         int(entry.score), int(entry.duration), int(entry.start),
-                                        states))
+                                        states, _outside(int(entry.start),
+                                                         int(entry.duration), duration)))
         for phone in entry:
             for state in phone:
                 _spread(frame_scores, int(state.start), int(state.duration), float(state.score))
@@ -280,8 +289,53 @@ def _parse(alignment: Any, words: Sequence[str], duration: float, fillers: bool,
                                       int(phone.duration)))
     if len(out_words) != len(words):
         raise _NoPath
-    return SphinxAlignment(tuple(out_words), tuple(p for p in phones if p.end > p.start),
+    inside = inside_recording(phones, duration)
+    return SphinxAlignment(tuple(_spanning(w, inside) for w in out_words), inside,
                            total / max(n_frames, 1), fillers, tuple(frame_scores))
+
+
+def _outside(first: int, frames: int, duration: float) -> int:
+    """How many of the frames ``first``..``first + frames`` of the padded audio lie in the
+    padding before or after the recording."""
+    pad = round(PAD_S / FRAME_S)
+    end = pad + round(duration / FRAME_S)
+    return max(0, min(first + frames, pad) - first) + max(0, first + frames - max(first, end))
+
+
+def inside_recording(phones: Sequence[SphinxPhone], duration: float) -> tuple[SphinxPhone, ...]:
+    """``phones`` (times clamped to 0..``duration``) in order and without overlap, each
+    spoken phone at least :data:`EDGE_PHONE_S` long (pauses of no length dropped): where
+    pocketsphinx put phones in the padding before the recording, they are given the
+    recording's first moments, the phones after them pushed on as far as needed; likewise,
+    backwards, at its end. Before, such a phone was dropped, and a word all of whose phones
+    lay in the padding "got no sound", which even ``--force`` could not get past."""
+    count = sum(1 for p in phones if p.word is not None)
+    shortest = min(EDGE_PHONE_S, duration / max(count, 1))
+    ahead: list[SphinxPhone] = []
+    at = 0.0
+    for p in phones:  # forward: nothing starts before the phone before it ends
+        start = max(p.start, at)
+        end = max(p.end, start + (shortest if p.word is not None else 0.0))
+        if end > start:
+            ahead.append(replace(p, start=round(start, 6), end=round(end, 6)))
+            at = end
+    out: list[SphinxPhone] = []
+    limit = duration
+    for p in reversed(ahead):  # backward: nothing ends after the recording or the next phone
+        end = min(p.end, limit)
+        start = min(p.start, end - (shortest if p.word is not None else 0.0))
+        if end > start:
+            out.append(replace(p, start=round(max(start, 0.0), 6), end=round(end, 6)))
+            limit = max(start, 0.0)
+    return tuple(reversed(out))
+
+
+def _spanning(word: SphinxWord, phones: Sequence[SphinxPhone]) -> SphinxWord:
+    """``word`` from its first phone's start to its last's end."""
+    mine = [p for p in phones if p.word == word.index]
+    if not mine:
+        return word
+    return replace(word, start=mine[0].start, end=mine[-1].end)
 
 
 def _spread(scores: list[float], start: int, frames: int, score: float) -> None:
