@@ -143,6 +143,7 @@ def _intervals(grid: object, tier: int) -> list[tuple[float, float, str]]:
 def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language: str,
                     duration: float, source: str) -> TimedUtterance:
     """The timed utterance of markup words ``texts`` from Praat's words, one for one."""
+    aligned = unjoined(aligned, texts)
     if len(aligned) != len(texts):
         raise AlignmentError(
             f"{source}: Praat's aligner found {len(aligned)} words where the transcript has "
@@ -181,6 +182,33 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
         words.append(TimedWord(text, syllables[first].start, syllables[-1].end, 1))
     return TimedUtterance(tuple(words), tuple(syllables), _tiled(phones, duration), (), (),
                           duration)
+
+
+def unjoined(aligned: Sequence[PraatWord], texts: Sequence[str]) -> list[PraatWord]:
+    """Praat's words, one per transcript word: eSpeak says some pairs as one word, and
+    Praat's word tier then has one interval for both (English "in the": ɪ n ð ə), which
+    refused every English sentence with "in the". Such a word's phones are shared out in
+    order, in proportion to each word's letters, at least one phone each (an
+    approximation: the boundary inside is not measured). Unchanged where the counts do not
+    come out (the caller refuses, naming both)."""
+    out: list[PraatWord] = []
+    for word in aligned:
+        count = len(word.text.split())
+        mine = texts[len(out):len(out) + count]
+        if count < 2 or len(word.phones) < count or len(mine) < count:
+            out.append(word)
+            continue
+        letters = [max(sum(ch.isalpha() for ch in t), 1) for t in mine]
+        cuts = [0]
+        for k in range(1, count):
+            share = round(len(word.phones) * sum(letters[:k]) / sum(letters))
+            cuts.append(min(max(share, cuts[-1] + 1), len(word.phones) - (count - k)))
+        cuts.append(len(word.phones))
+        for k, text in enumerate(mine):
+            phones = word.phones[cuts[k]:cuts[k + 1]]
+            start = word.start if k == 0 else phones[0].start
+            out.append(PraatWord(text, start, phones[-1].end, phones))
+    return out if len(out) == len(texts) else list(aligned)
 
 
 def syllable_groups(phones: Sequence[str]) -> list[list[int]]:

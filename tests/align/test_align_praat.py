@@ -149,3 +149,32 @@ def test_ruth_batch_language(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     # Penultimate stress: "viento" is vi-EN-to -> two syllables here ("ie" is one nucleus).
     viento = [s for s in schedule.syllables if s.word == 1]
     assert [s.stress for s in viento] == [1, 0]
+
+
+def test_a_pair_espeak_says_as_one_word_is_shared_out_among_the_transcripts_words() -> None:
+    from ruth_engine.align.praat import PraatWord, unjoined
+
+    def phone(label: str, start: float) -> PraatPhone:
+        return PraatPhone(label, arpabet(label), start, round(start + 0.05, 6))
+
+    # eSpeak's English says "in the" as one word: one interval on Praat's word tier.
+    joined = PraatWord("in the", 0.5, 0.7, tuple(phone(p, 0.5 + 0.05 * k)
+                                                for k, p in enumerate(["ɪ", "n", "ð", "ə"])))
+    sat = PraatWord("sat", 0.2, 0.45, (phone("s", 0.2),))
+    words = unjoined([sat, joined], ["sat", "in", "the"])
+    assert [(w.text, w.start, w.end) for w in words] == [
+        ("sat", 0.2, 0.45), ("in", 0.5, 0.6), ("the", 0.6, 0.7)]
+    assert [p.label for p in words[1].phones] == ["ɪ", "n"]
+    # Counts that do not come out are left for the caller to refuse.
+    assert unjoined([sat, joined], ["sat", "in"]) == [sat, joined]
+
+
+def test_english_with_in_the_aligns_through_praat() -> None:
+    # It was refused: "Praat's aligner found 4 words where the transcript has 5".
+    text = "we sat in the garden"
+    samples, rate, _ = espeak_speech(text, "English (America)", "Female1", 140)
+    aligned = align_checked(samples, rate, text_markup(text), aligner="praat",
+                            language="English (America)")
+    assert [w.text for w in aligned.utterance.words] == text.split()
+    starts = [w.start for w in aligned.utterance.words]
+    assert starts == sorted(starts) and all(w.end > w.start for w in aligned.utterance.words)
