@@ -45,7 +45,7 @@ def align(audio_path: str | Path, words: Sequence[str] | Markup,
 @dataclass(frozen=True)
 class Aligned:
     utterance: TimedUtterance
-    fit: FitReport | None  # None where the aligner has no fit check (Praat's) or check=False
+    fit: FitReport | None  # None where check=False
 
 
 def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
@@ -66,14 +66,23 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     the phone loop the check needs costs three times the alignment.
 
     ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
-    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
+    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`, with the check of
+    :mod:`.sounding`: words over silence or noise).
     ``boundaries``: pocketsphinx's boundaries corrected (:mod:`.boundaries`); False only
     to measure the correction (benchmarks/align.py).
     """
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
     if aligner == "praat":
-        return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
+        utterance = _praat(samples, rate, markup, resolve(language), source)
+        if not check:
+            return Aligned(utterance, None)
+        from ruth_engine.align.sounding import sounding_report
+
+        sounding = sounding_report(samples, rate, utterance)
+        if not force:
+            check_fit(sounding, source)
+        return Aligned(utterance, sounding)
     if not check and not force:
         raise AlignmentError("an alignment without the fit check must be forced")
     if aligner != "sphinx":

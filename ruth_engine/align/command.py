@@ -116,7 +116,7 @@ def marked_misfits(markup: Markup, aligned: Aligned, source: str) -> tuple[Marku
     words = list(markup.words)
     warnings = [f"{source}: aligned with --force although {p}" for p in report.recording_problems]
     warnings += [f"{source}: the transcript may not fit: {p}" for p in report.recording_doubts]
-    spoken = _spoken_owner(markup)
+    spoken = list(range(len(words))) if report.by_markup_word else _spoken_owner(markup)
     for fit in report.misfits + report.doubtful:
         owner = spoken[fit.index] if fit.index < len(spoken) else fit.index
         note = (f"does not fit at {fit.start:.2f}-{fit.end:.2f} s: {fit.problem}"

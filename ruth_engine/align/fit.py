@@ -96,8 +96,10 @@ class WordFit:
     start: float
     end: float
     frames: int
-    score: float  # the transcript's score per frame over the word's frames
-    loop: float | None  # the phone loop's score per frame over the same frames
+    # The transcript's score per frame over the word's frames; Praat's check
+    # (:mod:`.sounding`): the word's loudest 10 ms, dB above the recording's noise floor.
+    score: float
+    loop: float | None  # the phone loop's score per frame over the same frames (Praat: None)
     problem: str | None  # why the word does not fit; None where it does
     doubt: str | None = None  # why it may not fit (aligned all the same); None where none
 
@@ -114,6 +116,9 @@ class FitReport:
     recording_problems: tuple[str, ...]  # reasons to refuse that are not one word's
     labels: tuple[str, ...] = ()  # "word 3 'the' at 0.63-0.72 s", one per word
     recording_doubts: tuple[str, ...] = ()  # reasons to doubt that are not one word's
+    # WordFit.index counts the markup's words (Praat's aligner), not the words spoken
+    # (pocketsphinx's: "500" is two, "five hundred").
+    by_markup_word: bool = False
 
     @property
     def problems(self) -> tuple[str, ...]:

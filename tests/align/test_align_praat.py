@@ -77,7 +77,7 @@ def test_words_come_back_in_order_covering_the_speech(text: str, language: str) 
     samples, rate, reference = espeak_speech(text, language, "Female1", 140)
     aligned = align_checked(samples, rate, text_markup(text), aligner="praat",
                             language=language)
-    assert aligned.fit is None
+    assert aligned.fit is not None and not aligned.fit.problems and not aligned.fit.doubts
     utterance = aligned.utterance
     assert [w.text for w in utterance.words] == [w.strip(",.") for w in text.split()]
     starts = [w.start for w in utterance.words]
