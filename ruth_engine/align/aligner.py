@@ -74,12 +74,12 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
     if aligner == "praat":
-        utterance = _praat(samples, rate, markup, resolve(language), source)
+        utterance, lost = _praat(samples, rate, markup, resolve(language), source, force)
         if not check:
             return Aligned(utterance, None)
         from ruth_engine.align.sounding import sounding_report
 
-        sounding = sounding_report(samples, rate, utterance)
+        sounding = sounding_report(samples, rate, utterance, soundless=lost)
         if not force:
             check_fit(sounding, source)
         return Aligned(utterance, sounding)
@@ -198,13 +198,15 @@ def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
 
 
 def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language: str,
-           source: str) -> TimedUtterance:
-    from ruth_engine.align.praat import praat_utterance, praat_words
+           source: str, force: bool = False) -> tuple[TimedUtterance, list[int]]:
+    """Praat's alignment, and the words it gave no sound (kept with ``force``)."""
+    from ruth_engine.align.praat import praat_utterance, praat_words, soundless
 
     texts = [w.text for w in markup.words]
     aligned = praat_words(samples, rate, punctuated(markup), language)
     duration = round(len(samples) / rate, 6)
-    return with_prosody(markup, praat_utterance(texts, aligned, language, duration, source))
+    utterance = praat_utterance(texts, aligned, language, duration, source, force)
+    return with_prosody(markup, utterance), soundless(aligned, texts)
 
 
 _PUNCTUATION = {"L-L%": ".", "H-H%": "?", "L-": ",", "H-": ","}

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import unicodedata
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -140,10 +140,23 @@ def _intervals(grid: object, tier: int) -> list[tuple[float, float, str]]:
              str(praat(grid, "Get label of interval", tier, i)).strip()) for i in range(1, n + 1)]
 
 
+SOUNDLESS_S = 0.01  # the span given, with ``force``, to a word Praat gave no sound
+
+
 def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language: str,
-                    duration: float, source: str) -> TimedUtterance:
-    """The timed utterance of markup words ``texts`` from Praat's words, one for one."""
+                    duration: float, source: str, force: bool = False) -> TimedUtterance:
+    """The timed utterance of markup words ``texts`` from Praat's words, one for one.
+    ``force``: a word Praat gave no sound is kept, :data:`SOUNDLESS_S` long at its start
+    (one neutral vowel), where it would be refused (:func:`soundless`)."""
     aligned = unjoined(aligned, texts)
+    if force:
+        aligned = [w if not _soundless(w) else
+                   PraatWord(w.text, min(w.start, duration - SOUNDLESS_S), 0.0,
+                             (PraatPhone("", "ah", min(w.start, duration - SOUNDLESS_S),
+                                         min(w.start, duration - SOUNDLESS_S) + SOUNDLESS_S),))
+                   for w in aligned]
+        aligned = [replace(w, end=w.phones[-1].end) if w.end == 0.0 and w.phones else w
+                   for w in aligned]
     if len(aligned) != len(texts):
         raise AlignmentError(
             f"{source}: Praat's aligner found {len(aligned)} words where the transcript has "
@@ -160,8 +173,9 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
                 f"reads it as {len(word.phones)} sounds ({said}): it cannot read most of its "
                 f"characters (eSpeak's Japanese reads kana, not kanji): write the word as "
                 f"eSpeak reads it, or give a coding with the word's times (--textgrid)")
-        if word.end - word.start <= 0.0 or not word.phones:
-            raise AlignmentError(f"{source}: word {i + 1} {text!r} got no sound in the alignment")
+        if _soundless(word):
+            raise AlignmentError(f"{source}: word {i + 1} {text!r} got no sound in the alignment "
+                                 f"(--force aligns anyway and marks it)")
         for p in word.phones:
             if p.end - p.start > LONGEST_PHONE_S:
                 raise AlignmentError(
@@ -182,6 +196,15 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
         words.append(TimedWord(text, syllables[first].start, syllables[-1].end, 1))
     return TimedUtterance(tuple(words), tuple(syllables), _tiled(phones, duration), (), (),
                           duration)
+
+
+def _soundless(word: PraatWord) -> bool:
+    return word.end - word.start <= 0.0 or not word.phones
+
+
+def soundless(aligned: Sequence[PraatWord], texts: Sequence[str]) -> list[int]:
+    """The indices of the words Praat gave no sound (no phone, or no time)."""
+    return [i for i, w in enumerate(unjoined(aligned, texts)) if _soundless(w)]
 
 
 def unjoined(aligned: Sequence[PraatWord], texts: Sequence[str]) -> list[PraatWord]:

@@ -140,9 +140,12 @@ def _longest_run(mask: npt.NDArray[np.bool_]) -> tuple[int, int]:
 
 
 def sounding_report(samples: npt.NDArray[np.float32], rate: int, utterance: TimedUtterance,
-                    limits: SoundingThresholds = DEFAULT_SOUNDING) -> FitReport:
+                    limits: SoundingThresholds = DEFAULT_SOUNDING,
+                    soundless: Sequence[int] = ()) -> FitReport:
     """Every word of ``utterance`` (Praat's alignment of ``samples``) judged by its voicing
-    and loudness against the recording's own (module doc)."""
+    and loudness against the recording's own (module doc); the words of ``soundless``
+    (indices) got no sound from Praat and were given a moment (``--force``): they do not
+    fit."""
     found = levels(samples, rate)
     words = _measured(utterance, found)
     silent = [w.vowel and w.voiced == 0 for w in words]
@@ -171,6 +174,10 @@ def sounding_report(samples: npt.NDArray[np.float32], rate: int, utterance: Time
                            f"{limits.gap_s:.1f} s")
             else:
                 doubt = f"may be stretched over a pause or noise: {gap}"
+        if w.index in soundless:
+            lost = (f"got no sound in Praat's alignment, and is kept {w.end - w.start:.2f} s "
+                    f"long where it would start")
+            problem, doubt = lost if problem is None else f"{lost}; {problem}", None
         fits.append(WordFit(w.index, w.text, w.start, w.end, w.frames, round(w.peak, 2), None,
                             problem, doubt))
     labels = tuple(f"word {w.index + 1} {w.text!r} at {w.start:.2f}-{w.end:.2f} s" for w in words)

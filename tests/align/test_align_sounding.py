@@ -140,3 +140,36 @@ def test_praat_aligned_words_over_a_pause_are_refused_and_forced_with_marks(
     fits = [w.attr("fit") for w in load_schedule(tmp_path / "wrong" / "schedule.json").words]
     assert fits[:4] == [None] * 4 and fits[-4:] == [None] * 4
     assert any(f is not None and "voiced" in f for f in fits[4:8])
+
+
+@pytest.mark.festival
+def test_a_word_praat_gave_no_sound_is_refused_and_forced_with_a_mark(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    """Praat's word tier can hold a word with no phone (Italian's "premere" before
+    praat.words_of): it stopped even --force with "got no sound"."""
+    from ruth_engine.align import praat
+    from ruth_engine.cli import main
+    from ruth_engine.schedule.io import load_schedule
+
+    real = praat.praat_words
+
+    def losing_the(*args: object, **kwargs: object) -> list[praat.PraatWord]:
+        words = real(*args, **kwargs)  # type: ignore[arg-type]
+        return [praat.PraatWord(w.text, w.start, w.start, ()) if w.text.strip(",.") == "the"
+                else w for w in words]
+
+    monkeypatch.setattr(praat, "praat_words", losing_the)
+    out = tmp_path / "out"
+    args = ["align", str(DATA / "mary.wav"), "--text", "Mary rolled the barrel.", "-o", str(out),
+            "--aligner", "praat"]
+    assert main(args) == 2
+    assert "word 3 'the' got no sound in the alignment (--force aligns anyway" in \
+        capsys.readouterr().err
+    assert main(args + ["--force"]) == 0
+    err = capsys.readouterr().err
+    assert re.search(r"warning: .*mary\.wav: word 3 'the' does not fit at \d\.\d\d-\d\.\d\d s: "
+                     r"got no sound in Praat's alignment, and is kept 0\.01 s long", err), err
+    words = load_schedule(out / "schedule.json").words
+    assert [w.text for w in words] == ["Mary", "rolled", "the", "barrel"]
+    assert words[2].end > words[2].start and words[2].attr("fit") is not None
+    assert words[0].attr("fit") is None and words[3].attr("fit") is None
