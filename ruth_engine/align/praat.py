@@ -177,11 +177,12 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
             raise AlignmentError(f"{source}: word {i + 1} {text!r} got no sound in the alignment "
                                  f"(--force aligns anyway and marks it)")
         for p in word.phones:
-            if p.end - p.start > LONGEST_PHONE_S:
+            if p.end - p.start > LONGEST_PHONE_S and not force:  # with force: the report's
                 raise AlignmentError(
                     f"{source}: the transcript does not fit the recording: phone {p.label!r} "
                     f"of word {i + 1} {text!r} would last {p.end - p.start:.2f} s at "
-                    f"{p.start:.2f} s (at most {LONGEST_PHONE_S:.1f} s is plausible)")
+                    f"{p.start:.2f} s (at most {LONGEST_PHONE_S:.1f} s is plausible) (--force "
+                    f"aligns anyway and marks the word)")
         groups = syllable_groups([p.phone for p in word.phones])
         stressed = stressed_syllable(language, len(groups))
         first = len(syllables)

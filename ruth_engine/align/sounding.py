@@ -40,6 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ruth_engine.align.fit import FitReport, WordFit
+from ruth_engine.align.praat import LONGEST_PHONE_S
 from ruth_engine.speech.readback import VOWELS
 from ruth_engine.timed import TimedUtterance
 
@@ -174,6 +175,12 @@ def sounding_report(samples: npt.NDArray[np.float32], rate: int, utterance: Time
                            f"{limits.gap_s:.1f} s")
             else:
                 doubt = f"may be stretched over a pause or noise: {gap}"
+        held = max(((p.end - p.start, p.phone) for p in utterance.phones if p.word == w.index),
+                   default=(0.0, ""))
+        if held[0] > LONGEST_PHONE_S:  # refused by praat_utterance unless forced
+            long = (f"its phone {held[1]!r} would last {held[0]:.2f} s (at most "
+                    f"{LONGEST_PHONE_S:.1f} s is plausible)")
+            problem, doubt = long if problem is None else f"{problem}; {long}", None
         if w.index in soundless:
             lost = (f"got no sound in Praat's alignment, and is kept {w.end - w.start:.2f} s "
                     f"long where it would start")

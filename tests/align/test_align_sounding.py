@@ -31,11 +31,16 @@ def _noise(seconds: float, rms: float, seed: int = 0) -> npt.NDArray[np.float32]
 
 
 def _utterance(words: list[tuple[str, float, float, str]], duration: float) -> TimedUtterance:
-    """One syllable and one phone per word: (text, start, end, phone)."""
+    """One syllable per word: (text, start, end, phones), the phones (separated by spaces)
+    sharing the word's time evenly."""
     timed = tuple(TimedWord(text, a, b, 1) for text, a, b, _ in words)
     syllables = tuple(TimedSyllable(i, a, b, 1, None, a, b) for i, (_, a, b, _) in enumerate(words))
-    phones = tuple(TimedPhone(p, a, b, i, i) for i, (_, a, b, p) in enumerate(words))
-    return TimedUtterance(timed, syllables, phones, (), (), duration)
+    phones = []
+    for i, (_, a, b, names) in enumerate(words):
+        step = (b - a) / len(names.split())
+        phones += [TimedPhone(p, a + k * step, a + (k + 1) * step, i, i)
+                   for k, p in enumerate(names.split())]
+    return TimedUtterance(timed, syllables, tuple(phones), (), (), duration)
 
 
 def _signal(*parts: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
@@ -84,12 +89,12 @@ def test_unvoiced_words_over_quiet_noise_are_refused_when_they_last_over_loud_no
 
 def test_a_word_stretched_over_a_pause_is_refused_and_a_consonant_is_not_judged() -> None:
     samples = _signal(_noise(0.2, 0.0), _vowel(0.4), _noise(1.3, 0.0), _vowel(0.4))
-    stretched = _utterance([("ah", 0.2, 1.9, "aa"), ("s", 1.9, 2.3, "s")], 2.3)
+    stretched = _utterance([("ah", 0.2, 1.9, "aa aa"), ("s", 1.9, 2.3, "s")], 2.3)
     first, second = sounding_report(samples, RATE, stretched).words
     assert first.problem is not None and first.problem.startswith("is stretched over a pause")
     assert re.search(r"1\.\d\d s of it, from 0\.[56]\d s, has no voiced", first.problem)
     assert second.problem is None  # no vowel: silence or noise may be an 's'
-    shorter = _utterance([("ah", 0.2, 1.4, "aa"), ("oh", 1.9, 2.3, "ow")], 2.3)
+    shorter = _utterance([("ah", 0.2, 1.4, "aa aa"), ("oh", 1.9, 2.3, "ow")], 2.3)
     doubt = sounding_report(samples, RATE, shorter).words[0]
     assert doubt.problem is None and (doubt.doubt or "").startswith("may be stretched")
 
@@ -173,3 +178,12 @@ def test_a_word_praat_gave_no_sound_is_refused_and_forced_with_a_mark(
     assert [w.text for w in words] == ["Mary", "rolled", "the", "barrel"]
     assert words[2].end > words[2].start and words[2].attr("fit") is not None
     assert words[0].attr("fit") is None and words[3].attr("fit") is None
+
+
+def test_a_phone_held_past_a_second_is_named_in_the_report() -> None:
+    # praat_utterance refuses it; with --force it is aligned and the report names it.
+    samples = _signal(_noise(0.2, 0.0), _vowel(1.3), _noise(0.2, 0.0))
+    report = sounding_report(samples, RATE, _utterance([("ah", 0.2, 1.4, "aa")], 1.7))
+    assert report.words[0].problem == "its phone 'aa' would last 1.20 s (at most 1.0 s is plausible)"
+    short = sounding_report(samples, RATE, _utterance([("ah", 0.2, 1.1, "aa")], 1.7))
+    assert short.words[0].problem is None
