@@ -45,7 +45,7 @@ def align(audio_path: str | Path, words: Sequence[str] | Markup,
 @dataclass(frozen=True)
 class Aligned:
     utterance: TimedUtterance
-    fit: FitReport | None  # None where the aligner has no fit check (Praat's) or check=False
+    fit: FitReport | None  # None where check=False
 
 
 def align_markup(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
@@ -66,14 +66,23 @@ def align_checked(samples: npt.NDArray[np.float32], rate: int, markup: Markup,
     the phone loop the check needs costs three times the alignment.
 
     ``aligner``: "sphinx" (pocketsphinx, English only, with the fit check) or "praat"
-    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`).
+    (Praat's eSpeak-based aligner, any of :func:`.languages.languages`, with the check of
+    :mod:`.sounding`: words over silence or noise).
     ``boundaries``: pocketsphinx's boundaries corrected (:mod:`.boundaries`); False only
     to measure the correction (benchmarks/align.py).
     """
     if not markup.words:
         raise AlignmentError(f"{source}: the transcript has no words")
     if aligner == "praat":
-        return Aligned(_praat(samples, rate, markup, resolve(language), source), None)
+        utterance, lost = _praat(samples, rate, markup, resolve(language), source, force)
+        if not check:
+            return Aligned(utterance, None)
+        from ruth_engine.align.sounding import sounding_report
+
+        sounding = sounding_report(samples, rate, utterance, soundless=lost)
+        if not force:
+            check_fit(sounding, source)
+        return Aligned(utterance, sounding)
     if not check and not force:
         raise AlignmentError("an alignment without the fit check must be forced")
     if aligner != "sphinx":
@@ -189,13 +198,15 @@ def _in_parts(audio: npt.NDArray[np.float32], words: Sequence[str],
 
 
 def _praat(samples: npt.NDArray[np.float32], rate: int, markup: Markup, language: str,
-           source: str) -> TimedUtterance:
-    from ruth_engine.align.praat import praat_utterance, praat_words
+           source: str, force: bool = False) -> tuple[TimedUtterance, list[int]]:
+    """Praat's alignment, and the words it gave no sound (kept with ``force``)."""
+    from ruth_engine.align.praat import praat_utterance, praat_words, soundless
 
     texts = [w.text for w in markup.words]
     aligned = praat_words(samples, rate, punctuated(markup), language)
     duration = round(len(samples) / rate, 6)
-    return with_prosody(markup, praat_utterance(texts, aligned, language, duration, source))
+    utterance = praat_utterance(texts, aligned, language, duration, source, force)
+    return with_prosody(markup, utterance), soundless(aligned, texts)
 
 
 _PUNCTUATION = {"L-L%": ".", "H-H%": "?", "L-": ",", "H-": ","}
