@@ -641,3 +641,7 @@ def _stimuli(args: argparse.Namespace) -> int:
     elif design.lists is not None:
         print("lists:    not written: videos are missing (run again to finish them)")
     return EXIT_FAILED if outcome.failures else EXIT_OK
+
+
+if __name__ == "__main__":  # python -m ruth_engine.cli, as python -m ruth_engine
+    sys.exit(main())
