@@ -82,3 +82,30 @@ def test_a_region_keeps_its_own_budget() -> None:
     w, tt = decimate(v, t, 1000, ones, regions=((in_ellipsoid(v[t].mean(axis=1), *cap), 300),))
     assert abs(len(tt) - 1000) <= 20
     assert plain < 150 and abs(in_cap(w, tt) - 300) <= 45
+
+
+def front_point(x: float, y: float) -> np.ndarray:
+    """The skin's frontmost point at (x, y): the first zero of the field along -z, (1, 3)."""
+    z = np.linspace(1.2, 0.0, 2401)
+    p = np.column_stack([np.full_like(z, x), np.full_like(z, y), z])
+    return p[np.argmax(S.skin(p) < 0.0)][None, :]
+
+
+def test_the_mouths_region_reaches_round_the_lips_ends_and_the_fold_has_its_own() -> None:
+    """Round 8: the mouth's region is its ellipsoid and the skin near the lips, so that the lips'
+    blend into the muzzle above and below the corners is not left to the coarse rest (where it
+    shaded as pale patches outside the corners, and the region's edge as a "muzzle" line)."""
+    from ruth_engine.face.build.bake import MOUTH_REGION, REGIONS, region_masks
+
+    mouth, fold = MOUTH_REGION, MOUTH_REGION + 1
+    for x, y in ((0.2, -0.43), (0.17, -0.57)):  # above the upper lip's end, below the lower's
+        p = front_point(x, y)
+        assert not in_ellipsoid(p, *REGIONS[mouth][:2])[0]
+        assert region_masks(p)[mouth][0][0]
+    under = front_point(0.12, -0.63)  # the mentolabial fold, off the lips
+    masks = region_masks(under)
+    assert not masks[mouth][0][0] and masks[fold][0][0]
+    cheek = front_point(0.35, -0.3)
+    assert not any(mask[0] for mask, _ in region_masks(cheek)[mouth:])
+    budgets = [n for _, n in region_masks(cheek)]
+    assert budgets == [n for _, _, n in REGIONS]

@@ -13,7 +13,7 @@ from ruth_engine.face.build import locks as K
 from ruth_engine.face.build import parts as P
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import importance, shade_field, skin_fields
-from ruth_engine.face.build.mesh import I, decimate, in_ellipsoid, marching, mirror_weld, refine, vertex_normals
+from ruth_engine.face.build.mesh import I, Region, decimate, in_ellipsoid, marching, mirror_weld, refine, vertex_normals
 from ruth_engine.face.build.sdf import F, gradient, smax, smoothstep
 from ruth_engine.face.model import FIELD_NAMES, HeadModel, Part
 
@@ -21,17 +21,28 @@ import os
 
 # 4460 asked with the regions' own budgets below (round 7, profile: the head's total as
 # before, 6250), less the 400 that the free-standing locks' 520 triangles are paid with
-# (locks.py; round 7, hair): the face keeps as many as before
-SKIN_FACES = 4060
+# (locks.py; round 7, hair), and 60 more for the mouth's larger region (round 8), so that the
+# rest keeps what it had after the mouth's region took 70 faces and the fold's 30 of each half
+SKIN_FACES = 4120
 # Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
 # faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
-# outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that
-# the other two do not take its triangles (``mesh.decimate``).
+# outside the eye (the cheekbone in profile and three-quarter view), the mouth, so that the
+# others do not take its triangles, and the mentolabial fold under the lower lip
+# (``mesh.decimate``). A face belongs to the first region it lies in.
 REGIONS = (  # (centre, radii, faces)
     ((0.06, -0.25, 0.9), (0.12, 0.14, 0.16), 190),
     ((0.52, -0.24, 0.62), (0.2, 0.15, 0.25), 100),
-    ((0.0, L.MOUTH_Y, L.MOUTH_Z), (0.24, 0.1, 0.12), 100),
+    ((0.0, L.MOUTH_Y, L.MOUTH_Z), (0.24, 0.1, 0.12), 170),
+    ((0.0, L.MOUTH_Y - 0.12, 0.86), (0.18, 0.06, 0.1), 30),
 )
+MOUTH_REGION = 2
+# The mouth's region also takes every face within LIP_REACH of the lips' solid, in front of
+# the mouth's cavity (round 8). The ellipsoid alone stopped short of the lips' ends above and
+# below the corners, where the lips blend into the muzzle; there the rest's coarse triangles
+# met the region's fine ones along a line from beside the corners down to the chin, and the
+# long triangles across the blend shaded as pale patches outside the corners (a "muzzle").
+LIP_REACH = 0.05
+LIP_REACH_FRONT = 0.6
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
@@ -136,14 +147,23 @@ def collar_normals(v: F, t: I, n: F) -> F:
     return out
 
 
+def region_masks(centres: F, faces: int = SKIN_FACES) -> tuple[Region, ...]:
+    """The decimation's regions (``REGIONS``) for faces whose centres are ``centres`` (m, 3):
+    which faces each takes (m,), and its budget of faces of the half mesh when the half mesh
+    is decimated to ``faces // 2`` (the budgets scale with ``faces``)."""
+    masks = [in_ellipsoid(centres, c, r) for c, r, _ in REGIONS]
+    near_lips = (S.lips(centres) < LIP_REACH) & (centres[:, 2] > LIP_REACH_FRONT)
+    masks[MOUTH_REGION] = masks[MOUTH_REGION] | near_lips
+    return tuple((mask, n * faces // SKIN_FACES) for mask, (_, _, n) in zip(masks, REGIONS))
+
+
 def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     # Meshed and decimated on the model's left half only (open along x = 0), then closed with
     # its mirror image: decimating the whole head made the two sides differ, and the inner
     # corner of one eye took a dark wedge the other did not. Re-projection onto the field puts
     # the mirrored half on the right side's own surface (the hair's parting is not symmetric).
     v, t = marching(closed_skin, (0.0, LO[1], LO[2]), HI, step)
-    centres = v[t].mean(axis=1)
-    regions = tuple((in_ellipsoid(centres, c, r), n * faces // SKIN_FACES) for c, r, n in REGIONS)
+    regions = region_masks(v[t].mean(axis=1), faces)
     v, t = decimate(v, t, faces // 2, importance(v), boundary_weight=BOUNDARY_WEIGHT, regions=regions)
     v, t = mirror_weld(v, t)
     v = refine(closed_skin, v)
