@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import skin_fields
 from ruth_engine.face.build.mesh import in_ellipsoid
@@ -109,3 +110,17 @@ def test_the_mouths_region_reaches_round_the_lips_ends_and_the_fold_has_its_own(
     assert not any(mask[0] for mask, _ in region_masks(cheek)[mouth:])
     budgets = [n for _, n in region_masks(cheek)]
     assert budgets == [n for _, _, n in REGIONS]
+
+
+def test_the_cheeks_turn_back_from_the_nose_and_nothing_moves_by_the_eyes_and_mouth() -> None:
+    """Round 8: the face's front was within about 2 mm of one plane from the nose's side to
+    below the pupils (flat from the front); the cheeks' set-back turns it away towards the
+    cheekbones, and leaves the eyes' rims, the mouth's corners and the nose's side alone."""
+    drop = front_point(0.15, -0.3)[0, 2] - front_point(0.3, -0.3)[0, 2]
+    assert drop > 0.035  # 3.5 mm (2.1 before)
+    eye_rim = np.asarray(L.EYE_CENTRES[1]) + np.array([0.0, -0.12, 0.12])
+    corner = np.array([L.MOUTH_HALF_WIDTH, L.MOUTH_Y + L.MOUTH_UPTURN, L.MOUTH_Z])
+    nose_side = np.array([0.09, -0.25, 0.85])
+    # under half a millimetre of the set-back
+    assert np.all(S.cheek_setback(np.stack([eye_rim, corner, nose_side])) * S.CHEEK_SETBACK < 0.005)
+    assert S.cheek_setback(np.array([[0.35, -0.3, 0.78]]))[0] > 0.5

@@ -45,6 +45,9 @@ def shade_field(v: F) -> F:
 
 WING_WEIGHT = 4.0  # within the nose's own budget (bake.REGIONS), more of it on the wings
 TORSO_WEIGHT = 0.15  # under the shirt, below the shoulders' top: plain cloth, few triangles
+# the neck, where the head's turn fades (head_weight): 5 since round 8 (4 before), whose
+# face took a few of the rest's faces, and a long edge on the throat crossed the fade
+NECK_WEIGHT = 5.0
 
 
 def importance(v: F) -> F:
@@ -76,7 +79,7 @@ def importance(v: F) -> F:
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
     w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
     # (no extra weight on the hair's clumps: the free-standing locks over them give the hair its form)
-    w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
+    w += NECK_WEIGHT * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
     # the neckline, where the shirt's edge stands off the skin: coarse triangles across it
     # made a ragged colour edge and a polygonal rim
     w += 4.0 * np.exp(-(((v[:, 1] - S.collar_height(v)) / 0.025) ** 2))

@@ -50,7 +50,26 @@ def face_mass(p: F) -> F:
     d = smin(d, capsule(m, (0.1, 0.22, 0.715), (0.45, 0.245, 0.585), 0.1), 0.14)  # brow ridge
     # the brow ridge's middle (glabella), from which the nose's bridge springs in profile
     d = smin(d, ellipsoid(p, (0.0, 0.16, 0.74), (0.16, 0.09, 0.07)), 0.1)
-    return d
+    return d + CHEEK_SETBACK * cheek_setback(p)
+
+
+CHEEK_SETBACK = 0.045  # how far the front of the cheeks is set back, at most (round 8)
+
+
+def cheek_setback(p: F) -> F:
+    """0 to 1: how much of CHEEK_SETBACK the face's front is set back at each point. The
+    smooth unions of the face, the cheeks and the muzzle left the front within 1 mm of one
+    plane from the nose's side to below the pupils, so the face read broad and flat from the
+    front; set back more the further out from the nose (none at its side, all from 4 cm out),
+    it turns away towards the cheekbones. Not near the eyes (the lids' shells lie just under
+    the skin there), the mouth's corners or round the side of the face (the cheekbone in
+    profile stays where it was)."""
+    ax = np.abs(p[:, 0])
+    eye = np.linalg.norm(np.column_stack([ax, p[:, 1], p[:, 2]]) - np.asarray(L.EYE_CENTRES[1]), axis=1)
+    out: F = (smoothstep(0.1, 0.4, ax) * smoothstep(0.62, 0.45, ax)
+              * smoothstep(-0.6, -0.32, p[:, 1]) * smoothstep(0.2, -0.05, p[:, 1])
+              * smoothstep(0.55, 0.75, p[:, 2]) * smoothstep(0.2, 0.42, eye))
+    return out
 
 
 def nose(p: F) -> F:
