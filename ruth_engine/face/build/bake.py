@@ -22,7 +22,8 @@ import os
 # 4460 asked with the regions' own budgets below (round 7, profile: the head's total as
 # before, 6250), less the 400 that the free-standing locks' 520 triangles are paid with
 # (locks.py; round 7, hair): the face keeps as many as before
-SKIN_FACES = 4060
+# (round 8: 240 more, for the ears' own budgets below)
+SKIN_FACES = 4300
 # Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
 # faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
 # outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that
@@ -32,6 +33,29 @@ REGIONS = (  # (centre, radii, faces)
     ((0.52, -0.24, 0.62), (0.2, 0.15, 0.25), 100),
     ((0.0, L.MOUTH_Y, L.MOUTH_Z), (0.24, 0.1, 0.12), 100),
 )
+# Round 8: budgets of the half mesh's faces for the ear, the hairline round it and the torso
+# below the shoulders (``body_regions``), apart from REGIONS, whose budgets are the face's.
+# With about 80 faces an ear, the ridge inside its rim did not show; the hairline round the
+# ear and the sideburn's end lay across triangles about as wide as the sideburn. The torso
+# under the shirt (plain cloth, about 220 faces of the half mesh before) pays for part of it.
+EAR_REGION = (0.012, 240)  # faces within this of the ear's envelope (skin.ear_envelope), their faces
+EAR_HAIRLINE = ((0.76, 0.0, -0.06), (0.16, 0.36, 0.3), 0.03, 70)  # near the ear (centre, radii), within this of the hairline
+TORSO_REGION = (-1.8, 160)  # faces below this height, their faces
+
+
+def body_regions(centres: F, faces: int) -> tuple[tuple[NDArray[np.bool_], int], ...]:
+    """Round 8's decimation regions (``mesh.decimate``) of the faces whose centres (m, 3) are
+    given, their budgets scaled with ``faces``."""
+    def scaled(n: int) -> int:
+        return n * faces // SKIN_FACES
+
+    ear = S.ear_envelope(centres) < EAR_REGION[0]
+    c, r, band, n = EAR_HAIRLINE
+    hairline = in_ellipsoid(centres, c, r) & (np.abs(centres[:, 1] - S.hair_height(centres)) < band)
+    torso = centres[:, 1] < TORSO_REGION[0]
+    return (ear, scaled(EAR_REGION[1])), (hairline, scaled(n)), (torso, scaled(TORSO_REGION[1]))
+
+
 EYE_RIM_REACH = 0.32  # how far from an eye's centre its opening's rim may need the mesh's normals
 BOUNDARY_WEIGHT = 20.0  # keeps the half mesh's open edge on the mirror plane while decimating
 FILTER_CENTRE = (0.0, -0.4, 0.85)  # where the skin's normals are low-passed: nose, mouth, chin
@@ -144,6 +168,7 @@ def skin_piece(step: float = GRID_STEP, faces: int = SKIN_FACES) -> P.Piece:
     v, t = marching(closed_skin, (0.0, LO[1], LO[2]), HI, step)
     centres = v[t].mean(axis=1)
     regions = tuple((in_ellipsoid(centres, c, r), n * faces // SKIN_FACES) for c, r, n in REGIONS)
+    regions += body_regions(centres, faces)
     v, t = decimate(v, t, faces // 2, importance(v), boundary_weight=BOUNDARY_WEIGHT, regions=regions)
     v, t = mirror_weld(v, t)
     v = refine(closed_skin, v)

@@ -74,7 +74,7 @@ def importance(v: F) -> F:
     w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
     w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
-    w += 5.0 * _gauss(m, (0.8, -0.06, -0.08), 0.2)  # the ears' rims and bowls
+    w += 5.0 * _gauss(m, (0.8, -0.05, -0.1), 0.2)  # the ears' rims and bowls (within their own budget)
     # (no extra weight on the hair's clumps: the free-standing locks over them give the hair its form)
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades
     # the neckline, where the shirt's edge stands off the skin: coarse triangles across it

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ruth_engine.face.build import layout as L
-from ruth_engine.face.build.sdf import F, capsule, ellipsoid, smax, smin, smoothstep
+from ruth_engine.face.build.sdf import F, capsule, ellipsoid, gradient, smax, smin, smoothstep
 
 
 def _mirror(p: F) -> F:
@@ -106,38 +106,121 @@ def nostrils(p: F) -> F:
     return out
 
 
+EAR_ROOT = (0.755, -0.035, -0.075)  # the ear's frame origin (mirrored): in the head, at the concha
+EAR_FLARE = 0.55  # radians: the ear's plane turned forward about the vertical, so its back rim stands off
+EAR_TILT = 0.26  # radians: its long axis leans back at the top (in profile)
+EAR_FACE = 0.0  # the ear's front face (the scapha's floor), along the ear's outward axis
+HELIX_RADIUS = 0.029  # the rolled rim's radius
+ANTIHELIX_RADIUS = 0.019
+
+
 def _ear_frame(p: F) -> F:
-    """Points in the ear's frame (mirrored): tilted back a little and flared from the head,
-    so the ear shows from the front."""
-    q = _mirror(p) - np.array([0.75, -0.06, -0.06])
-    c, s = np.cos(0.42), np.sin(0.42)
-    return np.stack([q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c], axis=1)
+    """Points in the ear's frame (mirrored), columns (out, up, forward): the ear's plane is
+    turned forward (EAR_FLARE: it shows from the front and its back rim stands off the head)
+    and its long axis leans back (EAR_TILT), as a real ear's does in profile."""
+    q = _mirror(p) - np.asarray(EAR_ROOT)
+    c, s = np.cos(EAR_FLARE), np.sin(EAR_FLARE)
+    a, b, f = q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c
+    ct, st = np.cos(EAR_TILT), np.sin(EAR_TILT)
+    return np.stack([a, b * ct - f * st, b * st + f * ct], axis=1)
+
+
+def _ellipse(u: F, v: F, centre: tuple[float, float], radii: tuple[float, float]) -> F:
+    """Approximate signed distance to an ellipse in the ear's plane."""
+    x, y = (u - centre[0]) / radii[0], (v - centre[1]) / radii[1]
+    k0 = np.hypot(x, y)
+    k1 = np.hypot(x / radii[0], y / radii[1])
+    out: F = k0 * (k0 - 1.0) / np.maximum(k1, 1e-9)
+    return out
+
+
+EAR_SHELL = ((-0.02, 0.045), (0.135, 0.2))  # the outline's upper part in (forward, up): centre, radii
+EAR_LOBE = ((-0.005, -0.165), (0.072, 0.085))
+
+
+def _ear_outline(q: F) -> F:
+    """Signed distance to the ear's outline, in its plane (the upper shell and the lobe)."""
+    f, b = q[:, 2], q[:, 1]
+    return smin(_ellipse(f, b, *EAR_SHELL), _ellipse(f, b, *EAR_LOBE), 0.06)
+
+
+def _ear_angle(q: F) -> F:
+    """Degrees round the shell's centre in the ear's plane: 0 at the top, + forward."""
+    out: F = np.degrees(np.arctan2(q[:, 2] - EAR_SHELL[0][0], q[:, 1] - EAR_SHELL[0][1]))
+    return out
 
 
 def _ear_outer(q: F) -> F:
-    outer = ellipsoid(q, (0.0, 0.02, 0.0), (0.07, 0.2, 0.135))
-    return smin(outer, ellipsoid(q, (-0.005, -0.17, 0.02), (0.05, 0.07, 0.065)), 0.05)  # lobe
+    """The ear's envelope: its outline, from inside the head out to the rim's top."""
+    slab = np.abs(q[:, 0] - (EAR_FACE - 0.03)) - (0.03 + HELIX_RADIUS)
+    return smax(_ear_outline(q), slab, 0.01)
 
 
 def ears(p: F) -> F:
-    """Ears with form: a rim (helix) round a bowl, a ridge inside it (antihelix), a lobe
-    and a small flap (tragus) in front of the opening."""
+    """Stylised ears with form: a rolled rim (helix) from the front over the top and down the
+    back into a fleshy lobe; inside it a ridge (antihelix) with its upper fork, the shallow
+    groove between the two (scapha), a deep bowl (concha) in front of the ridge, a small flap
+    (tragus) over the bowl's front and a bump (antitragus) above the lobe."""
     q = _ear_frame(p)
-    outer = _ear_outer(q)
-    # a deeper bowl and a thinner rim than a cup's: the helix reads as a rolled edge
-    bowl = ellipsoid(q, (0.06, 0.03, 0.005), (0.058, 0.158, 0.105))
-    d = smax(outer, -bowl, 0.018)
-    d = smin(d, capsule(q, (0.02, 0.1, -0.03), (0.02, -0.06, 0.03), 0.025), 0.03)  # antihelix
-    concha = ellipsoid(q, (0.045, -0.04, 0.035), (0.045, 0.055, 0.045))
-    d = smax(d, -concha, 0.02)
-    d = smin(d, ellipsoid(q, (0.01, -0.06, 0.11), (0.03, 0.035, 0.025)), 0.02)  # tragus
-    return d
+    a, f, b = q[:, 0], q[:, 2], q[:, 1]
+    e = _ear_outline(q)
+    ang = _ear_angle(q)
+    # the plate: the outline cut out of a slab whose front face is the scapha's floor; its back
+    # reaches into the head (the union with the head gives the groove behind the ear)
+    plate = smax(e, np.abs(a - (EAR_FACE - 0.053)) - 0.045, 0.012)
+    # the helix: a tube just inside the outline, lying on the front face; it fades out low at
+    # the back (into the lobe) and at the front, where it runs into the head above the tragus
+    on = smoothstep(-165.0, -125.0, ang) * smoothstep(125.0, 90.0, ang)
+    r = HELIX_RADIUS * (0.35 + 0.65 * on)
+    helix = np.hypot(e + r, a - EAR_FACE) - r
+    d = smin(plate, helix, 0.01)
+    # the antihelix: a ridge parallel to the rim, a scapha's width inside it, from above the lobe
+    # up the back and forward over the top, where it forks (the inferior crus runs forward)
+    e_in = _ellipse(f, b, (EAR_SHELL[0][0] + 0.012, EAR_SHELL[0][1] - 0.01), (0.078, 0.125))
+    ah_on = smoothstep(-170.0, -140.0, ang) * smoothstep(40.0, 10.0, ang)
+    ra = ANTIHELIX_RADIUS * (0.3 + 0.7 * ah_on)
+    antihelix = np.hypot(e_in, a - (EAR_FACE - 0.004)) - ra
+    crus = capsule(q, (EAR_FACE - 0.006, 0.115, -0.035), (EAR_FACE - 0.012, 0.075, 0.07), 0.012)
+    d = smin(d, smin(antihelix, crus, 0.015), 0.012)
+    # the concha: a deep bowl in front of the antihelix, down to the ear's opening, split at the
+    # top by the helix's root (crus) running in from the front
+    concha = ellipsoid(q, (EAR_FACE + 0.012, -0.05, 0.032), (0.062, 0.088, 0.066))
+    d = smax(d, -concha, 0.014)
+    d = smin(d, capsule(q, (EAR_FACE - 0.005, 0.065, 0.1), (EAR_FACE - 0.02, 0.03, 0.03), 0.012), 0.015)  # crus of the helix
+    # the tragus over the bowl's front, the antitragus above the lobe, and the lobe itself
+    d = smin(d, ellipsoid(q, (EAR_FACE - 0.008, -0.075, 0.098), (0.03, 0.038, 0.028)), 0.012)
+    d = smin(d, ellipsoid(q, (EAR_FACE - 0.008, -0.115, -0.035), (0.02, 0.026, 0.03)), 0.012)
+    lobe = ellipsoid(q, (EAR_FACE - 0.022, -0.18, -0.005), (0.028, 0.07, 0.06))
+    return smin(d, lobe, 0.025)
+
+
+def ear_envelope(p: F) -> F:
+    """Distance-like to the ear's envelope (mirrored): negative in it, positive outside."""
+    return _ear_outer(_ear_frame(p))
+
+
+EAR_SHADE_STEPS = (0.012, 0.025, 0.045, 0.07)  # how far out along the normal the ear's shade looks
 
 
 def ear_cavity(p: F) -> F:
-    """0 outside the ears, up to 1 deep in their bowls: how far a point of the surface lies
-    inside the ear's outer envelope (the shader darkens by it, so the bowl reads as a hollow)."""
-    out: F = smoothstep(0.0, 0.05, -_ear_outer(_ear_frame(p)))
+    """0 outside the ears, up to 1 in their hollows: how much of the space just off the surface
+    along its normal the skin fills (an ambient occlusion of the field, at EAR_SHADE_STEPS), so
+    the concha, the groove inside the rim and the creases round the tragus and behind the ear
+    darken while the rims and ridges stay light (the soft lighting alone left the ear flat in
+    profile), with the depth inside the ear's envelope for the deep bowl; (n,)."""
+    env = ear_envelope(p)
+    out: F = np.zeros(len(p))
+    near = env < 0.03
+    if not near.any():
+        return out
+    q = p[near]
+    g = gradient(bald, q)
+    n = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
+    occ = np.zeros(len(q))
+    for h in EAR_SHADE_STEPS:
+        occ += np.clip((h - bald(q + h * n)) / h, 0.0, 1.0) / len(EAR_SHADE_STEPS)
+    deep = smoothstep(0.012, 0.05, -env[near])
+    out[near] = np.maximum(smoothstep(0.03, 0.3, occ), deep) * smoothstep(0.03, 0.0, env[near])
     return out
 
 
@@ -187,7 +270,7 @@ COLLAR_Y = -1.17  # the shirt's neckline at the sides and the back
 COLLAR_DROP = 0.14  # and how much lower it runs at the front
 SHIRT_THICKNESS = 0.018  # how far the shirt stands off the skin below the neckline
 COLLAR_ROLL = 0.01  # the neckband's roll just below the neckline, over that
-COLLAR_RAMP = 0.008  # how far below the neckline the shirt reaches its thickness
+COLLAR_RAMP = 0.018  # how far below the neckline the shirt reaches its thickness
 
 
 def collar_height(p: F) -> F:
@@ -241,9 +324,12 @@ def hair_height(p: F) -> F:
     a = np.abs(ang)
     behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.3, -0.28, -0.3))
     h = h + behind
-    # a short sideburn in front of each ear: the hairline comes down at the temple instead of
-    # leaving the side of the head bare above the ear
-    h = h - SIDEBURN_DROP * np.exp(-(((a - 1.4) / 0.13) ** 2))
+    # round each ear the hair comes down to about the ear's middle (flat-bottomed, not a
+    # Gaussian, whose narrow bottom ended the sideburn in a point), and the ear's clearance
+    # (below) cuts it in an arc round the ear: in front of the ear a sideburn whose front edge
+    # runs down steeply and whose end is blunt, over the ear an arc that follows it, behind it
+    # the hair down to the nape
+    h = h - SIDEBURN_DROP * smoothstep(*SIDEBURN_FRONT, a) * smoothstep(*SIDEBURN_BACK, a)
     x = p[:, 0]
     # a fringe swept from a parting on the model's left: low over the right brow, with soft
     # broad scallops (low frequency, so the colour edge survives decimation)
@@ -252,7 +338,23 @@ def hair_height(p: F) -> F:
     # same clumps the hair is cut into), so the fringe and the nape end in locks, not a
     # helmet's rim
     tips = (clump_ridge(p) - 0.6) * (0.055 * smoothstep(0.2, 0.9, front) + 0.045 * smoothstep(0.3, 0.9, back))
-    out: F = h + sweep * front - tips
+    # round each ear the hair is cut in an arc a little clear of it (ear_clearance), so the
+    # hairline follows the ear over its top and down behind it instead of crossing it
+    out: F = np.maximum(h + sweep * front - tips, p[:, 1] - (ear_clearance(p) - EAR_HAIR_GAP))
+    return out
+
+
+EAR_HAIR_GAP = 0.03  # how far the hair's edge keeps from an ear's outline
+
+
+def ear_clearance(p: F) -> F:
+    """Roughly how far a point lies from the ear's outline (mirrored), measured in the ear's
+    plane near it (negative inside the outline), and growing fast more than 0.2 off the plane,
+    so that only the side of the head round the ear is near it."""
+    q = _ear_frame(p)
+    e = _ear_outline(q)
+    off = np.maximum(np.abs(q[:, 0] - EAR_FACE) - 0.2, 0.0)
+    out: F = np.hypot(np.maximum(e, 0.0), off) + np.minimum(e, 0.0)
     return out
 
 
@@ -317,7 +419,10 @@ def clump_ridge(p: F) -> F:
 
 FRINGE_EDGE = 0.045  # how far the fringe's edge stands off the forehead
 TEMPLE_EDGE = 0.022  # and the hair's edge at the temples and the sideburns
-SIDEBURN_DROP = 0.2  # how much lower the hairline runs in front of the ears
+SIDEBURN_DROP = 0.24  # how much lower the hairline runs round the ears (the sideburns' bottom)
+# radians round the head from the front: where the sideburn's front edge runs down (steep, so
+# it is an edge, not a diagonal), and where, behind the ear, the drop gives way to the nape's
+SIDEBURN_FRONT, SIDEBURN_BACK = (1.22, 1.36), (2.05, 1.85)
 
 
 def off_axis(p: F) -> F:
@@ -376,7 +481,8 @@ def hair(p: F) -> F:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
     lower = _clump_wave(p)[1]
     out: F = cap + (CLUMP_DEPTH * (1.0 - clump_ridge(p)) + LAYER_STEP * lower) * grow
-    return out
+    # and no hair's volume (the temples' tufts reached down over the ears' tops) within the gap
+    return smax(out, 0.6 * EAR_HAIR_GAP - ear_clearance(p), 0.02)
 
 
 def mouth_opening(p: F) -> F:
