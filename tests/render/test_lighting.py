@@ -8,6 +8,7 @@ import numpy as np
 from ruth_engine.face.build import layout as L
 from ruth_engine.face.build import skin as S
 from ruth_engine.face.build.fields import shade_field
+from ruth_engine.face.build.sdf import project
 from ruth_engine.face.model import FIELD_NAMES, Part, load_head
 from ruth_engine.render import lighting
 from ruth_engine.render.camera import view_matrix
@@ -41,12 +42,15 @@ def test_the_crown_is_where_the_view_puts_it() -> None:
 
 
 def test_the_shade_field_darkens_the_ear_bowls_nostrils_and_hair_grooves_only() -> None:
-    bowl = np.array([[0.78, -0.07, -0.05]])  # inside the ear's outer envelope
+    # on the concha's floor, and on the rim's top (the helix), in the ear's frame
+    bowl = project(S.bald, S.ear_point(np.array([[S.EAR_FACE - 0.01, -0.05, 0.03]])))
+    rim = project(S.bald, S.ear_point(np.array([[S.EAR_FACE + 0.03, 0.0, -0.13]])))
     cheek = np.array([[0.45, -0.3, 0.55]])
     tip = np.array([[0.0, -0.222, 1.06]])  # the front of the nose's tip
     assert shade_field(cheek)[0] == 0.0
     assert shade_field(tip)[0] == 0.0
-    assert S.ear_cavity(bowl)[0] > 0.3
+    assert S.ear_cavity(bowl)[0] > 0.8
+    assert S.ear_cavity(rim)[0] < 0.1
     nostrils = np.array([[-S.NOSTRIL[0], *S.NOSTRIL[1:]], S.NOSTRIL])
     np.testing.assert_array_equal(shade_field(nostrils), 1.0)
     # round the head at the back, above the hairline: grooves (dark) and crests (not)

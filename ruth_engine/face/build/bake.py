@@ -22,8 +22,8 @@ import os
 # 4460 asked with the regions' own budgets below (round 7, profile: the head's total as
 # before, 6250), less the 400 that the free-standing locks' 520 triangles are paid with
 # (locks.py; round 7, hair): the face keeps as many as before
-# (round 8: 240 more, for the ears' own budgets below)
-SKIN_FACES = 4300
+# (round 8: 260 more, for the ears' own budgets below)
+SKIN_FACES = 4320
 # Regions of the half mesh decimated to budgets of their own (faces of the half mesh, by the
 # faces' centres): the nose (the lobule, the wings and their creases), the cheek under and
 # outside the eye (the cheekbone in profile and three-quarter view), and the mouth, so that
@@ -40,7 +40,7 @@ REGIONS = (  # (centre, radii, faces)
 # under the shirt (plain cloth, about 220 faces of the half mesh before) pays for part of it.
 EAR_REGION = (0.012, 240)  # faces within this of the ear's envelope (skin.ear_envelope), their faces
 EAR_HAIRLINE = ((0.76, 0.0, -0.06), (0.16, 0.36, 0.3), 0.03, 70)  # near the ear (centre, radii), within this of the hairline
-TORSO_REGION = (-1.8, 160)  # faces below this height, their faces
+TORSO_REGION = (-1.8, 150)  # faces below this height, their faces
 
 
 def body_regions(centres: F, faces: int) -> tuple[tuple[NDArray[np.bool_], int], ...]:

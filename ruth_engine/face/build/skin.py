@@ -110,8 +110,8 @@ EAR_ROOT = (0.755, -0.035, -0.075)  # the ear's frame origin (mirrored): in the 
 EAR_FLARE = 0.55  # radians: the ear's plane turned forward about the vertical, so its back rim stands off
 EAR_TILT = 0.26  # radians: its long axis leans back at the top (in profile)
 EAR_FACE = 0.0  # the ear's front face (the scapha's floor), along the ear's outward axis
-HELIX_RADIUS = 0.029  # the rolled rim's radius
-ANTIHELIX_RADIUS = 0.019
+HELIX_RADIUS = 0.027  # the rolled rim's radius
+ANTIHELIX_RADIUS = 0.02
 
 
 def _ear_frame(p: F) -> F:
@@ -123,6 +123,16 @@ def _ear_frame(p: F) -> F:
     a, b, f = q[:, 0] * c + q[:, 2] * s, q[:, 1], -q[:, 0] * s + q[:, 2] * c
     ct, st = np.cos(EAR_TILT), np.sin(EAR_TILT)
     return np.stack([a, b * ct - f * st, b * st + f * ct], axis=1)
+
+
+def ear_point(q: F) -> F:
+    """Model points (on the model's left, x > 0) of points (n, 3) given in the ear's frame
+    (out, up, forward): the inverse of ``_ear_frame``."""
+    ct, st = np.cos(EAR_TILT), np.sin(EAR_TILT)
+    a, b, f = q[:, 0], q[:, 1] * ct + q[:, 2] * st, -q[:, 1] * st + q[:, 2] * ct
+    c, s = np.cos(EAR_FLARE), np.sin(EAR_FLARE)
+    out: F = np.stack([a * c - f * s, b, a * s + f * c], axis=1) + np.asarray(EAR_ROOT)
+    return out
 
 
 def _ellipse(u: F, v: F, centre: tuple[float, float], radii: tuple[float, float]) -> F:
@@ -176,7 +186,7 @@ def ears(p: F) -> F:
     d = smin(plate, helix, 0.01)
     # the antihelix: a ridge parallel to the rim, a scapha's width inside it, from above the lobe
     # up the back and forward over the top, where it forks (the inferior crus runs forward)
-    e_in = _ellipse(f, b, (EAR_SHELL[0][0] + 0.012, EAR_SHELL[0][1] - 0.01), (0.078, 0.125))
+    e_in = _ellipse(f, b, (EAR_SHELL[0][0] + 0.012, EAR_SHELL[0][1] - 0.01), (0.064, 0.108))
     ah_on = smoothstep(-170.0, -140.0, ang) * smoothstep(40.0, 10.0, ang)
     ra = ANTIHELIX_RADIUS * (0.3 + 0.7 * ah_on)
     antihelix = np.hypot(e_in, a - (EAR_FACE - 0.004)) - ra
@@ -188,7 +198,7 @@ def ears(p: F) -> F:
     d = smax(d, -concha, 0.014)
     d = smin(d, capsule(q, (EAR_FACE - 0.005, 0.065, 0.1), (EAR_FACE - 0.02, 0.03, 0.03), 0.012), 0.015)  # crus of the helix
     # the tragus over the bowl's front, the antitragus above the lobe, and the lobe itself
-    d = smin(d, ellipsoid(q, (EAR_FACE - 0.008, -0.075, 0.098), (0.03, 0.038, 0.028)), 0.012)
+    d = smin(d, ellipsoid(q, (EAR_FACE - 0.006, -0.075, 0.098), (0.032, 0.04, 0.03)), 0.012)
     d = smin(d, ellipsoid(q, (EAR_FACE - 0.008, -0.115, -0.035), (0.02, 0.026, 0.03)), 0.012)
     lobe = ellipsoid(q, (EAR_FACE - 0.022, -0.18, -0.005), (0.028, 0.07, 0.06))
     return smin(d, lobe, 0.025)
@@ -270,7 +280,7 @@ COLLAR_Y = -1.17  # the shirt's neckline at the sides and the back
 COLLAR_DROP = 0.14  # and how much lower it runs at the front
 SHIRT_THICKNESS = 0.018  # how far the shirt stands off the skin below the neckline
 COLLAR_ROLL = 0.01  # the neckband's roll just below the neckline, over that
-COLLAR_RAMP = 0.018  # how far below the neckline the shirt reaches its thickness
+COLLAR_RAMP = 0.015  # how far below the neckline the shirt reaches its thickness
 
 
 def collar_height(p: F) -> F:
