@@ -38,9 +38,9 @@ REGIONS = (  # (centre, radii, faces)
 # With about 80 faces an ear, the ridge inside its rim did not show; the hairline round the
 # ear and the sideburn's end lay across triangles about as wide as the sideburn. The torso
 # under the shirt (plain cloth, about 220 faces of the half mesh before) pays for part of it.
-EAR_REGION = (0.012, 240)  # faces within this of the ear's envelope (skin.ear_envelope), their faces
+EAR_REGION = (0.012, 280)  # faces within this of the ear's envelope (skin.ear_envelope), their faces
 EAR_HAIRLINE = ((0.76, 0.0, -0.06), (0.16, 0.36, 0.3), 0.03, 70)  # near the ear (centre, radii), within this of the hairline
-TORSO_REGION = (-1.8, 150)  # faces below this height, their faces
+TORSO_REGION = (-1.8, 110)  # faces below this height, their faces
 
 
 def body_regions(centres: F, faces: int) -> tuple[tuple[NDArray[np.bool_], int], ...]:
