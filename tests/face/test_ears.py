@@ -73,6 +73,6 @@ def test_the_sideburn_ends_blunt() -> None:
     ang = np.linspace(1.2, 1.5, 121)
     p = np.stack([0.74 * np.sin(ang), np.zeros_like(ang), 0.74 * np.cos(ang)], axis=1)
     h = S.hair_height(p)
-    low = h < h.min() + 0.01
-    assert low.sum() * (ang[1] - ang[0]) * 0.74 > 0.06  # 6 mm and more of the bottom within 1 mm (the Gaussian: 4)
+    low = h < h.min() + 0.02
+    assert low.sum() * (ang[1] - ang[0]) * 0.74 > 0.09  # 9 mm and more of the bottom within 2 mm (the Gaussian: 6)
     assert h.min() < 0.1  # and it comes down to the ear's upper half

@@ -73,7 +73,10 @@ def importance(v: F) -> F:
     # the bridge between the eyes: long triangles on its sides shaded as dark lines
     w += 3.0 * _gauss(m, (0.0, 0.0, 0.82), 0.1)
     w += 2.0 * _gauss(m, (0.0, -0.3, 0.6), 0.6)  # the whole face
-    w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95)  # hairline, the nape's too
+    # the hairline, the nape's too; not on the ears, round which it runs 3 mm clear (round 8):
+    # there it took the ear's own budget from the ridge and the bowl for the rim
+    off_ears = smoothstep(0.0, 0.015, S.ear_envelope(v))
+    w += 3.0 * np.exp(-(((v[:, 1] - S.hair_height(v)) / 0.06) ** 2)) * (v[:, 1] > -0.95) * off_ears
     w += 5.0 * _gauss(m, (0.8, -0.05, -0.1), 0.2)  # the ears' rims and bowls (within their own budget)
     # (no extra weight on the hair's clumps: the free-standing locks over them give the hair its form)
     w += 4.0 * np.exp(-(((v[:, 1] + 1.08) / 0.3) ** 2))  # the neck, where the head's turn fades

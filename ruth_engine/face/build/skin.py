@@ -334,7 +334,7 @@ def hair_height(p: F) -> F:
     a = np.abs(ang)
     behind = np.interp(a, (1.62, 1.95, 2.3, 2.7, np.pi), (0.0, -0.34, -0.3, -0.28, -0.3))
     h = h + behind
-    # round each ear the hair comes down to about the ear's middle (flat-bottomed, not a
+    # round each ear the hair comes down two-fifths of the way down the ear (flat-bottomed, not a
     # Gaussian, whose narrow bottom ended the sideburn in a point), and the ear's clearance
     # (below) cuts it in an arc round the ear: in front of the ear a sideburn whose front edge
     # runs down steeply and whose end is blunt, over the ear an arc that follows it, behind it
@@ -358,11 +358,16 @@ EAR_HAIR_GAP = 0.03  # how far the hair's edge keeps from an ear's outline
 
 
 def ear_clearance(p: F) -> F:
-    """Roughly how far a point lies from the ear's outline (mirrored), measured in the ear's
-    plane near it (negative inside the outline), and growing fast more than 0.2 off the plane,
-    so that only the side of the head round the ear is near it."""
+    """Roughly how far a point lies from the ear's outline (mirrored), as seen from the side:
+    the point is carried across (along x) onto the ear's front face and measured there in the
+    ear's plane (negative inside the outline); growing fast more than 0.2 off the plane, so
+    that only the side of the head round the ear is near it. (Measured in the ear's plane
+    itself, the head behind the flared back rim counted as under the ear, and a band of bare
+    skin showed behind the ear in profile.)"""
     q = _ear_frame(p)
-    e = _ear_outline(q)
+    m = _mirror(p)
+    m[:, 0] += (EAR_FACE - q[:, 0]) / np.cos(EAR_FLARE)
+    e = _ear_outline(_ear_frame(m))
     off = np.maximum(np.abs(q[:, 0] - EAR_FACE) - 0.2, 0.0)
     out: F = np.hypot(np.maximum(e, 0.0), off) + np.minimum(e, 0.0)
     return out
@@ -491,8 +496,9 @@ def hair(p: F) -> F:
         cap = smin(cap, ellipsoid(p, c, r) + 0.1 * (1 - grow), 0.12)
     lower = _clump_wave(p)[1]
     out: F = cap + (CLUMP_DEPTH * (1.0 - clump_ridge(p)) + LAYER_STEP * lower) * grow
-    # and no hair's volume (the temples' tufts reached down over the ears' tops) within the gap
-    return smax(out, 0.6 * EAR_HAIR_GAP - ear_clearance(p), 0.02)
+    # and no hair's volume within 4 mm of an ear's outline (the temples' tufts had reached down
+    # over the ears' tops)
+    return smax(out, EAR_HAIR_GAP + 0.01 - ear_clearance(p), 0.02)
 
 
 def mouth_opening(p: F) -> F:
