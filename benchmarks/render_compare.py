@@ -84,6 +84,11 @@ def main() -> int:
         times: dict[str, list[float]] = {label: [] for label in engines}
         cpus: dict[str, list[float]] = {label: [] for label in engines}
         for engine in engines.values():
+            # Byte-compiled once, so that no run compiles the sources: where Python writes no
+            # bytecode (PYTHONDONTWRITEBYTECODE) a fresh checkout compiled its 110 changed
+            # modules on every run, 0.3-0.6 s of CPU, and read 11-17% slower than one with
+            # its __pycache__ from an install.
+            _run([sys.executable, "-m", "compileall", "-q", str(engine / "ruth_engine")], engine)
             _run(command, engine)  # untimed: file cache, shader cache
         for i in range(args.repeat):
             order = list(engines) if i % 2 == 0 else list(reversed(engines))
