@@ -12,16 +12,13 @@ pictures; the cameras are ``tools/face_turnaround.py``'s.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from face_turnaround import install_cameras  # noqa: E402
+from crop_pictures import main  # noqa: E402
 
-SIZE = 480
 # (name, camera, (row0, row1, col0, col1) of the 480x480 picture, enlargement)
 CROPS = (
     ("ear_profile", "profile", (130, 290, 190, 350), 3),
@@ -33,32 +30,5 @@ CROPS = (
 )
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, required=True)
-    ap.add_argument("--engine", type=Path, default=ROOT, help="checkout whose engine renders")
-    ap.add_argument("--model", type=Path, help="render this head .npz instead of the engine's")
-    args = ap.parse_args()
-    sys.path.insert(0, str(args.engine.resolve()))
-    import numpy as np
-
-    from ruth_engine.face.model import load_head_file
-    from ruth_engine.face.params import FaceParams
-    from ruth_engine.render.offscreen import Offscreen, standalone_context
-    from ruth_engine.render.png import write_png
-    from ruth_engine.render.renderer import HeadRenderer
-
-    install_cameras()
-    model = load_head_file(args.model) if args.model else None
-    off = Offscreen((SIZE, SIZE), 2, renderer=HeadRenderer(standalone_context(), model))
-    args.out.mkdir(parents=True, exist_ok=True)
-    shots = {view: off.image(FaceParams(), view) for view in {c[1] for c in CROPS}}
-    for name, view, (r0, r1, c0, c1), k in CROPS:
-        crop = shots[view][r0:r1, c0:c1]
-        write_png(np.ascontiguousarray(crop.repeat(k, axis=0).repeat(k, axis=1)), args.out / f"{name}.png")
-    print(f"wrote {len(CROPS)} pictures to {args.out}")
-    return 0
-
-
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(main(__doc__.split("\n")[0], CROPS))
