@@ -173,6 +173,7 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
     the probability of a filler (:data:`FILLERS`) anywhere (None: none)."""
     duration = len(samples) / SAMPLE_RATE_HZ
     pronounce = _with_fillers(pronounce)
+    hesitant = _hesitant(words)
     if heard_penalty is not None and loop is not None:
         said = _spoken(decode_grammar(samples, len(words),
                                       _grammar(words, heard_penalty, filler_penalty), pronounce))
@@ -186,7 +187,7 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
                      if why else e
                      for e in found
                      if (why := _corroborated(e, loop, spoken, duration, alignment,
-                                              _hesitant(words))) is not None]
+                                              hesitant)) is not None]
             if heard:
                 return heard
     said = _spoken(decode_grammar(samples, len(words), _grammar(words, penalty, filler_penalty),
@@ -195,8 +196,7 @@ def transcript_edits(samples: npt.NDArray[np.float32], words: Sequence[str],
     if not found or loop is None or alignment is None:
         return found
     spoken = pronunciations(sorted({w.word for e in found for w in e.heard}), pronounce)
-    return [e for e in found
-            if not _accent_only(e, loop, spoken, alignment, _hesitant(words))]
+    return [e for e in found if not _accent_only(e, loop, spoken, alignment, hesitant)]
 
 
 def _with_fillers(pronounce: Callable[[list[str]], dict[str, str]]
@@ -271,18 +271,22 @@ def _telling(said: Said, loop: SphinxAlignment, phones: set[str], replaced: set[
     if own:
         return own
     theirs = replaced - phones
-    if any(p.phone.upper() in theirs for p in loop.phones if p.word is not None
-           and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S):
+    if any(p.phone.upper() in theirs for p in _near(said, loop)):
         return []
     return match
+
+
+def _near(said: Said, loop: SphinxAlignment) -> list[SphinxPhone]:
+    """The loop's spoken phones within :data:`HEARD_MARGIN_S` of the word's span."""
+    return [p for p in loop.phones if p.word is not None
+            and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S]
 
 
 def _heard(said: Said, loop: SphinxAlignment,
            phones: set[str]) -> tuple[list[SphinxPhone], list[SphinxPhone]]:
     """The loop's phones within :data:`HEARD_MARGIN_S` of the word's span that are its
     phones, and those that are vowels where the word has the reduced vowel (else [])."""
-    near = [p for p in loop.phones if p.word is not None
-            and p.end > said.start - HEARD_MARGIN_S and p.start < said.end + HEARD_MARGIN_S]
+    near = _near(said, loop)
     exact = [p for p in near if p.phone.upper() in phones]
     vowels = [p for p in near if p.phone.upper() in VOWELS] if REDUCED in phones else []
     return exact, vowels

@@ -104,12 +104,13 @@ def _lexicon_entries(words: Sequence[str], festival: FestivalProcess) -> dict[st
 
 # Regular endings: (spelling, what follows the stem). "ED" and "S" are said as the stem's
 # end asks ("t"/"d"/"ih d"; "s"/"z"/"ih z"), the others as written.
-_ENDINGS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = (
-    ("ers", (("er", "z"),)), ("er", (("er",),)), ("ings", (("ih", "ng", "z"),)),
-    ("ing", (("ih", "ng"),)), ("ed", (("ED",),)), ("es", (("S",),)), ("s", (("S",),)),
-    ("ly", (("l", "iy"),)), ("ness", (("n", "ax", "s"),)), ("ment", (("m", "ax", "n", "t"),)),
-    ("ments", (("m", "ax", "n", "t", "s"),)), ("less", (("l", "ax", "s"),)),
-    ("ful", (("f", "ax", "l"),)), ("able", (("ax", "b", "ax", "l"),)))
+_ENDINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("ers", ("er", "z")), ("er", ("er",)), ("ings", ("ih", "ng", "z")), ("ing", ("ih", "ng")),
+    ("ed", ("ED",)), ("es", ("S",)), ("s", ("S",)), ("ly", ("l", "iy")),
+    ("ness", ("n", "ax", "s")), ("ment", ("m", "ax", "n", "t")),
+    ("ments", ("m", "ax", "n", "t", "s")), ("less", ("l", "ax", "s")), ("ful", ("f", "ax", "l")),
+    ("able", ("ax", "b", "ax", "l")))
+POSSESSIVE = ("S",)  # "'s", said as a plural's "-s" is
 MIN_STEM = 3  # letters of a stem
 MIN_WORD = 4  # letters of each word of a compound ("over" + "watch"; not "more" + "no")
 # A stem whose last vowel letter is single and followed by one consonant letter doubles
@@ -136,7 +137,7 @@ def _parts(word: str) -> list[list[tuple[str, tuple[str, ...] | None]]]:
                 stems.append(base[:-1])
         if base.endswith("i"):
             stems.append(base[:-1] + "y")
-        options += [[(stem, phones[0])] for stem in stems]
+        options += [[(stem, phones)] for stem in stems]
     options += [[(word[:k], None), (word[k:], None)]
                 for k in range(len(word) - MIN_WORD, MIN_WORD - 1, -1)]
     return options
@@ -187,11 +188,9 @@ def _apostrophes(words: Sequence[str], festival: FestivalProcess) -> dict[str, P
         return {}
     out = {w: said[b] for w, b in bare.items()}
     for word, stem in stems.items():
-        *first, last = said[stem]
-        end = last.phones[-1] if last.phones else ""
-        out[word] = tuple(first) + (
-            (last, LexSyllable(("ih", "z"), 0)) if end in _SIBILANTS else
-            (LexSyllable(last.phones + ("s" if end in _VOICELESS else "z",), last.stress),))
+        possessive = derived([[(stem, POSSESSIVE)]], said)
+        assert possessive is not None  # (the stem is in said)
+        out[word] = possessive
     return out
 
 

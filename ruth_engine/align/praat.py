@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import unicodedata
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -150,13 +150,7 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
     (one neutral vowel), where it would be refused (:func:`soundless`)."""
     aligned = unjoined(aligned, texts)
     if force:
-        aligned = [w if not _soundless(w) else
-                   PraatWord(w.text, min(w.start, duration - SOUNDLESS_S), 0.0,
-                             (PraatPhone("", "ah", min(w.start, duration - SOUNDLESS_S),
-                                         min(w.start, duration - SOUNDLESS_S) + SOUNDLESS_S),))
-                   for w in aligned]
-        aligned = [replace(w, end=w.phones[-1].end) if w.end == 0.0 and w.phones else w
-                   for w in aligned]
+        aligned = [_kept(w, duration) if _soundless(w) else w for w in aligned]
     if len(aligned) != len(texts):
         raise AlignmentError(
             f"{source}: Praat's aligner found {len(aligned)} words where the transcript has "
@@ -197,6 +191,14 @@ def praat_utterance(texts: Sequence[str], aligned: Sequence[PraatWord], language
         words.append(TimedWord(text, syllables[first].start, syllables[-1].end, 1))
     return TimedUtterance(tuple(words), tuple(syllables), _tiled(phones, duration), (), (),
                           duration)
+
+
+def _kept(word: PraatWord, duration: float) -> PraatWord:
+    """A word Praat gave no sound, :data:`SOUNDLESS_S` long (one neutral vowel) where it
+    would start."""
+    start = min(word.start, duration - SOUNDLESS_S)
+    return PraatWord(word.text, start, start + SOUNDLESS_S,
+                     (PraatPhone("", "ah", start, start + SOUNDLESS_S),))
 
 
 def _soundless(word: PraatWord) -> bool:
